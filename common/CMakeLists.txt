@@ -1,0 +1,21 @@
+# cosim_core: everything that knows nothing of DDS (time, scenario, logging, recording,
+# results); cosim_dds: the one wrapper around Fast DDS and the lockstep host built on it.
+add_library(cosim_core STATIC
+  src/scenario.cpp
+  src/logging.cpp
+  src/recorder.cpp
+  src/summary.cpp
+  src/lockstep.cpp
+)
+target_include_directories(cosim_core PUBLIC include ${PROJECT_SOURCE_DIR}/services)
+target_link_libraries(cosim_core PUBLIC cosim_idl Eigen3::Eigen spdlog::spdlog yaml-cpp
+  nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads)
+target_compile_options(cosim_core PRIVATE ${COSIM_WARNINGS})
+
+add_library(cosim_dds STATIC
+  src/dds.cpp
+  src/host.cpp
+  src/service_main.cpp
+)
+target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
+target_compile_options(cosim_dds PRIVATE ${COSIM_WARNINGS})

@@ -1,0 +1,140 @@
+#pragma once
+// The lockstep host: runs one SteppedParticipant as a DDS participant. It owns the DDS
+// entities, admits itself to the run (match, READY, wait for START), drives the
+// LockstepRunner as inputs arrive, reports progress, and leaves on STOP with every sample
+// it wrote acknowledged.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cosim/dds.hpp"
+#include "cosim/lockstep.hpp"
+#include "cosim/scenario.hpp"
+
+namespace cosim {
+
+struct HostOptions {
+  int domain_id = 0;
+  std::string run_id;
+  double realtime_factor = 0.0;  ///< 0: as fast as possible; 1: one sim second per second
+};
+
+/// Exit codes shared by the services and the launcher.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailed = 1,
+  kExitUsage = 2,        ///< bad command line or scenario
+  kExitTimeout = 3,      ///< a step or the admission timed out
+  kExitAborted = 4,      ///< the orchestrator aborted the run
+  kExitInterrupted = 130,
+};
+
+/// Set by SIGINT/SIGTERM; every wait in the host returns within a short slice to see it.
+std::atomic<bool>& interrupt_requested();
+void install_interrupt_handlers();
+
+/// How many readers/writers of a topic the scenario's built-in topology has.
+int expected_readers(const Scenario& scenario, const std::string& topic);
+
+class ParticipantHost {
+ public:
+  ParticipantHost(const Scenario& scenario, HostOptions options, std::string role,
+                  std::string name);
+  ~ParticipantHost();
+
+  /// A step-data writer for T, counted against the readers the topology expects.
+  template <class T>
+  Sink<T>& output() {
+    auto writer = dds_.writer<T>(QosKind::step_data);
+    Sink<T>& sink = *writer;
+    expected_.push_back({writer.get(), nullptr, expected_readers(scenario_, writer->topic())});
+    writers_.push_back(std::move(writer));
+    return sink;
+  }
+
+  /// Feeds `port` from a step-data reader; samples that fail validation are rejected with
+  /// one log line naming topic, writer and reason.
+  template <class T>
+  void input(InputPort<T>& port) {
+    auto reader = dds_.reader<T>(QosKind::step_data, port.topic());
+    DdsReader<T>* raw = reader.get();
+    waitset_.attach(*reader);
+    expected_.push_back({nullptr, raw, 1});
+    drains_.push_back([this, raw, &port] {
+      raw->take_all([&](const T& sample, const SampleOrigin& origin) {
+        accept(port.topic(), origin,
+               validate_step_sample(sample, port.producer_period_ns()) ,
+               [&] { return port.deliver(sample.vehicle_id().c_str(),
+                                         static_cast<Step>(sample.step()), sample); });
+      });
+    });
+    readers_.push_back(std::move(reader));
+  }
+
+  /// Runs the participant to the end of the run; returns the process exit code.
+  int run(SteppedParticipant& participant);
+
+  /// Why a step sample is unusable ("" if it is fine).
+  template <class T>
+  static std::string validate_step_sample(const T& sample, SimTimeNs producer_period_ns);
+
+ private:
+  struct Expectation {
+    WriterBase* writer;
+    ReaderBase* reader;
+    int count;
+  };
+  void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
+              const std::function<bool()>& deliver);
+  void drain_inputs();
+  void poll_control();
+  std::string unmatched() const;
+  void publish_status(ParticipantState state, Step last_step, SimTimeNs last_time_ns,
+                      const std::string& message = {});
+  bool wait_admitted();
+  void flush_writers();
+
+  Scenario scenario_;
+  HostOptions options_;
+  std::string role_;
+  std::string name_;
+  DdsParticipant dds_;
+  WaitSet waitset_;
+  std::vector<std::unique_ptr<WriterBase>> writers_;
+  std::vector<std::unique_ptr<ReaderBase>> readers_;
+  std::vector<std::function<void()>> drains_;
+  std::vector<Expectation> expected_;
+  std::unique_ptr<DdsWriter<ParticipantStatus>> status_writer_;
+  std::unique_ptr<DdsReader<RunControl>> control_reader_;
+  bool started_ = false;
+  bool stop_ = false;
+  bool abort_ = false;
+  SimTimeNs final_time_ns_ = -1;
+  std::string abort_reason_;
+};
+
+/// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.
+template <class T>
+std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs producer_period_ns) {
+  if (sample.sim_time_ns() != static_cast<SimTimeNs>(sample.step()) * producer_period_ns) {
+    return "stamp sim_time_ns " + std::to_string(sample.sim_time_ns()) + " is not step " +
+           std::to_string(sample.step()) + " x period " + std::to_string(producer_period_ns);
+  }
+  std::string problem;
+  struct Check {
+    std::string& problem;
+    void operator()(const char*, std::int64_t) {}
+    void operator()(const char*, std::string_view) {}
+    void operator()(const char* column, double value) {
+      if (problem.empty() && !std::isfinite(value)) problem = std::string(column) + " is not finite";
+    }
+  };
+  TopicTraits<T>::visit(sample, Check{problem});
+  return problem;
+}
+
+}  // namespace cosim

@@ -1,0 +1,139 @@
+#pragma once
+// The lockstep protocol, independent of the transport.
+//
+// A participant steps with its own period. Its step n at time t = n * period has three
+// phases, run by LockstepRunner:
+//   A. publish the outputs that depend on its state alone (e.g. the vehicle's position);
+//   B. wait until every input holds the sample stamped for t: for a producer with period
+//      P that is its step floor(t / P) (zero-order hold), for every vehicle;
+//   C. compute the step from exactly those samples, publish the results, advance the state.
+// Nothing else orders the participants: a step happens as soon as its inputs exist, so
+// the result does not depend on arrival order, thread timing or load, and there is no
+// central barrier. The same runner drives a participant over DDS or in one process.
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "cosim/sim_time.hpp"
+
+namespace cosim {
+
+/// Where a participant's samples of type T go (a DDS writer, or the in-process bus).
+template <class T>
+class Sink {
+ public:
+  virtual ~Sink() = default;
+  virtual void write(const T& sample) = 0;
+};
+
+/// Samples of one input topic, held per vehicle and step until the step that needs them
+/// has run. Filled by the transport, read by the participant.
+template <class T>
+class InputPort {
+ public:
+  InputPort(std::string topic, SimTimeNs producer_period_ns,
+            const std::vector<std::string>& vehicle_ids)
+      : topic_(std::move(topic)), producer_period_ns_(producer_period_ns) {
+    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index_[vehicle_ids[i]] = i;
+    samples_.resize(vehicle_ids.size());
+  }
+
+  const std::string& topic() const { return topic_; }
+  SimTimeNs producer_period_ns() const { return producer_period_ns_; }
+
+  /// Stores a sample. Returns false (and stores nothing) for an unknown vehicle id.
+  bool deliver(const std::string& vehicle_id, Step step, const T& sample) {
+    auto it = index_.find(vehicle_id);
+    if (it == index_.end()) return false;
+    samples_[it->second].insert_or_assign(step, sample);
+    return true;
+  }
+
+  /// The sample that holds at `time_ns` for vehicle number `vehicle`, or nullptr.
+  const T* at(std::size_t vehicle, SimTimeNs time_ns) const {
+    const auto& by_step = samples_[vehicle];
+    auto it = by_step.find(held_step(time_ns, producer_period_ns_));
+    return it == by_step.end() ? nullptr : &it->second;
+  }
+
+  /// Drops what no step from `time_ns` on can need.
+  void release_before(SimTimeNs time_ns) {
+    const Step keep_from = held_step(time_ns, producer_period_ns_);
+    for (auto& by_step : samples_) by_step.erase(by_step.begin(), by_step.lower_bound(keep_from));
+  }
+
+  /// Names the first vehicle whose sample for `time_ns` is missing ("" when none is).
+  std::string missing_at(SimTimeNs time_ns, const std::vector<std::string>& vehicle_ids) const {
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      if (at(i, time_ns) == nullptr) {
+        return topic_ + " step " + std::to_string(held_step(time_ns, producer_period_ns_)) +
+               " for " + vehicle_ids[i];
+      }
+    }
+    return {};
+  }
+
+ private:
+  std::string topic_;
+  SimTimeNs producer_period_ns_;
+  std::unordered_map<std::string, std::size_t> index_;
+  std::vector<std::map<Step, T>> samples_;
+};
+
+enum class StepResult { running, finished };
+
+/// A model hosted in lockstep. Implementations live beside each model in services/.
+class SteppedParticipant {
+ public:
+  virtual ~SteppedParticipant() = default;
+  virtual const std::string& role() const = 0;
+  virtual const std::string& name() const = 0;
+  virtual SimTimeNs period_ns() const = 0;
+  /// Phase A of step n (default: nothing, for models whose every output needs inputs).
+  virtual void publish_state_outputs(Step /*n*/, SimTimeNs /*time_ns*/) {}
+  /// Phase B: "" when every input for time_ns is present, else what is missing.
+  virtual std::string missing_inputs(SimTimeNs time_ns) const = 0;
+  /// Phase C of step n. `finished` asks to end the run at this step.
+  virtual StepResult step(Step n, SimTimeNs time_ns) = 0;
+};
+
+/// Advances one participant as far as its inputs allow.
+class LockstepRunner {
+ public:
+  /// `last_step`: the participant's final step (from the end time of the scenario).
+  LockstepRunner(SteppedParticipant& participant, Step last_step);
+
+  enum class Progress { advanced, blocked, done };
+  /// Runs phases until blocked on inputs or done; says whether anything happened.
+  /// Steps from `step_limit` on are not begun (used to pace against the wall clock).
+  Progress advance(Step step_limit = std::numeric_limits<Step>::max());
+
+  bool done() const { return done_; }
+  bool finished_early() const { return finished_early_; }
+  Step next_step() const { return next_step_; }
+  /// The last completed step, or -1.
+  Step last_completed_step() const { return next_step_ - 1; }
+  SimTimeNs time_of(Step n) const { return n * participant_.period_ns(); }
+  /// What the participant is waiting for ("" when not waiting).
+  std::string waiting_for() const;
+  SteppedParticipant& participant() { return participant_; }
+
+ private:
+  SteppedParticipant& participant_;
+  Step last_step_;
+  Step next_step_ = 0;
+  bool state_outputs_published_ = false;
+  bool done_ = false;
+  bool finished_early_ = false;
+};
+
+/// The last step of a participant with `period_ns` in a run that may last `max_time_ns`.
+constexpr Step last_step_for(SimTimeNs max_time_ns, SimTimeNs period_ns) {
+  return max_time_ns / period_ns;
+}
+
+}  // namespace cosim

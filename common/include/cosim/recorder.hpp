@@ -1,0 +1,122 @@
+#pragma once
+// run.db: every sample of every step topic, in SQLite. One table per topic, a row per
+// sample: step, sim_time_ns, vehicle_id and the IDL fields (TopicTraits), keyed by
+// (step, vehicle_id) so that a table's content does not depend on arrival order.
+// docs/recording.md describes the schema.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cosim/scenario.hpp"
+#include "cosim/topics.hpp"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace cosim {
+
+inline constexpr int kRecordingSchemaVersion = 1;
+
+class RecorderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A prepared INSERT into one topic table; binds fields in TopicTraits order.
+class RowInserter {
+ public:
+  RowInserter(sqlite3* db, std::string table, const std::vector<std::string>& columns);
+  ~RowInserter();
+  RowInserter(const RowInserter&) = delete;
+  RowInserter& operator=(const RowInserter&) = delete;
+
+  void operator()(const char* column, std::int64_t value);
+  void operator()(const char* column, double value);
+  void operator()(const char* column, std::string_view value);
+  /// Inserts the bound row. Returns false if a row for that step and vehicle exists.
+  bool insert();
+
+ private:
+  sqlite3* db_;
+  std::string table_;
+  sqlite3_stmt* statement_ = nullptr;
+  int next_index_ = 1;
+};
+
+/// Column names of a topic, in IDL order.
+template <class T>
+std::vector<std::string> topic_columns() {
+  std::vector<std::string> columns;
+  struct Collect {
+    std::vector<std::string>& out;
+    void operator()(const char* c, std::int64_t) { out.emplace_back(c); }
+    void operator()(const char* c, double) { out.emplace_back(c); }
+    void operator()(const char* c, std::string_view) { out.emplace_back(c); }
+  };
+  TopicTraits<T>::visit(T{}, Collect{columns});
+  return columns;
+}
+
+struct TopicInfo {
+  std::string topic;
+  std::string type_name;
+  std::string writer;  ///< participant name
+  SimTimeNs period_ns = 0;
+};
+
+class Recorder {
+ public:
+  /// Creates (replacing) the database at `path` with the scenario's tables and metadata.
+  Recorder(const std::string& path, const Scenario& scenario, const std::string& mode);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Adds one sample; commits when the uncommitted rows span the commit interval.
+  /// Returns false for a duplicate (step, vehicle) of that topic.
+  template <class T>
+  bool record(const T& sample) {
+    RowInserter& inserter = *inserters_[index_of<T>()];
+    TopicTraits<T>::visit(sample, inserter);
+    const bool inserted = inserter.insert();
+    note_pending(static_cast<SimTimeNs>(sample.sim_time_ns()));
+    return inserted;
+  }
+
+  void commit();
+  /// Ends the recording at `final_time_ns`: drops samples computed past the end of the
+  /// run, writes the closing metadata, commits. Nothing may be recorded after this.
+  void finish(SimTimeNs final_time_ns, const std::string& outcome);
+  /// Sim time of the latest sample committed so far (-1 before the first commit).
+  SimTimeNs committed_time_ns() const { return committed_time_ns_; }
+  void set_metadata(const std::string& key, const std::string& value);
+
+  static std::vector<TopicInfo> topics_of(const Scenario& scenario);
+
+ private:
+  template <class T>
+  static constexpr std::size_t index_of();
+  void note_pending(SimTimeNs time_ns);
+  void exec(const std::string& sql);
+
+  sqlite3* db_ = nullptr;
+  std::vector<std::unique_ptr<RowInserter>> inserters_;
+  SimTimeNs commit_interval_ns_;
+  SimTimeNs pending_since_ns_ = -1;
+  SimTimeNs pending_latest_ns_ = -1;
+  SimTimeNs committed_time_ns_ = -1;
+  bool in_transaction_ = false;
+};
+
+template <>
+constexpr std::size_t Recorder::index_of<VehicleKinematics>() { return 0; }
+template <>
+constexpr std::size_t Recorder::index_of<MotorState>() { return 1; }
+template <>
+constexpr std::size_t Recorder::index_of<TerrainState>() { return 2; }
+template <>
+constexpr std::size_t Recorder::index_of<VehicleState>() { return 3; }
+
+}  // namespace cosim

@@ -1,0 +1,77 @@
+#pragma once
+// The scenario file (YAML) as plain structs, with defaults, and its loader.
+// Every key of the file maps to one field here; docs/scenario.md lists them with units.
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cosim/sim_time.hpp"
+#include "logger/logger_config.hpp"
+#include "motor/motor_config.hpp"
+#include "terrain/terrain_config.hpp"
+#include "vehicle/vehicle_config.hpp"
+
+namespace cosim {
+
+/// A scenario that cannot be used. what() is one line: "FILE: KEY: problem".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, const std::string& key, const std::string& problem);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  std::string key_;
+};
+
+/// Supply voltage against time: on from power_on to cutoff, off otherwise.
+struct DriveSchedule {
+  SimTimeNs power_on_ns = 0;
+  SimTimeNs cutoff_ns = 10 * kNanosPerSecond;
+  double supply_voltage_v = 6.0;
+  /// Voltage applied at `time_ns`.
+  double voltage_at(SimTimeNs time_ns) const {
+    return (time_ns >= power_on_ns && time_ns < cutoff_ns) ? supply_voltage_v : 0.0;
+  }
+};
+
+struct EndCondition {
+  SimTimeNs max_time_ns = 60 * kNanosPerSecond;  ///< the run never goes past this
+  bool stop_when_at_rest = true;  ///< end once every vehicle is at rest after cut-off
+};
+
+/// How the results are summarised (docs: README "Acceleration and cruising").
+struct AnalysisConfig {
+  /// Cruising starts at the first step whose speed reaches this fraction of the top speed.
+  double cruise_speed_fraction = 0.99;
+};
+
+struct Scenario {
+  std::string file;         ///< path it was loaded from
+  std::string text;         ///< the file's text, recorded in run.db
+  std::string name;         ///< `scenario:` key
+  std::string description;
+  std::vector<std::string> vehicle_ids{"ev1"};
+  DrivetrainConfig drivetrain;
+  MotorConfig motor;
+  VehicleConfig vehicle;
+  TerrainConfig terrain;
+  LoggerConfig logger;
+  DriveSchedule drive;
+  EndCondition end;
+  AnalysisConfig analysis;
+  /// Published values to compare against (`reference:`), by results-table key.
+  std::map<std::string, double> reference;
+  SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
+  SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
+};
+
+/// Loads and validates a scenario. Throws ScenarioError naming the file and the key.
+Scenario load_scenario(const std::string& path);
+/// The same from text (`file` is used in messages).
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+}  // namespace cosim

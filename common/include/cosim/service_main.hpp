@@ -1,0 +1,29 @@
+#pragma once
+// The common `main` of every service: command line, scenario, logging, interrupts, and
+// one-line errors with the exit codes of host.hpp.
+#include <functional>
+#include <string>
+
+#include "cosim/host.hpp"
+#include "cosim/logging.hpp"
+#include "cosim/scenario.hpp"
+
+namespace cosim {
+
+struct ServiceArgs {
+  std::string scenario_path;
+  HostOptions host;
+  std::string log_level = "info";
+  std::string db_path;  ///< logger only
+};
+
+using ServiceBody = std::function<int(const Scenario&, const ServiceArgs&)>;
+
+/// Parses `--scenario FILE --domain N --run-id ID [--log-level L] [--realtime-factor F]`
+/// (and `--db FILE` when `wants_db`), loads the scenario, sets up logging as `role` named
+/// by `name_of(scenario)`, and runs `body`. Returns the process exit code.
+int run_service(int argc, char** argv, const std::string& role,
+                const std::function<std::string(const Scenario&)>& name_of, const ServiceBody& body,
+                bool wants_db = false);
+
+}  // namespace cosim

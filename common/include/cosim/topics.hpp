@@ -1,0 +1,102 @@
+#pragma once
+// The project's topics: names, IDL types and their fields, in one place. The logger's
+// tables, the exporters and the DDS wrapper all read these traits, so a field added to
+// the IDL is added here once.
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "control.h"
+#include "motor_state.h"
+#include "terrain_state.h"
+#include "vehicle_state.h"
+
+namespace cosim {
+
+template <class T>
+struct TopicTraits;
+
+// Each traits type gives the topic name and visits every field as (column, value), in
+// IDL order. `visit` accepts std::string_view, std::int64_t and double values.
+#define COSIM_STEP_HEADER(visitor, sample)                                     \
+  visitor("step", static_cast<std::int64_t>(sample.step()));                   \
+  visitor("sim_time_ns", static_cast<std::int64_t>(sample.sim_time_ns()));     \
+  visitor("vehicle_id", std::string_view(sample.vehicle_id().c_str()))
+
+template <>
+struct TopicTraits<MotorState> {
+  static constexpr const char* topic = "motor_state";
+  template <class Visitor>
+  static void visit(const MotorState& s, Visitor&& v) {
+    COSIM_STEP_HEADER(v, s);
+    v("shaft_torque_nm", s.shaft_torque_nm());
+    v("shaft_speed_radps", s.shaft_speed_radps());
+    v("current_a", s.current_a());
+    v("voltage_v", s.voltage_v());
+    v("torque_speed_slope_nm_per_radps", s.torque_speed_slope_nm_per_radps());
+  }
+};
+
+template <>
+struct TopicTraits<TerrainState> {
+  static constexpr const char* topic = "terrain_state";
+  template <class Visitor>
+  static void visit(const TerrainState& s, Visitor&& v) {
+    COSIM_STEP_HEADER(v, s);
+    v("slope_rad", s.slope_rad());
+    v("rolling_coefficient", s.rolling_coefficient());
+  }
+};
+
+template <>
+struct TopicTraits<VehicleKinematics> {
+  static constexpr const char* topic = "vehicle_kinematics";
+  template <class Visitor>
+  static void visit(const VehicleKinematics& s, Visitor&& v) {
+    COSIM_STEP_HEADER(v, s);
+    v("position_m", s.position_m());
+    v("velocity_mps", s.velocity_mps());
+    v("shaft_speed_radps", s.shaft_speed_radps());
+  }
+};
+
+template <>
+struct TopicTraits<VehicleState> {
+  static constexpr const char* topic = "vehicle_state";
+  template <class Visitor>
+  static void visit(const VehicleState& s, Visitor&& v) {
+    COSIM_STEP_HEADER(v, s);
+    v("position_m", s.position_m());
+    v("velocity_mps", s.velocity_mps());
+    v("acceleration_mps2", s.acceleration_mps2());
+    v("tractive_force_n", s.tractive_force_n());
+    v("rolling_resistance_n", s.rolling_resistance_n());
+    v("grade_resistance_n", s.grade_resistance_n());
+    v("aero_drag_n", s.aero_drag_n());
+    v("inertia_force_n", s.inertia_force_n());
+  }
+};
+
+#undef COSIM_STEP_HEADER
+
+/// Control topics (not recorded as step tables).
+inline constexpr const char* kParticipantStatusTopic = "participant_status";
+inline constexpr const char* kRunControlTopic = "run_control";
+
+/// States a participant reports in ParticipantStatus.state.
+enum class ParticipantState : std::int32_t {
+  joining = 0,   ///< endpoints created, waiting for its peers to match
+  ready = 1,     ///< matched, waiting for START
+  running = 2,
+  finished = 3,  ///< completed its last step (last_step), waiting for STOP
+  finished_early = 4,  ///< its model ended the run at last_step
+  committed = 5,       ///< logger: everything up to the final time is in run.db
+  failed = 6,          ///< message says why
+  exited = 7,
+};
+
+enum class RunCommand : std::int32_t { start = 1, stop = 2, abort = 3 };
+
+std::string_view to_string(ParticipantState state);
+
+}  // namespace cosim

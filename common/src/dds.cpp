@@ -1,0 +1,235 @@
+#include "cosim/dds.hpp"
+
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <algorithm>
+#include <sstream>
+
+#include "controlPubSubTypes.h"
+#include "motor_statePubSubTypes.h"
+#include "terrain_statePubSubTypes.h"
+#include "vehicle_statePubSubTypes.h"
+
+namespace cosim {
+namespace {
+
+using eprosima::fastrtps::Duration_t;
+
+Duration_t to_duration(std::chrono::microseconds us) {
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(us);
+  return Duration_t(static_cast<int32_t>(seconds.count()),
+                    static_cast<uint32_t>((us - seconds).count() * 1000));
+}
+
+// Step data: nothing may be lost, and a fast producer must wait for a slow reader (the
+// logger) rather than overwrite: RELIABLE + KEEP_ALL, bounded so memory stays bounded.
+constexpr int32_t kStepDataMaxSamples = 262144;
+constexpr int32_t kStepDataMaxInstances = 1024;  // vehicles per topic
+constexpr int32_t kStepDataMaxSamplesPerInstance = 256;  // how far a writer may lead
+
+template <class Qos>
+void apply_common(Qos& qos, QosKind kind) {
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  if (kind == QosKind::step_data) {
+    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    qos.resource_limits().max_samples = kStepDataMaxSamples;
+    qos.resource_limits().max_instances = kStepDataMaxInstances;
+    qos.resource_limits().max_samples_per_instance = kStepDataMaxSamplesPerInstance;
+  } else {
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = 1;
+    qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  }
+}
+
+fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
+  fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
+  apply_common(qos, kind);
+  qos.reliability().max_blocking_time = Duration_t(30, 0);
+  // Repair losses in milliseconds, not the default 3 s heartbeat: a lost sample stalls the
+  // whole lockstep until it is resent, and leaving waits for the last acknowledgement.
+  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 50'000'000);
+  qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
+  return qos;
+}
+
+fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
+  fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
+  apply_common(qos, kind);
+  qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
+  return qos;
+}
+
+}  // namespace
+
+template <>
+fdds::TopicDataType* make_type_support<MotorState>() { return new MotorStatePubSubType(); }
+template <>
+fdds::TopicDataType* make_type_support<TerrainState>() { return new TerrainStatePubSubType(); }
+template <>
+fdds::TopicDataType* make_type_support<VehicleKinematics>() {
+  return new VehicleKinematicsPubSubType();
+}
+template <>
+fdds::TopicDataType* make_type_support<VehicleState>() { return new VehicleStatePubSubType(); }
+template <>
+fdds::TopicDataType* make_type_support<ParticipantStatus>() {
+  return new ParticipantStatusPubSubType();
+}
+template <>
+fdds::TopicDataType* make_type_support<RunControl>() { return new RunControlPubSubType(); }
+
+struct DdsParticipant::TopicEntry {
+  std::string name;
+  fdds::Topic* topic;
+};
+
+DdsParticipant::DdsParticipant(int domain_id, const std::string& name) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
+  }
+  publisher_ = participant_->create_publisher(participant_->get_default_publisher_qos());
+  subscriber_ = participant_->create_subscriber(participant_->get_default_subscriber_qos());
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw DdsError("cannot create a DDS publisher/subscriber");
+  }
+}
+
+DdsParticipant::~DdsParticipant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* DdsParticipant::topic(const std::string& name, TypeFactory make_type) {
+  for (const auto& entry : topics_) {
+    if (entry->name == name) return entry->topic;
+  }
+  fdds::TypeSupport type(make_type());
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot register type " + type_name);
+  }
+  fdds::Topic* created = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (created == nullptr) throw DdsError("cannot create topic " + name);
+  topics_.push_back(std::make_unique<TopicEntry>(TopicEntry{name, created}));
+  return created;
+}
+
+class WriterBase::Listener final : public fdds::DataWriterListener {
+ public:
+  explicit Listener(std::atomic<int>& matched) : matched_(matched) {}
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+
+ private:
+  std::atomic<int>& matched_;
+};
+
+WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
+                       QosKind kind)
+    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(matched_)) {
+  fdds::Topic* t = owner_.topic(topic, make_type);
+  writer_ = owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind),
+                                                 listener_.get(),
+                                                 fdds::StatusMask::publication_matched());
+  if (writer_ == nullptr) throw DdsError("cannot create a writer on " + topic);
+}
+
+WriterBase::~WriterBase() {
+  if (writer_ != nullptr) owner_.publisher_->delete_datawriter(writer_);
+}
+
+void WriterBase::write_raw(const void* sample) {
+  if (!writer_->write(const_cast<void*>(sample))) {
+    throw DdsError("write on " + topic_ + " failed (no reader acknowledged in time)");
+  }
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  return writer_->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+}
+
+class ReaderBase::Listener final : public fdds::DataReaderListener {
+ public:
+  explicit Listener(std::atomic<int>& matched) : matched_(matched) {}
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+
+ private:
+  std::atomic<int>& matched_;
+};
+
+ReaderBase::ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
+                       QosKind kind)
+    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(matched_)) {
+  fdds::Topic* t = owner_.topic(topic, make_type);
+  reader_ = owner_.subscriber_->create_datareader(t, reader_qos(owner_.subscriber_, kind),
+                                                  listener_.get(),
+                                                  fdds::StatusMask::subscription_matched());
+  if (reader_ == nullptr) throw DdsError("cannot create a reader on " + topic);
+  reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+}
+
+ReaderBase::~ReaderBase() {
+  if (reader_ != nullptr) owner_.subscriber_->delete_datareader(reader_);
+}
+
+bool ReaderBase::take_raw(void* sample, SampleOrigin* origin) {
+  fdds::SampleInfo info;
+  while (reader_->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;  // instance state changes carry no sample
+    if (origin != nullptr) {
+      const auto& guid = info.sample_identity.writer_guid();
+      std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, origin->writer_guid.begin());
+      std::copy(guid.entityId.value, guid.entityId.value + 4, origin->writer_guid.begin() + 12);
+    }
+    return true;
+  }
+  return false;
+}
+
+std::string SampleOrigin::writer() const {
+  std::ostringstream out;
+  out << std::hex;
+  for (std::size_t i = 0; i < writer_guid.size(); ++i) {
+    out << (i == 12 ? "|" : (i > 0 && i % 4 == 0 ? "." : ""));
+    out << static_cast<int>(writer_guid[i] >> 4) << static_cast<int>(writer_guid[i] & 0xf);
+  }
+  return out.str();
+}
+
+WaitSet::WaitSet() : waitset_(std::make_unique<fdds::WaitSet>()) {}
+WaitSet::~WaitSet() = default;
+
+void WaitSet::attach(ReaderBase& reader) {
+  waitset_->attach_condition(reader.reader_->get_statuscondition());
+}
+
+bool WaitSet::wait(std::chrono::microseconds timeout) {
+  fdds::ConditionSeq active;
+  return waitset_->wait(active, to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+}
+
+}  // namespace cosim

@@ -1,0 +1,191 @@
+#include "cosim/recorder.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "cosim/version.hpp"
+
+namespace cosim {
+namespace {
+
+std::string sqlite_message(sqlite3* db, const std::string& what) {
+  return what + ": " + (db != nullptr ? sqlite3_errmsg(db) : "out of memory");
+}
+
+template <class T>
+std::string create_table_sql(const std::string& table) {
+  std::string sql = "CREATE TABLE " + table + " (";
+  struct Declare {
+    std::string& sql;
+    void add(const char* column, const char* type) {
+      sql += std::string(column) + " " + type + " NOT NULL, ";
+    }
+    void operator()(const char* c, std::int64_t) { add(c, "INTEGER"); }
+    void operator()(const char* c, double) { add(c, "REAL"); }
+    void operator()(const char* c, std::string_view) { add(c, "TEXT"); }
+  };
+  TopicTraits<T>::visit(T{}, Declare{sql});
+  return sql + "PRIMARY KEY (step, vehicle_id)) WITHOUT ROWID";
+}
+
+}  // namespace
+
+RowInserter::RowInserter(sqlite3* db, std::string table, const std::vector<std::string>& columns)
+    : db_(db), table_(std::move(table)) {
+  std::string names, marks;
+  for (const auto& c : columns) {
+    names += (names.empty() ? "" : ", ") + c;
+    marks += marks.empty() ? "?" : ", ?";
+  }
+  const std::string sql = "INSERT INTO " + table_ + " (" + names + ") VALUES (" + marks + ")";
+  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement_, nullptr) != SQLITE_OK) {
+    throw RecorderError(sqlite_message(db_, "prepare insert into " + table_));
+  }
+}
+
+RowInserter::~RowInserter() { sqlite3_finalize(statement_); }
+
+void RowInserter::operator()(const char*, std::int64_t value) {
+  sqlite3_bind_int64(statement_, next_index_++, value);
+}
+void RowInserter::operator()(const char*, double value) {
+  sqlite3_bind_double(statement_, next_index_++, value);
+}
+void RowInserter::operator()(const char*, std::string_view value) {
+  sqlite3_bind_text(statement_, next_index_++, value.data(), static_cast<int>(value.size()),
+                    SQLITE_TRANSIENT);
+}
+
+bool RowInserter::insert() {
+  const int rc = sqlite3_step(statement_);
+  sqlite3_reset(statement_);
+  sqlite3_clear_bindings(statement_);
+  next_index_ = 1;
+  if (rc == SQLITE_DONE) return true;
+  if (rc == SQLITE_CONSTRAINT) return false;
+  throw RecorderError(sqlite_message(db_, "insert into " + table_));
+}
+
+std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
+  return {
+      {TopicTraits<VehicleKinematics>::topic, "cosim::VehicleKinematics", s.vehicle.name,
+       s.vehicle.period_ns},
+      {TopicTraits<MotorState>::topic, "cosim::MotorState", s.motor.name, s.motor.period_ns},
+      {TopicTraits<TerrainState>::topic, "cosim::TerrainState", s.terrain.name,
+       s.terrain.period_ns},
+      {TopicTraits<VehicleState>::topic, "cosim::VehicleState", s.vehicle.name,
+       s.vehicle.period_ns},
+  };
+}
+
+Recorder::Recorder(const std::string& path, const Scenario& scenario, const std::string& mode)
+    : commit_interval_ns_(scenario.logger.commit_interval_ns) {
+  std::remove(path.c_str());
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) std::remove((path + suffix).c_str());
+  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
+    const std::string message = sqlite_message(db_, path);
+    sqlite3_close(db_);
+    throw RecorderError(message);
+  }
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=NORMAL");
+  exec("BEGIN");
+  exec("CREATE TABLE metadata (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL)");
+  exec("CREATE TABLE topics (topic TEXT PRIMARY KEY NOT NULL, type_name TEXT NOT NULL, "
+       "writer TEXT NOT NULL, period_ns INTEGER NOT NULL)");
+  exec(create_table_sql<VehicleKinematics>(TopicTraits<VehicleKinematics>::topic));
+  exec(create_table_sql<MotorState>(TopicTraits<MotorState>::topic));
+  exec(create_table_sql<TerrainState>(TopicTraits<TerrainState>::topic));
+  exec(create_table_sql<VehicleState>(TopicTraits<VehicleState>::topic));
+  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<VehicleKinematics>::topic,
+                                                     topic_columns<VehicleKinematics>()));
+  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<MotorState>::topic,
+                                                     topic_columns<MotorState>()));
+  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<TerrainState>::topic,
+                                                     topic_columns<TerrainState>()));
+  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<VehicleState>::topic,
+                                                     topic_columns<VehicleState>()));
+  {
+    RowInserter topic_row(db_, "topics", {"topic", "type_name", "writer", "period_ns"});
+    for (const TopicInfo& t : topics_of(scenario)) {
+      topic_row("topic", std::string_view(t.topic));
+      topic_row("type_name", std::string_view(t.type_name));
+      topic_row("writer", std::string_view(t.writer));
+      topic_row("period_ns", static_cast<std::int64_t>(t.period_ns));
+      topic_row.insert();
+    }
+  }
+  nlohmann::json participants = nlohmann::json::array();
+  participants.push_back({{"role", "motor"}, {"name", scenario.motor.name}});
+  participants.push_back({{"role", "vehicle"}, {"name", scenario.vehicle.name}});
+  participants.push_back({{"role", "terrain"}, {"name", scenario.terrain.name}});
+  participants.push_back({{"role", "logger"}, {"name", scenario.logger.name}});
+  set_metadata("schema_version", std::to_string(kRecordingSchemaVersion));
+  set_metadata("tool_version", kVersion);
+  set_metadata("scenario", scenario.name);
+  set_metadata("scenario_file", scenario.file);
+  set_metadata("scenario_text", scenario.text);
+  set_metadata("mode", mode);
+  set_metadata("participants", participants.dump());
+  set_metadata("outcome", "running");
+  exec("COMMIT");
+  exec("BEGIN");
+  in_transaction_ = true;
+}
+
+Recorder::~Recorder() {
+  if (db_ == nullptr) return;
+  if (in_transaction_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(db_);
+}
+
+void Recorder::exec(const std::string& sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = sql.substr(0, 60) + ": " + (error ? error : "?");
+    sqlite3_free(error);
+    throw RecorderError(message);
+  }
+}
+
+void Recorder::set_metadata(const std::string& key, const std::string& value) {
+  RowInserter row(db_, "metadata", {"key", "value"});
+  row("key", std::string_view(key));
+  row("value", std::string_view(value));
+  if (!row.insert()) {
+    exec("DELETE FROM metadata WHERE key = '" + key + "'");
+    row("key", std::string_view(key));
+    row("value", std::string_view(value));
+    row.insert();
+  }
+}
+
+void Recorder::note_pending(SimTimeNs time_ns) {
+  if (pending_since_ns_ < 0) pending_since_ns_ = time_ns;
+  if (time_ns > pending_latest_ns_) pending_latest_ns_ = time_ns;
+  if (pending_latest_ns_ - pending_since_ns_ >= commit_interval_ns_) commit();
+}
+
+void Recorder::commit() {
+  if (!in_transaction_) return;
+  exec("COMMIT");
+  exec("BEGIN");
+  if (pending_latest_ns_ > committed_time_ns_) committed_time_ns_ = pending_latest_ns_;
+  pending_since_ns_ = -1;
+}
+
+void Recorder::finish(SimTimeNs final_time_ns, const std::string& outcome) {
+  for (const TopicInfo& t : topics_of(Scenario{})) {
+    exec("DELETE FROM " + t.topic + " WHERE sim_time_ns > " + std::to_string(final_time_ns));
+  }
+  set_metadata("final_time_ns", std::to_string(final_time_ns));
+  set_metadata("outcome", outcome);
+  commit();
+  exec("COMMIT");
+  in_transaction_ = false;
+  exec("PRAGMA wal_checkpoint(TRUNCATE)");
+}
+
+}  // namespace cosim

@@ -1,0 +1,743 @@
+// The scenario loader: YAML text -> Scenario, with every rule of docs/scenario.md checked.
+//
+// Layout: a small reading layer (Value: one YAML node with its dotted path and line;
+// Section: one YAML map with its allowed keys), then one reader per file section, then
+// the cross checks that need several sections. Every error is a ScenarioError naming the
+// file, the dotted key and, where yaml-cpp knows it, the line.
+#include "cosim/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+namespace cosim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMaxNs = 9.0e18;  ///< durations must fit SimTimeNs with room to spare
+
+std::string one_line(std::string text) {
+  std::replace_if(
+      text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return text;
+}
+
+int line_of(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? 0 : mark.line + 1;
+}
+
+[[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& problem,
+                       int line) {
+  throw ScenarioError(file, key,
+                      line > 0 ? problem + " (line " + std::to_string(line) + ")" : problem);
+}
+
+std::string show(double value) {
+  std::ostringstream out;
+  out.precision(12);
+  out << value;
+  return out.str();
+}
+
+std::string ticked(const std::string& text) { return "`" + text + "`"; }
+
+/// "a list", "a map", "a scalar" or "nothing", for "expected X, got Y".
+std::string kind_of(const YAML::Node& node) {
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return node.IsScalar() ? "a scalar" : "nothing";
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& word : words) out += (out.empty() ? "" : ", ") + word;
+  return out;
+}
+
+std::vector<std::string> concat(std::initializer_list<std::vector<std::string>> parts) {
+  std::vector<std::string> out;
+  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+  return out;
+}
+
+/// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+/// "; did you mean `X`?" for the closest candidate within distance 2, else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string* best = nullptr;
+  std::size_t best_distance = 3;
+  for (const auto& candidate : candidates) {
+    const std::size_t distance = edit_distance(word, candidate);
+    if (distance < best_distance) {
+      best = &candidate;
+      best_distance = distance;
+    }
+  }
+  return best ? "; did you mean " + ticked(*best) + "?" : "";
+}
+
+/// The numbers a key accepts: an interval, each end open or closed (infinite = unbounded).
+struct Range {
+  double lo = -kInf;
+  bool lo_closed = true;
+  double hi = kInf;
+  bool hi_closed = true;
+
+  bool contains(double v) const {
+    return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi);
+  }
+  std::string describe() const {
+    if (lo == -kInf && hi == kInf) return "finite";
+    if (hi == kInf) return (lo_closed ? ">= " : "> ") + show(lo);
+    if (lo == -kInf) return (hi_closed ? "<= " : "< ") + show(hi);
+    return std::string("in ") + (lo_closed ? "[" : "(") + show(lo) + ", " + show(hi) +
+           (hi_closed ? "]" : ")");
+  }
+};
+
+const Range kAnyFinite{};
+const Range kPositive{0.0, false};
+const Range kNonNegative{0.0, true};
+
+/// One YAML value with the dotted path and line used in error messages.
+class Value {
+ public:
+  Value(const std::string& file, const YAML::Node& node, std::string path, int line)
+      : file_(&file), node_(node), path_(std::move(path)), line_(line) {}
+
+  const std::string& file() const { return *file_; }
+  const YAML::Node& node() const { return node_; }
+  const std::string& path() const { return path_; }
+  int line() const { return line_; }
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    cosim::fail(*file_, path_, problem, line_);
+  }
+
+  /// The scalar's text; lists, maps and empty values are errors.
+  std::string scalar(const std::string& expected) const {
+    if (node_.IsNull()) fail("missing value (expected " + expected + ")");
+    if (!node_.IsScalar()) fail("expected " + expected + ", got " + kind_of(node_));
+    return node_.Scalar();
+  }
+
+  std::string text() const { return scalar("a string"); }
+
+  double number(const Range& range) const {
+    const std::string raw = scalar("a number");
+    if (is_string_tagged()) fail("expected a number, got the string \"" + raw + "\"");
+    double value = 0.0;
+    try {
+      value = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("expected a number, got " + ticked(raw));
+    }
+    if (!std::isfinite(value)) fail("must be a finite number, got " + ticked(raw));
+    if (!range.contains(value)) fail("must be " + range.describe() + ", got " + raw);
+    return value;
+  }
+
+  /// A number in units of `ns_per_unit` nanoseconds, as a whole number of nanoseconds.
+  SimTimeNs nanoseconds(double ns_per_unit, const Range& range) const {
+    const double ns = number(range) * ns_per_unit;
+    if (std::abs(ns) > kMaxNs) fail("is too large (the limit is " + show(kMaxNs / 1e9) + " s)");
+    const double whole = std::round(ns);
+    if (std::abs(ns - whole) > 1e-6 + 1e-15 * std::abs(ns))
+      fail("must be a whole number of nanoseconds, got " + show(ns) + " ns");
+    return static_cast<SimTimeNs>(whole);
+  }
+
+  /// YAML 1.2 booleans only: true, True, TRUE, false, False, FALSE (not yes/no/on/off).
+  bool flag() const {
+    const std::string raw = scalar("true or false");
+    if (is_string_tagged()) fail("expected true or false, got the string \"" + raw + "\"");
+    if (raw == "true" || raw == "True" || raw == "TRUE") return true;
+    if (raw == "false" || raw == "False" || raw == "FALSE") return false;
+    fail("expected true or false, got " + ticked(raw));
+  }
+
+  /// 1..max_length characters of [A-Za-z0-9_-].
+  std::string identifier(std::size_t max_length) const {
+    std::string id = text();
+    const bool chars_ok = std::all_of(id.begin(), id.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+             c == '_' || c == '-';
+    });
+    if (id.empty() || id.size() > max_length || !chars_ok)
+      fail("must be 1 to " + std::to_string(max_length) + " characters of A-Z a-z 0-9 _ -, got " +
+           ticked(id));
+    return id;
+  }
+
+  template <typename E>
+  E choice(const std::vector<std::pair<std::string, E>>& options) const {
+    const std::string raw = text();
+    std::vector<std::string> names;
+    for (const auto& option : options) {
+      if (raw == option.first) return option.second;
+      names.push_back(option.first);
+    }
+    fail("must be one of " + join(names) + ", got " + ticked(raw) + suggestion(raw, names));
+  }
+
+ private:
+  bool is_string_tagged() const {
+    return node_.Tag() == "!" || node_.Tag() == "tag:yaml.org,2002:str";
+  }
+
+  const std::string* file_;
+  YAML::Node node_;
+  std::string path_;
+  int line_;
+};
+
+/// One YAML map with its allowed keys. Unknown and duplicate keys are rejected when it is
+/// built; values are then read by key, with a default for absent keys.
+class Section {
+ public:
+  /// `map` must be a map; an empty value (`motor:` with nothing after it) counts as empty.
+  Section(const Value& map, std::vector<std::string> known)
+      : file_(&map.file()), path_(map.path()), line_(map.line()), known_(std::move(known)) {
+    if (map.node().IsNull()) return;
+    if (!map.node().IsMap()) map.fail("expected a map, got " + kind_of(map.node()));
+    for (const auto& item : map.node()) add(item.first, item.second);
+  }
+
+  /// Dotted path of `key` ("motor.period_ms"; just the key in the root map).
+  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  int line() const { return line_; }
+  bool has(const std::string& key) const { return find(key) != nullptr; }
+
+  /// Those of `keys` that are present, in file order.
+  std::vector<std::string> present(const std::vector<std::string>& keys) const {
+    std::vector<std::string> out;
+    for (const auto& entry : entries_)
+      if (std::find(keys.begin(), keys.end(), entry.first) != keys.end())
+        out.push_back(entry.first);
+    return out;
+  }
+
+  /// The value of a key that is present.
+  const Value& get(const std::string& key) const {
+    const Value* value = find(key);
+    if (value == nullptr)
+      throw std::logic_error("scenario loader: " + path(key) + " read but absent");
+    return *value;
+  }
+
+  /// An error about `key` (the section itself if empty), on the key's line if present.
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    const Value* value = key.empty() ? nullptr : find(key);
+    const std::string where = key.empty() ? (path_.empty() ? "-" : path_) : path(key);
+    cosim::fail(*file_, where, problem, value ? value->line() : line_);
+  }
+
+  std::string text(const std::string& key, const std::string& fallback) const {
+    return has(key) ? get(key).text() : fallback;
+  }
+  double number(const std::string& key, double fallback, const Range& range) const {
+    return has(key) ? get(key).number(range) : fallback;
+  }
+  bool flag(const std::string& key, bool fallback) const {
+    return has(key) ? get(key).flag() : fallback;
+  }
+  /// A duration given in seconds.
+  SimTimeNs seconds(const std::string& key, SimTimeNs fallback, const Range& range) const {
+    return has(key) ? get(key).nanoseconds(1e9, range) : fallback;
+  }
+  template <typename E>
+  E choice(const std::string& key, E fallback,
+           const std::vector<std::pair<std::string, E>>& options) const {
+    return has(key) ? get(key).choice(options) : fallback;
+  }
+
+  /// A nested map; an absent one reads as empty (all defaults).
+  Section child(const std::string& key, std::vector<std::string> known) const {
+    if (has(key)) return Section(get(key), std::move(known));
+    return Section(Value(*file_, YAML::Node(), path(key), line_), std::move(known));
+  }
+
+  /// The items of a present key that must be a non-empty list.
+  std::vector<Value> items(const std::string& key) const {
+    const Value& list = get(key);
+    if (!list.node().IsSequence())
+      list.fail("expected a non-empty list, got " + kind_of(list.node()));
+    if (list.node().size() == 0) list.fail("must not be empty");
+    std::vector<Value> out;
+    for (std::size_t i = 0; i < list.node().size(); ++i) {
+      const YAML::Node item = list.node()[i];
+      out.emplace_back(*file_, item, list.path() + "[" + std::to_string(i) + "]", line_of(item));
+    }
+    return out;
+  }
+
+ private:
+  void add(const YAML::Node& key, const YAML::Node& value) {
+    const int key_line = line_of(key);
+    if (!key.IsScalar())
+      cosim::fail(*file_, path_.empty() ? "-" : path_, "keys must be plain strings", key_line);
+    const std::string& name = key.Scalar();
+    if (std::find(known_.begin(), known_.end(), name) == known_.end())
+      cosim::fail(*file_, path(name), "unknown key" + unknown_hint(name), key_line);
+    if (const Value* first = find(name))
+      cosim::fail(*file_, path(name),
+                  "duplicate key (first given on line " + std::to_string(first->line()) + ")",
+                  key_line);
+    entries_.emplace_back(name, Value(*file_, value, path(name), key_line));
+  }
+
+  std::string unknown_hint(const std::string& name) const {
+    const std::string hint = suggestion(name, known_);
+    return hint.empty() ? " (known keys: " + join(known_) + ")" : hint;
+  }
+
+  const Value* find(const std::string& key) const {
+    for (const auto& entry : entries_)
+      if (entry.first == key) return &entry.second;
+    return nullptr;
+  }
+
+  const std::string* file_;
+  std::string path_;
+  int line_;
+  std::vector<std::string> known_;
+  std::vector<std::pair<std::string, Value>> entries_;  ///< in file order; line = the key's line
+};
+
+// ---------------------------------------------------------------------------------------
+// Keys of each section.
+
+const std::vector<std::string> kTopKeys{"scenario", "description", "vehicles", "drivetrain",
+                                        "motor",    "vehicle",     "terrain",  "logger",
+                                        "drive",    "end",         "analysis", "timeouts"};
+const std::vector<std::string> kIdentityKeys{"implementation", "name"};
+const std::vector<std::pair<std::string, double>> kPeriodUnits{
+    {"period_ns", 1.0}, {"period_us", 1e3}, {"period_ms", 1e6}, {"period_s", 1e9}};
+const std::vector<std::string> kPeriodKeys{"period_ns", "period_us", "period_ms", "period_s"};
+
+const std::vector<std::string> kDrivetrainKeys{"gear_ratio", "efficiency", "wheel_radius_m"};
+const std::vector<std::string> kWheelForm{"max_tractive_force_n", "wheel_torque_slope_nm_per_mps"};
+const std::vector<std::string> kShaftForm{"stall_torque_nm", "torque_slope_nm_per_radps"};
+const std::vector<std::string> kElectricalKeys{
+    "armature_resistance_ohm", "torque_constant_nm_per_a", "back_emf_constant_v_per_radps"};
+const std::vector<std::string> kMotorKeys = concat({kIdentityKeys,
+                                                    kPeriodKeys,
+                                                    {"model", "armature_inductance_h"},
+                                                    kWheelForm,
+                                                    kShaftForm,
+                                                    kElectricalKeys});
+const std::vector<std::string> kVehicleKeys =
+    concat({kIdentityKeys,
+            kPeriodKeys,
+            {"mass_kg", "gravity_mps2", "air_density_kgpm3", "frontal_area_m2", "drag_coefficient",
+             "integrator", "initial_position_m", "initial_velocity_mps"}});
+const std::vector<std::string> kTerrainKeys = concat({kIdentityKeys, kPeriodKeys, {"segments"}});
+const std::vector<std::string> kSegmentKeys{"start_m", "slope_deg", "slope_rad",
+                                            "rolling_coefficient"};
+const std::vector<std::string> kLoggerKeys =
+    concat({kIdentityKeys, {"enabled", "commit_interval_s"}});
+const std::vector<std::string> kDriveKeys{"power_on_s", "cutoff_s", "supply_voltage_v"};
+const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest"};
+const std::vector<std::string> kAnalysisKeys{"cruise_speed_fraction"};
+const std::vector<std::string> kTimeoutKeys{"step_s", "join_s"};
+
+constexpr double kDefaultInductanceH = 0.005;
+
+/// Nanoseconds per unit of a period key.
+double ns_per_unit(const std::string& period_key) {
+  for (const auto& unit : kPeriodUnits)
+    if (unit.first == period_key) return unit.second;
+  throw std::logic_error("scenario loader: no unit for " + period_key);
+}
+
+// ---------------------------------------------------------------------------------------
+// Section readers.
+
+/// Where a value came from, for cross checks that report it later.
+struct Where {
+  std::string key;     ///< dotted path
+  int line = 0;        ///< 0: unknown
+  bool given = false;  ///< false: the default
+};
+
+/// A participant as the cross checks need it.
+struct Participant {
+  std::string name;
+  Where name_at;
+  SimTimeNs period_ns = 0;  ///< 0: the role has no period (logger)
+  Where period_at;
+};
+
+Where where(const Section& s, const std::string& key) {
+  return s.has(key) ? Where{s.path(key), s.get(key).line(), true}
+                    : Where{s.path(key), s.line(), false};
+}
+
+/// implementation and name, common to every participant.
+Participant read_identity(const Section& s, std::string& implementation, std::string& name) {
+  implementation = s.text("implementation", implementation);
+  if (implementation != "builtin")
+    s.fail("implementation", ticked(implementation) + " is not supported yet (only `builtin` is)");
+  if (s.has("name")) name = s.get("name").identifier(63);
+  Participant who;
+  who.name = name;
+  who.name_at = where(s, "name");
+  return who;
+}
+
+/// At most one of period_ns/us/ms/s, a whole number of nanoseconds > 0.
+void read_period(const Section& s, SimTimeNs& period_ns, Participant& who) {
+  const std::vector<std::string> given = s.present(kPeriodKeys);
+  if (given.size() > 1)
+    s.fail(given[1], "give only one of " + join(kPeriodKeys) + " (" + ticked(s.path(given[0])) +
+                         " is given too)");
+  if (!given.empty()) period_ns = s.get(given[0]).nanoseconds(ns_per_unit(given[0]), kPositive);
+  who.period_ns = period_ns;
+  who.period_at = where(s, given.empty() ? "period_ms" : given[0]);
+}
+
+DrivetrainConfig read_drivetrain(const Section& s) {
+  DrivetrainConfig d;
+  d.gear_ratio = s.number("gear_ratio", d.gear_ratio, kPositive);
+  d.efficiency = s.number("efficiency", d.efficiency, Range{0.0, false, 1.0, true});
+  d.wheel_radius_m = s.number("wheel_radius_m", d.wheel_radius_m, kPositive);
+  return d;
+}
+
+DriveSchedule read_drive(const Section& s) {
+  DriveSchedule d;
+  d.power_on_ns = s.seconds("power_on_s", d.power_on_ns, kNonNegative);
+  d.cutoff_ns = s.seconds("cutoff_s", d.cutoff_ns, kNonNegative);
+  d.supply_voltage_v = s.number("supply_voltage_v", d.supply_voltage_v, kPositive);
+  if (d.cutoff_ns < d.power_on_ns)
+    s.fail(s.has("cutoff_s") ? "cutoff_s" : "power_on_s",
+           "cutoff_s (" + show(to_seconds(d.cutoff_ns)) + " s) must not be before power_on_s (" +
+               show(to_seconds(d.power_on_ns)) + " s)");
+  return d;
+}
+
+/// Rejects `keys` that are present, saying why.
+void forbid(const Section& s, const std::vector<std::string>& keys, const std::string& why) {
+  const std::vector<std::string> given = s.present(keys);
+  if (!given.empty()) s.fail(given[0], why);
+}
+
+/// A pair or triple of keys that go together: all or none.
+void require_all(const Section& s, const std::vector<std::string>& group) {
+  const std::vector<std::string> given = s.present(group);
+  for (const auto& key : group)
+    if (!s.has(key))
+      s.fail(key, "missing, but required with " + ticked(s.path(given[0])) + " (give all of " +
+                      join(group) + ")");
+}
+
+/// The torque-speed line T = T_stall - K * omega, in the wheel or the shaft form.
+/// Returns the key of the slope, for errors about it.
+std::string read_line(const Section& s, const DrivetrainConfig& d, MotorConfig& m) {
+  const std::vector<std::string> given = s.present(concat({kWheelForm, kShaftForm}));
+  if (given.empty())
+    s.fail("", "missing the torque-speed line: give " + join(kWheelForm) + " (wheel form) or " +
+                   join(kShaftForm) + " (shaft form)");
+  // The form of the first line key in the file is the one meant; keys of the other are extra.
+  const bool is_wheel =
+      std::find(kWheelForm.begin(), kWheelForm.end(), given[0]) != kWheelForm.end();
+  const std::vector<std::string>& form = is_wheel ? kWheelForm : kShaftForm;
+  forbid(s, is_wheel ? kShaftForm : kWheelForm,
+         "cannot be mixed with " + ticked(s.path(given[0])) + ": give either the wheel form (" +
+             join(kWheelForm) + ") or the shaft form (" + join(kShaftForm) + ")");
+  require_all(s, form);
+  const double stall = s.get(form[0]).number(kPositive);
+  const double slope = s.get(form[1]).number(kNonNegative);
+  const double reduction = d.efficiency * d.gear_ratio;  // eta * G
+  m.stall_torque_nm = is_wheel ? stall * d.wheel_radius_m / reduction : stall;
+  m.torque_slope_nm_per_radps =
+      is_wheel ? slope * d.wheel_radius_m / (reduction * d.gear_ratio) : slope;
+  return form[1];
+}
+
+/// Dynamic model: R, k_t, k_e either given (the line is then derived) or derived from the line.
+void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m) {
+  const double v = m.rated_voltage_v;
+  m.armature_inductance_h = s.number("armature_inductance_h", kDefaultInductanceH, kPositive);
+  if (s.present(kElectricalKeys).empty()) {
+    const std::string slope_key = read_line(s, d, m);
+    if (!(m.torque_slope_nm_per_radps > 0.0))
+      s.fail(slope_key,
+             "must be > 0 for the dynamic model (k_t = k_e = K*V/T_stall is derived from it)");
+    m.torque_constant_nm_per_a = m.torque_slope_nm_per_radps * v / m.stall_torque_nm;
+    m.back_emf_constant_v_per_radps = m.torque_constant_nm_per_a;
+    m.armature_resistance_ohm = m.torque_constant_nm_per_a * v / m.stall_torque_nm;
+    return;
+  }
+  require_all(s, kElectricalKeys);
+  forbid(s, concat({kWheelForm, kShaftForm}),
+         "not allowed when " + join(kElectricalKeys) +
+             " are given (the torque-speed line is derived from them)");
+  m.armature_resistance_ohm = s.get("armature_resistance_ohm").number(kPositive);
+  m.torque_constant_nm_per_a = s.get("torque_constant_nm_per_a").number(kPositive);
+  m.back_emf_constant_v_per_radps = s.get("back_emf_constant_v_per_radps").number(kPositive);
+  m.stall_torque_nm = m.torque_constant_nm_per_a * v / m.armature_resistance_ohm;
+  m.torque_slope_nm_per_radps =
+      m.torque_constant_nm_per_a * m.back_emf_constant_v_per_radps / m.armature_resistance_ohm;
+}
+
+MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double supply_voltage_v,
+                       std::vector<Participant>& participants) {
+  MotorConfig m;
+  Participant who = read_identity(s, m.implementation, m.name);
+  read_period(s, m.period_ns, who);
+  participants.push_back(who);
+  m.rated_voltage_v = supply_voltage_v;
+  m.model = s.choice<MotorModelKind>(
+      "model", m.model,
+      {{"quasi_static", MotorModelKind::quasi_static}, {"dynamic", MotorModelKind::dynamic}});
+  if (m.model == MotorModelKind::dynamic) {
+    read_electrical(s, d, m);
+  } else {
+    forbid(s, concat({{"armature_inductance_h"}, kElectricalKeys}),
+           "only used by the dynamic model (`" + s.path("model") + "` is quasi_static)");
+    read_line(s, d, m);
+  }
+  return m;
+}
+
+VehicleConfig read_vehicle(const Section& s, std::vector<Participant>& participants) {
+  VehicleConfig v;
+  Participant who = read_identity(s, v.implementation, v.name);
+  read_period(s, v.period_ns, who);
+  participants.push_back(who);
+  v.mass_kg = s.number("mass_kg", v.mass_kg, kPositive);
+  v.gravity_mps2 = s.number("gravity_mps2", v.gravity_mps2, kPositive);
+  v.air_density_kgpm3 = s.number("air_density_kgpm3", v.air_density_kgpm3, kNonNegative);
+  v.frontal_area_m2 = s.number("frontal_area_m2", v.frontal_area_m2, kNonNegative);
+  v.drag_coefficient = s.number("drag_coefficient", v.drag_coefficient, kNonNegative);
+  v.integrator = s.choice<Integrator>("integrator", v.integrator,
+                                      {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
+  v.initial_position_m = s.number("initial_position_m", v.initial_position_m, kAnyFinite);
+  v.initial_velocity_mps = s.number("initial_velocity_mps", v.initial_velocity_mps, kNonNegative);
+  return v;
+}
+
+FloorSegment read_segment(const Section& s) {
+  FloorSegment seg;
+  seg.start_m = s.number("start_m", seg.start_m, kAnyFinite);
+  const std::vector<std::string> slope = s.present({"slope_deg", "slope_rad"});
+  if (slope.size() > 1) s.fail(slope[1], "give only one of slope_deg, slope_rad");
+  if (s.has("slope_deg"))
+    seg.slope_rad = s.get("slope_deg").number(Range{-90.0, false, 90.0, false}) * kPi / 180.0;
+  if (s.has("slope_rad"))
+    seg.slope_rad = s.get("slope_rad").number(Range{-kPi / 2, false, kPi / 2, false});
+  seg.rolling_coefficient = s.number("rolling_coefficient", seg.rolling_coefficient, kNonNegative);
+  return seg;
+}
+
+/// The floor: segments sorted by start_m, the first at 0.
+std::vector<FloorSegment> read_segments(const Section& terrain) {
+  std::vector<FloorSegment> out;
+  for (const Value& item : terrain.items("segments")) {
+    const Section s(item, kSegmentKeys);
+    out.push_back(read_segment(s));
+    if (out.size() == 1 && out[0].start_m != 0.0)
+      s.fail("start_m", "the first segment must start at 0, got " + show(out[0].start_m));
+    if (out.size() > 1 && !(out.back().start_m > out[out.size() - 2].start_m))
+      s.fail("start_m", "must be greater than the previous segment's start_m (" +
+                            show(out[out.size() - 2].start_m) + "), got " +
+                            show(out.back().start_m));
+  }
+  return out;
+}
+
+TerrainConfig read_terrain(const Section& s, std::vector<Participant>& participants) {
+  TerrainConfig t;
+  Participant who = read_identity(s, t.implementation, t.name);
+  read_period(s, t.period_ns, who);
+  participants.push_back(who);
+  if (s.has("segments")) t.segments = read_segments(s);
+  return t;
+}
+
+LoggerConfig read_logger(const Section& s, std::vector<Participant>& participants) {
+  LoggerConfig l;
+  participants.push_back(read_identity(s, l.implementation, l.name));
+  l.enabled = s.flag("enabled", l.enabled);
+  l.commit_interval_ns = s.seconds("commit_interval_s", l.commit_interval_ns, kPositive);
+  return l;
+}
+
+std::vector<std::string> read_vehicle_ids(const Section& top) {
+  std::vector<std::string> ids;
+  for (const Value& item : top.items("vehicles")) {
+    const std::string id = item.identifier(31);
+    if (std::find(ids.begin(), ids.end(), id) != ids.end())
+      item.fail("duplicate vehicle id " + ticked(id));
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+std::string read_name(const Section& top) {
+  if (!top.has("scenario")) top.fail("scenario", "missing (required: the scenario's name)");
+  std::string name = top.get("scenario").text();
+  if (name.empty()) top.fail("scenario", "must not be empty");
+  return name;
+}
+
+// ---------------------------------------------------------------------------------------
+// Cross checks.
+
+[[noreturn]] void fail_at(const std::string& file, const Where& at, const std::string& problem) {
+  fail(file, at.key, problem + (at.given ? "" : " (the default)"), at.line);
+}
+
+/// Every period is a whole multiple of the smallest (the base tick of the lockstep).
+SimTimeNs check_periods(const std::string& file, const std::vector<Participant>& participants) {
+  const Participant* base = nullptr;
+  for (const auto& p : participants)
+    if (p.period_ns > 0 && (base == nullptr || p.period_ns < base->period_ns)) base = &p;
+  SimTimeNs largest = 0;
+  if (base == nullptr) return largest;
+  for (const auto& p : participants) {
+    if (p.period_ns == 0) continue;
+    if (p.period_ns % base->period_ns != 0)
+      fail_at(file, p.period_at,
+              std::to_string(p.period_ns) + " ns must be a multiple of the base tick " +
+                  std::to_string(base->period_ns) + " ns (the smallest period, " +
+                  ticked(base->period_at.key) + ")");
+    largest = std::max(largest, p.period_ns);
+  }
+  return largest;
+}
+
+/// Participant names are unique across roles; the one given in the file is blamed.
+void check_names(const std::string& file, const std::vector<Participant>& participants) {
+  for (std::size_t j = 0; j < participants.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (participants[i].name != participants[j].name) continue;
+      const bool blame_j = participants[j].name_at.given || !participants[i].name_at.given;
+      const Participant& blamed = blame_j ? participants[j] : participants[i];
+      const Participant& other = blame_j ? participants[i] : participants[j];
+      fail_at(file, blamed.name_at,
+              "participant name " + ticked(blamed.name) + " is already used by " +
+                  ticked(other.name_at.key));
+    }
+  }
+}
+
+EndCondition read_end(const Section& s, SimTimeNs largest_period_ns) {
+  EndCondition e;
+  e.max_time_ns = s.seconds("max_time_s", e.max_time_ns, kPositive);
+  e.stop_when_at_rest = s.flag("stop_when_at_rest", e.stop_when_at_rest);
+  if (e.max_time_ns < largest_period_ns)
+    s.fail("max_time_s", "must be at least the largest period (" +
+                             std::to_string(largest_period_ns) + " ns), got " +
+                             std::to_string(e.max_time_ns) + " ns");
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------
+
+Scenario read_scenario(const YAML::Node& root, const std::string& file) {
+  const Section top(Value(file, root, "", 0), kTopKeys);
+  Scenario sc;
+  sc.name = read_name(top);
+  sc.description = top.text("description", sc.description);
+  if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top);
+  sc.drivetrain = read_drivetrain(top.child("drivetrain", kDrivetrainKeys));
+  sc.drive = read_drive(top.child("drive", kDriveKeys));
+  std::vector<Participant> participants;
+  sc.motor = read_motor(top.child("motor", kMotorKeys), sc.drivetrain, sc.drive.supply_voltage_v,
+                        participants);
+  sc.vehicle = read_vehicle(top.child("vehicle", kVehicleKeys), participants);
+  sc.terrain = read_terrain(top.child("terrain", kTerrainKeys), participants);
+  sc.logger = read_logger(top.child("logger", kLoggerKeys), participants);
+  const SimTimeNs largest_period_ns = check_periods(file, participants);
+  check_names(file, participants);
+  sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);
+  const Section analysis = top.child("analysis", kAnalysisKeys);
+  sc.analysis.cruise_speed_fraction = analysis.number(
+      "cruise_speed_fraction", sc.analysis.cruise_speed_fraction, Range{0.0, false, 1.0, false});
+  const Section timeouts = top.child("timeouts", kTimeoutKeys);
+  sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
+  sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
+  return sc;
+}
+
+/// The one YAML document of the text; syntax errors, no document or several are errors.
+YAML::Node parse_document(const std::string& text, const std::string& file) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(
+        file,
+        "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1),
+        "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file, "-", std::string("YAML error: ") + e.what());
+  }
+  if (docs.empty() || (docs.size() == 1 && docs[0].IsNull()))
+    throw ScenarioError(file, "-", "the file is empty (expected a map of scenario keys)");
+  if (docs.size() > 1)
+    fail(file, "-",
+         "the file holds " + std::to_string(docs.size()) + " YAML documents, expected one",
+         line_of(docs[1]));
+  if (!docs[0].IsMap())
+    fail(file, "-", "expected a map of scenario keys, got " + kind_of(docs[0]), line_of(docs[0]));
+  return docs[0];
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& file, const std::string& key,
+                             const std::string& problem)
+    : std::runtime_error(one_line(file + ": " + key + ": " + problem)),
+      file_(file),
+      key_(one_line(key)) {}
+
+Scenario parse_scenario(const std::string& text, const std::string& file) {
+  Scenario sc = read_scenario(parse_document(text, file), file);
+  sc.file = file;
+  sc.text = text;
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path, "-", "cannot open file (it is a directory)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ScenarioError(path, "-",
+                        "cannot open file (" + std::generic_category().message(errno) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path, "-", "cannot read file");
+  return parse_scenario(text.str(), path);
+}
+
+}  // namespace cosim

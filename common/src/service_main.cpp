@@ -1,0 +1,45 @@
+#include "cosim/service_main.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+namespace cosim {
+
+int run_service(int argc, char** argv, const std::string& role,
+                const std::function<std::string(const Scenario&)>& name_of, const ServiceBody& body,
+                bool wants_db) {
+  CLI::App app{"cosim " + role + " service (normally started by `cosim run`)"};
+  ServiceArgs args;
+  app.add_option("--scenario", args.scenario_path, "scenario file")->required();
+  app.add_option("--domain", args.host.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--run-id", args.host.run_id, "identifier of the run")->required();
+  app.add_option("--log-level", args.log_level, kLogLevels);
+  app.add_option("--realtime-factor", args.host.realtime_factor,
+                 "pace against the wall clock (0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
+  if (wants_db) app.add_option("--db", args.db_path, "recording to write")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    const Scenario scenario = load_scenario(args.scenario_path);
+    setup_logging(role, name_of(scenario), args.log_level);
+    install_interrupt_handlers();
+    return body(scenario, args);
+  } catch (const ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailed;
+  }
+}
+
+}  // namespace cosim

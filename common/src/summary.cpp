@@ -1,0 +1,189 @@
+#include "cosim/summary.hpp"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace cosim {
+namespace {
+
+struct Row {
+  SimTimeNs time_ns;
+  double position_m, velocity_mps, acceleration_mps2;
+  double tractive_n, rolling_n, grade_n;
+};
+
+class Database {
+ public:
+  explicit Database(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      std::string message = path + ": " + sqlite3_errmsg(db_);
+      sqlite3_close(db_);
+      throw std::runtime_error(message);
+    }
+  }
+  ~Database() { sqlite3_close(db_); }
+  sqlite3_stmt* prepare(const std::string& sql) {
+    sqlite3_stmt* statement = nullptr;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(std::string("run.db: ") + sqlite3_errmsg(db_));
+    }
+    return statement;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+std::vector<Row> vehicle_rows(Database& db, const std::string& vehicle_id) {
+  sqlite3_stmt* s = db.prepare(
+      "SELECT sim_time_ns, position_m, velocity_mps, acceleration_mps2, tractive_force_n, "
+      "rolling_resistance_n, grade_resistance_n FROM vehicle_state WHERE vehicle_id = ? "
+      "ORDER BY step");
+  sqlite3_bind_text(s, 1, vehicle_id.c_str(), -1, SQLITE_TRANSIENT);
+  std::vector<Row> rows;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    rows.push_back({sqlite3_column_int64(s, 0), sqlite3_column_double(s, 1),
+                    sqlite3_column_double(s, 2), sqlite3_column_double(s, 3),
+                    sqlite3_column_double(s, 4), sqlite3_column_double(s, 5),
+                    sqlite3_column_double(s, 6)});
+  }
+  sqlite3_finalize(s);
+  return rows;
+}
+
+/// (slope_rad, rolling_coefficient) of the terrain sample holding at `time_ns`.
+std::pair<double, double> floor_at(Database& db, const std::string& vehicle_id,
+                                   SimTimeNs time_ns) {
+  sqlite3_stmt* s = db.prepare(
+      "SELECT slope_rad, rolling_coefficient FROM terrain_state WHERE vehicle_id = ? AND "
+      "sim_time_ns <= ? ORDER BY step DESC LIMIT 1");
+  sqlite3_bind_text(s, 1, vehicle_id.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(s, 2, time_ns);
+  std::pair<double, double> floor{0.0, 0.0};
+  if (sqlite3_step(s) == SQLITE_ROW) {
+    floor = {sqlite3_column_double(s, 0), sqlite3_column_double(s, 1)};
+  }
+  sqlite3_finalize(s);
+  return floor;
+}
+
+/// Position at `time_ns` on the Euler path: x_k + v_k (t - t_k) from the last step before.
+double position_at(const std::vector<Row>& rows, SimTimeNs time_ns) {
+  const Row* last = &rows.front();
+  for (const Row& r : rows) {
+    if (r.time_ns > time_ns) break;
+    last = &r;
+  }
+  return last->position_m + last->velocity_mps * to_seconds(time_ns - last->time_ns);
+}
+
+VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& scenario,
+                                 std::pair<double, double> floor_at_cutoff) {
+  VehicleSummary out;
+  const SimTimeNs cutoff = scenario.drive.cutoff_ns;
+  out.power_off_time_s = to_seconds(cutoff);
+  const double start_m = rows.front().position_m;
+  const Row* last_powered = &rows.front();
+  for (const Row& r : rows) {
+    if (r.time_ns > cutoff) break;
+    out.top_speed_mps = std::max(out.top_speed_mps, r.velocity_mps);
+    if (r.time_ns < cutoff) last_powered = &r;
+  }
+  out.steady_state_forces_n.tractive = last_powered->tractive_n;
+  out.steady_state_forces_n.rolling = last_powered->rolling_n;
+  out.steady_state_forces_n.grade = last_powered->grade_n;
+
+  const double cutoff_position_m = position_at(rows, cutoff);
+  const double cutoff_speed_mps = [&] {
+    const Row* last = &rows.front();
+    for (const Row& r : rows) {
+      if (r.time_ns > cutoff) break;
+      last = &r;
+    }
+    return last->velocity_mps;
+  }();
+  out.cruise_start_s = out.power_off_time_s;
+  double cruise_start_m = cutoff_position_m;
+  for (const Row& r : rows) {
+    if (r.time_ns > cutoff) break;
+    if (out.top_speed_mps > 0.0 &&
+        r.velocity_mps >= scenario.analysis.cruise_speed_fraction * out.top_speed_mps) {
+      out.cruise_start_s = to_seconds(r.time_ns);
+      cruise_start_m = r.position_m;
+      break;
+    }
+  }
+  out.distance_m.acceleration = cruise_start_m - start_m;
+  out.distance_m.cruising = cutoff_position_m - cruise_start_m;
+
+  // The stop: the first step after cut-off that ends at rest; it happened v_k / -a_k into it.
+  double rest_position_m = rows.back().position_m;
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
+    const Row& r = rows[k];
+    if (r.time_ns < cutoff || r.velocity_mps <= 0.0 || rows[k + 1].velocity_mps != 0.0) continue;
+    const double into_step_s = r.acceleration_mps2 < 0.0 ? r.velocity_mps / -r.acceleration_mps2 : 0.0;
+    out.deceleration_time_s = to_seconds(r.time_ns - cutoff) + into_step_s;
+    rest_position_m = rows[k + 1].position_m;
+    break;
+  }
+  out.distance_m.deceleration = rest_position_m - cutoff_position_m;
+  out.distance_m.total = rest_position_m - start_m;
+  const auto [slope_rad, rolling_coefficient] = floor_at_cutoff;
+  const double rolling_deceleration =
+      rolling_coefficient * scenario.vehicle.gravity_mps2 * std::cos(slope_rad);
+  out.deceleration_time_paper_convention_s =
+      rolling_deceleration > 0.0 ? cutoff_speed_mps / rolling_deceleration : 0.0;
+  return out;
+}
+
+}  // namespace
+
+RunSummary summarize_recording(const std::string& db_path, const Scenario& scenario) {
+  Database db(db_path);
+  RunSummary summary;
+  summary.scenario = scenario.name;
+  SimTimeNs final_time_ns = 0;
+  long long steps = 0;
+  for (const std::string& id : scenario.vehicle_ids) {
+    const std::vector<Row> rows = vehicle_rows(db, id);
+    if (rows.empty()) throw std::runtime_error(db_path + ": vehicle_state: no rows for " + id);
+    steps = std::max(steps, static_cast<long long>(rows.size()));
+    final_time_ns = std::max(final_time_ns, rows.back().time_ns);
+    summary.vehicles[id] =
+        summarize_vehicle(rows, scenario, floor_at(db, id, scenario.drive.cutoff_ns));
+  }
+  summary.steps = steps;
+  summary.sim_time_s = to_seconds(final_time_ns);
+  return summary;
+}
+
+nlohmann::json to_json(const RunSummary& s) {
+  nlohmann::json vehicles = nlohmann::json::object();
+  for (const auto& [id, v] : s.vehicles) {
+    vehicles[id] = {
+        {"top_speed_mps", v.top_speed_mps},
+        {"cruise_start_s", v.cruise_start_s},
+        {"distance_m",
+         {{"acceleration", v.distance_m.acceleration},
+          {"cruising", v.distance_m.cruising},
+          {"deceleration", v.distance_m.deceleration},
+          {"total", v.distance_m.total}}},
+        {"power_off_time_s", v.power_off_time_s},
+        {"deceleration_time_s",
+         v.deceleration_time_s ? nlohmann::json(*v.deceleration_time_s) : nlohmann::json()},
+        {"deceleration_time_paper_convention_s", v.deceleration_time_paper_convention_s},
+        {"steady_state_forces_n",
+         {{"tractive", v.steady_state_forces_n.tractive},
+          {"rolling", v.steady_state_forces_n.rolling},
+          {"grade", v.steady_state_forces_n.grade}}},
+    };
+  }
+  return {{"scenario", s.scenario}, {"mode", s.mode},         {"steps", s.steps},
+          {"sim_time_s", s.sim_time_s}, {"wall_time_s", s.wall_time_s}, {"vehicles", vehicles}};
+}
+
+}  // namespace cosim

@@ -1,0 +1,36 @@
+# Each service folder holds its model (plain C++, no DDS), its config, its lockstep
+# participant (the model behind ports) and its main.
+add_library(cosim_models STATIC
+  motor/motor_model.cpp
+  vehicle/vehicle_model.cpp
+  terrain/terrain_model.cpp
+)
+target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/common/include)
+target_link_libraries(cosim_models PUBLIC Eigen3::Eigen)
+target_compile_options(cosim_models PRIVATE ${COSIM_WARNINGS})
+
+add_library(cosim_participants STATIC
+  motor/motor_participant.cpp
+  vehicle/vehicle_participant.cpp
+  terrain/terrain_participant.cpp
+)
+target_link_libraries(cosim_participants PUBLIC cosim_models cosim_core)
+target_compile_options(cosim_participants PRIVATE ${COSIM_WARNINGS})
+
+function(cosim_service name)
+  add_executable(cosim-${name} ${ARGN})
+  target_link_libraries(cosim-${name} PRIVATE cosim_participants cosim_dds)
+  target_compile_options(cosim-${name} PRIVATE ${COSIM_WARNINGS})
+endfunction()
+
+cosim_service(motor motor/main.cpp)
+cosim_service(vehicle vehicle/main.cpp)
+cosim_service(terrain terrain/main.cpp)
+cosim_service(logger logger/main.cpp)
+cosim_service(orchestrator orchestrator/main.cpp)
+
+add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp)
+target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cosim PRIVATE cosim_participants cosim_dds)
+target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})

@@ -1,0 +1,111 @@
+#include "cosim/in_process.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "cosim/host.hpp"
+#include "cosim/lockstep.hpp"
+#include "cosim/recorder.hpp"
+#include "motor/motor_participant.hpp"
+#include "terrain/terrain_participant.hpp"
+#include "vehicle/vehicle_participant.hpp"
+
+namespace cosim {
+namespace {
+
+/// A topic in memory: a write delivers to every subscribed port and to the recorder.
+template <class T>
+class LocalTopic final : public Sink<T> {
+ public:
+  explicit LocalTopic(Recorder* recorder) : recorder_(recorder) {}
+  void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
+  void write(const T& sample) override {
+    for (InputPort<T>* port : ports_) {
+      port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
+    }
+    if (recorder_ != nullptr) recorder_->record(sample);
+  }
+
+ private:
+  Recorder* recorder_;
+  std::vector<InputPort<T>*> ports_;
+};
+
+}  // namespace
+
+SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
+                         double realtime_factor) {
+  std::unique_ptr<Recorder> recorder;
+  if (scenario.logger.enabled) recorder = std::make_unique<Recorder>(db_path, scenario, "in-process");
+  LocalTopic<VehicleKinematics> kinematics(recorder.get());
+  LocalTopic<VehicleState> vehicle_state(recorder.get());
+  LocalTopic<MotorState> motor_state(recorder.get());
+  LocalTopic<TerrainState> terrain_state(recorder.get());
+
+  VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
+  MotorParticipant motor(scenario, motor_state);
+  TerrainParticipant terrain(scenario, terrain_state);
+  kinematics.subscribe(motor.kinematics);
+  kinematics.subscribe(terrain.kinematics);
+  motor_state.subscribe(vehicle.motor);
+  terrain_state.subscribe(vehicle.terrain);
+
+  std::vector<SteppedParticipant*> participants{&vehicle, &motor, &terrain};
+  std::vector<LockstepRunner> runners;
+  for (SteppedParticipant* p : participants) {
+    runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  auto ended_early = [&] {
+    return std::any_of(runners.begin(), runners.end(),
+                       [](const LockstepRunner& r) { return r.finished_early(); });
+  };
+  while (!ended_early() && !interrupt_requested()) {
+    bool progressed = false;
+    bool all_done = true;
+    for (LockstepRunner& runner : runners) {
+      Step limit = std::numeric_limits<Step>::max();
+      if (realtime_factor > 0.0) {
+        const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+        limit = static_cast<Step>(elapsed_s * realtime_factor * 1e9 /
+                                  static_cast<double>(runner.participant().period_ns())) + 1;
+      }
+      progressed = runner.advance(limit) == LockstepRunner::Progress::advanced || progressed;
+      all_done = all_done && runner.done();
+      if (runner.finished_early()) break;
+    }
+    if (all_done) break;
+    if (!progressed) {
+      if (realtime_factor > 0.0) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));  // pacing, not syncing
+        continue;
+      }
+      std::string waits;
+      for (LockstepRunner& r : runners) {
+        if (!r.done()) waits += " " + r.participant().name() + " waits for " + r.waiting_for() + ";";
+      }
+      throw std::runtime_error("deadlock:" + waits);
+    }
+  }
+
+  SimTimeNs final_time_ns = scenario.end.max_time_ns;
+  for (const LockstepRunner& r : runners) {
+    if (r.finished_early()) {
+      final_time_ns = r.time_of(r.last_completed_step());
+      break;
+    }
+    final_time_ns = std::min(final_time_ns, r.time_of(r.last_completed_step()));
+  }
+  if (recorder) {
+    recorder->finish(final_time_ns, interrupt_requested() ? "interrupted" : "completed");
+  }
+  return final_time_ns;
+}
+
+}  // namespace cosim

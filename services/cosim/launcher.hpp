@@ -1,0 +1,31 @@
+#pragma once
+// `cosim run`: starts a scenario's processes, supervises them, and collects the results.
+#include <string>
+#include <vector>
+
+#include "cosim/scenario.hpp"
+#include "cosim/summary.hpp"
+
+namespace cosim {
+
+struct RunOptions {
+  std::vector<std::string> scenario_paths;
+  std::string out_dir;
+  std::string mode = "distributed";  ///< or "in-process"
+  int domain_id = -1;                ///< -1: chosen from the process id
+  double realtime_factor = 0.0;
+  std::string log_level = "info";
+  std::string service_log_level = "warn";
+};
+
+/// Runs every scenario in turn; returns the exit code (host.hpp's ExitCode).
+int run_scenarios(const RunOptions& options);
+
+/// Runs one scenario as separate processes over DDS; returns the exit code.
+int run_distributed(const Scenario& scenario, const std::string& db_path,
+                    const RunOptions& options, int domain_id);
+
+/// The results table of one run beside the scenario's reference values.
+std::string results_table(const Scenario& scenario, const RunSummary& summary);
+
+}  // namespace cosim

@@ -1,0 +1,198 @@
+// cosim-logger: records every sample of every step topic into run.db (SQLite).
+//
+// It is not in any step's critical path: it may run behind, with back-pressure from the
+// writers' bounded KEEP_ALL histories. On STOP it keeps recording until it holds every
+// step up to the final time on every topic for every vehicle, commits, and reports
+// `committed`; only then does the orchestrator end the run.
+#include <spdlog/spdlog.h>
+
+#include <deque>
+#include <map>
+#include <set>
+
+#include "cosim/host.hpp"
+#include "cosim/recorder.hpp"
+#include "cosim/service_main.hpp"
+
+namespace cosim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Which steps of one topic have been recorded, per vehicle.
+class Completeness {
+ public:
+  Completeness(SimTimeNs period_ns, const std::vector<std::string>& vehicle_ids)
+      : period_ns_(period_ns) {
+    for (const auto& id : vehicle_ids) next_[id] = 0;
+  }
+  void note(const std::string& vehicle_id, Step step) {
+    auto it = next_.find(vehicle_id);
+    if (it == next_.end()) return;
+    auto& extra = ahead_[vehicle_id];
+    extra.insert(step);
+    while (!extra.empty() && *extra.begin() <= it->second) {
+      if (*extra.begin() == it->second) ++it->second;
+      extra.erase(extra.begin());
+    }
+  }
+  /// "" when every step up to final_time_ns is held, else the first gap.
+  std::string missing(const std::string& topic, SimTimeNs final_time_ns) const {
+    const Step last = held_step(final_time_ns, period_ns_);
+    for (const auto& [id, next] : next_) {
+      if (next <= last) return topic + " step " + std::to_string(next) + " for " + id;
+    }
+    return {};
+  }
+
+ private:
+  SimTimeNs period_ns_;
+  std::map<std::string, Step> next_;
+  std::map<std::string, std::set<Step>> ahead_;
+};
+
+class LoggerService {
+ public:
+  LoggerService(const Scenario& scenario, const ServiceArgs& args)
+      : scenario_(scenario),
+        args_(args),
+        dds_(args.host.domain_id, scenario.logger.name),
+        recorder_(args.db_path, scenario, "distributed") {
+    status_ = dds_.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+    control_ = dds_.reader<RunControl>(QosKind::status, kRunControlTopic);
+    waitset_.attach(*control_);
+    add_topic<VehicleKinematics>(scenario.vehicle.period_ns);
+    add_topic<MotorState>(scenario.motor.period_ns);
+    add_topic<TerrainState>(scenario.terrain.period_ns);
+    add_topic<VehicleState>(scenario.vehicle.period_ns);
+  }
+
+  int run() {
+    publish(ParticipantState::joining);
+    const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
+    while (!all_matched()) {
+      if (interrupt_requested()) return finish_interrupted();
+      if (Clock::now() > deadline) {
+        spdlog::error("not admitted: a step topic has no writer");
+        publish(ParticipantState::failed, "not admitted: a step topic has no writer");
+        return kExitTimeout;
+      }
+      waitset_.wait(std::chrono::milliseconds(2));
+      poll_control();
+    }
+    publish(ParticipantState::ready);
+    while (true) {
+      for (auto& drain : drains_) drain();
+      poll_control();
+      if (abort_) {
+        recorder_.finish(recorder_.committed_time_ns(), "aborted: " + abort_reason_);
+        return kExitAborted;
+      }
+      if (interrupt_requested()) return finish_interrupted();
+      if (final_time_ns_ >= 0 && missing().empty()) break;
+      waitset_.wait(std::chrono::milliseconds(50));
+    }
+    recorder_.finish(final_time_ns_, "completed");
+    spdlog::info("committed every step up to t = {} s ({} rejected samples)",
+                 to_seconds(final_time_ns_), rejected_);
+    publish(ParticipantState::committed, {}, final_time_ns_);
+    status_->wait_for_acknowledgments(std::chrono::seconds(5));
+    return kExitOk;
+  }
+
+ private:
+  template <class T>
+  void add_topic(SimTimeNs period_ns) {
+    auto reader = dds_.reader<T>(QosKind::step_data);
+    DdsReader<T>* raw = reader.get();
+    waitset_.attach(*reader);
+    completeness_.emplace_back(TopicTraits<T>::topic, Completeness(period_ns, scenario_.vehicle_ids));
+    Completeness* done = &completeness_.back().second;
+    drains_.push_back([this, raw, done, period_ns] {
+      raw->take_all([&](const T& s, const SampleOrigin& origin) {
+        std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
+        if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
+        if (!problem.empty()) {
+          ++rejected_;
+          spdlog::warn("rejected sample on {} from writer {}: {}", TopicTraits<T>::topic,
+                       origin.writer(), problem);
+          return;
+        }
+        done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
+      });
+    });
+    readers_.push_back(std::move(reader));
+  }
+
+  bool all_matched() const {
+    for (const auto& r : readers_) {
+      if (r->matched_writers() < 1) return false;
+    }
+    return true;
+  }
+
+  std::string missing() const {
+    for (const auto& [topic, c] : completeness_) {
+      std::string gap = c.missing(topic, final_time_ns_);
+      if (!gap.empty()) return gap;
+    }
+    return {};
+  }
+
+  void poll_control() {
+    control_->take_all([&](const RunControl& c, const SampleOrigin&) {
+      if (c.run_id() != args_.host.run_id) return;
+      if (c.command() == static_cast<int32_t>(RunCommand::stop)) final_time_ns_ = c.final_time_ns();
+      if (c.command() == static_cast<int32_t>(RunCommand::abort)) {
+        abort_ = true;
+        abort_reason_ = c.reason().c_str();
+      }
+    });
+  }
+
+  int finish_interrupted() {
+    recorder_.finish(recorder_.committed_time_ns(), "interrupted");
+    spdlog::warn("interrupted; recording closed at t = {} s",
+                 to_seconds(recorder_.committed_time_ns()));
+    return kExitInterrupted;
+  }
+
+  void publish(ParticipantState state, const std::string& message = {},
+               SimTimeNs time_ns = -1) {
+    ParticipantStatus status;
+    status.run_id(args_.host.run_id);
+    status.name(scenario_.logger.name);
+    status.role("logger");
+    status.state(static_cast<int32_t>(state));
+    status.last_step(-1);
+    status.last_sim_time_ns(time_ns);
+    status.message(message.substr(0, 255));
+    status_->write(status);
+  }
+
+  const Scenario& scenario_;
+  const ServiceArgs& args_;
+  DdsParticipant dds_;
+  Recorder recorder_;
+  WaitSet waitset_;
+  std::unique_ptr<DdsWriter<ParticipantStatus>> status_;
+  std::unique_ptr<DdsReader<RunControl>> control_;
+  std::vector<std::unique_ptr<ReaderBase>> readers_;
+  std::vector<std::function<void()>> drains_;
+  std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
+  SimTimeNs final_time_ns_ = -1;
+  bool abort_ = false;
+  std::string abort_reason_;
+  std::size_t rejected_ = 0;
+};
+
+}  // namespace
+}  // namespace cosim
+
+int main(int argc, char** argv) {
+  using namespace cosim;
+  return run_service(
+      argc, argv, "logger", [](const Scenario& s) { return s.logger.name; },
+      [](const Scenario& s, const ServiceArgs& args) { return LoggerService(s, args).run(); },
+      /*wants_db=*/true);
+}

@@ -1,0 +1,15 @@
+// cosim-motor: the PMDC motor as a lockstep DDS participant.
+#include "cosim/service_main.hpp"
+#include "motor/motor_participant.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cosim;
+  return run_service(
+      argc, argv, "motor", [](const Scenario& s) { return s.motor.name; },
+      [](const Scenario& s, const ServiceArgs& args) {
+        ParticipantHost host(s, args.host, "motor", s.motor.name);
+        MotorParticipant motor(s, host.output<MotorState>());
+        host.input(motor.kinematics);
+        return host.run(motor);
+      });
+}

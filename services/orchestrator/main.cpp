@@ -1,0 +1,188 @@
+// cosim-orchestrator: admits the run's participants, starts the run when every one is
+// ready, decides its final instant, and ends it once the logger has committed it.
+// It is not in any step's path: participants advance on their inputs alone.
+#include <spdlog/spdlog.h>
+
+#include <map>
+
+#include "cosim/host.hpp"
+#include "cosim/service_main.hpp"
+
+namespace cosim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Expected {
+  Expected() = default;
+  Expected(std::string role_name, bool stepped) : role(std::move(role_name)), steps(stepped) {}
+  std::string role;
+  bool steps = true;  ///< a stepped participant (not the logger)
+  ParticipantState state = ParticipantState::joining;
+  bool seen = false;
+  SimTimeNs last_time_ns = -1;
+  std::string message;
+};
+
+class Orchestrator {
+ public:
+  Orchestrator(const Scenario& scenario, const ServiceArgs& args)
+      : scenario_(scenario), args_(args), dds_(args.host.domain_id, "orchestrator") {
+    control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
+    status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+    waitset_.attach(*status_);
+    expected_[scenario.motor.name] = Expected("motor", true);
+    expected_[scenario.vehicle.name] = Expected("vehicle", true);
+    expected_[scenario.terrain.name] = Expected("terrain", true);
+    if (scenario.logger.enabled) expected_[scenario.logger.name] = Expected("logger", false);
+  }
+
+  int run() {
+    if (!admit()) return interrupt_requested() ? abort("interrupted", kExitInterrupted) : kExitTimeout;
+    command(RunCommand::start, -1, "");
+    spdlog::info("all {} participants ready; run started", expected_.size());
+    const SimTimeNs final_time_ns = await_end();
+    if (final_time_ns < 0) return exit_code_;
+    command(RunCommand::stop, final_time_ns, "");
+    spdlog::info("run ends at t = {} s", to_seconds(final_time_ns));
+    if (!await_committed()) return exit_code_;
+    control_->wait_for_acknowledgments(std::chrono::seconds(5));
+    return kExitOk;
+  }
+
+ private:
+  void poll() {
+    status_->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
+      if (s.run_id() != args_.host.run_id) return;
+      auto it = expected_.find(s.name().c_str());
+      if (it == expected_.end() || it->second.role != s.role().c_str()) {
+        spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
+                     s.name().c_str(), s.role().c_str());
+        return;
+      }
+      it->second.seen = true;
+      it->second.state = static_cast<ParticipantState>(s.state());
+      it->second.last_time_ns = s.last_sim_time_ns();
+      it->second.message = s.message().c_str();
+    });
+  }
+
+  /// The first expected participant for which `pred` is false, or nullptr.
+  template <class Pred>
+  const std::pair<const std::string, Expected>* first_not(Pred pred) const {
+    for (const auto& entry : expected_) {
+      if (!pred(entry.second)) return &entry;
+    }
+    return nullptr;
+  }
+
+  const std::pair<const std::string, Expected>* failed() const {
+    return first_not([](const Expected& e) { return e.state != ParticipantState::failed; });
+  }
+
+  int abort(const std::string& reason, int code) {
+    command(RunCommand::abort, -1, reason);
+    control_->wait_for_acknowledgments(std::chrono::seconds(2));
+    exit_code_ = code;
+    return code;
+  }
+
+  bool check_failures() {
+    if (interrupt_requested()) {
+      abort("interrupted", kExitInterrupted);
+      return true;
+    }
+    if (const auto* f = failed()) {
+      spdlog::error("participant {} ({}) failed: {}", f->first, f->second.role, f->second.message);
+      abort(f->first + " failed: " + f->second.message, kExitFailed);
+      return true;
+    }
+    return false;
+  }
+
+  bool admit() {
+    const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
+    while (true) {
+      poll();
+      if (check_failures()) return false;
+      const auto* missing = first_not([](const Expected& e) {
+        return e.seen && e.state != ParticipantState::joining;
+      });
+      if (missing == nullptr) return true;
+      if (Clock::now() > deadline) {
+        const std::string why = missing->second.seen ? "joined but never matched its peers"
+                                                     : "never joined";
+        spdlog::error("participant {} (role {}) {} within {} s", missing->first,
+                      missing->second.role, why, to_seconds(scenario_.join_timeout_ns));
+        abort("participant " + missing->first + " (role " + missing->second.role + ") " + why,
+              kExitTimeout);
+        return false;
+      }
+      waitset_.wait(std::chrono::milliseconds(50));
+    }
+  }
+
+  /// The final instant: where a model ended the run, else where every participant ended.
+  SimTimeNs await_end() {
+    while (true) {
+      poll();
+      if (check_failures()) return -1;
+      for (const auto& [name, e] : expected_) {
+        if (e.state == ParticipantState::finished_early) {
+          spdlog::info("{} ended the run at t = {} s", name, to_seconds(e.last_time_ns));
+          return e.last_time_ns;
+        }
+      }
+      const auto* running = first_not([](const Expected& e) {
+        return !e.steps || e.state == ParticipantState::finished;
+      });
+      if (running == nullptr) {
+        SimTimeNs final_time = scenario_.end.max_time_ns;
+        for (const auto& entry : expected_) {
+          if (entry.second.steps) final_time = std::min(final_time, entry.second.last_time_ns);
+        }
+        return final_time;
+      }
+      waitset_.wait(std::chrono::milliseconds(50));
+    }
+  }
+
+  bool await_committed() {
+    if (!scenario_.logger.enabled) return true;
+    const Expected& logger = expected_.at(scenario_.logger.name);
+    while (logger.state != ParticipantState::committed) {
+      if (check_failures()) return false;
+      waitset_.wait(std::chrono::milliseconds(50));
+      poll();
+    }
+    return true;
+  }
+
+  void command(RunCommand c, SimTimeNs final_time_ns, const std::string& reason) {
+    RunControl sample;
+    sample.run_id(args_.host.run_id);
+    sample.command(static_cast<int32_t>(c));
+    sample.final_time_ns(final_time_ns);
+    sample.reason(reason.substr(0, 255));
+    control_->write(sample);
+  }
+
+  const Scenario& scenario_;
+  const ServiceArgs& args_;
+  DdsParticipant dds_;
+  WaitSet waitset_;
+  std::unique_ptr<DdsWriter<RunControl>> control_;
+  std::unique_ptr<DdsReader<ParticipantStatus>> status_;
+  std::map<std::string, Expected> expected_;
+  int exit_code_ = kExitFailed;
+};
+
+}  // namespace
+}  // namespace cosim
+
+int main(int argc, char** argv) {
+  using namespace cosim;
+  return run_service(
+      argc, argv, "orchestrator", [](const Scenario&) { return std::string("orchestrator"); },
+      [](const Scenario& s, const ServiceArgs& args) { return Orchestrator(s, args).run(); });
+}

@@ -1,0 +1,32 @@
+#include "terrain/terrain_participant.hpp"
+
+namespace cosim {
+
+TerrainParticipant::TerrainParticipant(const Scenario& scenario, Sink<TerrainState>& out)
+    : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
+                 scenario.vehicle_ids),
+      config_(scenario.terrain),
+      floor_(scenario.terrain),
+      vehicle_ids_(scenario.vehicle_ids),
+      out_(out) {}
+
+std::string TerrainParticipant::missing_inputs(SimTimeNs time_ns) const {
+  return kinematics.missing_at(time_ns, vehicle_ids_);
+}
+
+StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
+  TerrainState sample;
+  sample.step(static_cast<std::uint64_t>(n));
+  sample.sim_time_ns(time_ns);
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    const FloorPoint floor = floor_.at(kinematics.at(i, time_ns)->position_m());
+    sample.vehicle_id(vehicle_ids_[i]);
+    sample.slope_rad(floor.slope_rad);
+    sample.rolling_coefficient(floor.rolling_coefficient);
+    out_.write(sample);
+  }
+  kinematics.release_before(time_ns + config_.period_ns);
+  return StepResult::running;
+}
+
+}  // namespace cosim

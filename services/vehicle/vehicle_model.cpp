@@ -1,0 +1,107 @@
+#include "vehicle/vehicle_model.hpp"
+
+#include <cmath>
+
+#include "cosim/integrators.hpp"
+#include "motor/motor_model.hpp"
+
+namespace cosim {
+namespace {
+
+double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+VehicleModel::VehicleModel(const VehicleConfig& vehicle, const DrivetrainConfig& drivetrain)
+    : config_(vehicle),
+      drivetrain_(drivetrain),
+      state_(vehicle.initial_position_m, vehicle.initial_velocity_mps) {}
+
+double VehicleModel::drag_n(double velocity_mps) const {
+  // Eq. 8, signed so that drag always opposes the motion.
+  return 0.5 * config_.air_density_kgpm3 * config_.frontal_area_m2 * config_.drag_coefficient *
+         velocity_mps * std::abs(velocity_mps);
+}
+
+VehicleForces VehicleModel::forces(const VehicleInputs& inputs) const {
+  const double m = config_.mass_kg;
+  const double g = config_.gravity_mps2;
+  const double v = velocity_mps();
+  VehicleForces f;
+  f.tractive_force_n = tractive_force_n(drivetrain_, inputs.shaft_torque_nm);   // eq. 3
+  f.grade_resistance_n = m * g * std::sin(inputs.slope_rad);                    // eq. 9
+  f.aero_drag_n = drag_n(v);                                                    // eq. 8
+  const double rolling_max_n =
+      inputs.rolling_coefficient * m * g * std::cos(inputs.slope_rad);         // eq. 7
+  if (v != 0.0) {
+    f.rolling_resistance_n = rolling_max_n * sign(v);
+  } else {
+    // At rest: static friction holds the vehicle unless the other forces exceed it.
+    const double driving_n = f.tractive_force_n - f.grade_resistance_n;
+    f.rolling_resistance_n =
+        std::abs(driving_n) <= rolling_max_n ? driving_n : rolling_max_n * sign(driving_n);
+  }
+  // Eq. 14 (eq. 16 with the motor line; eq. 22 flat, eq. 23 downslope).
+  f.acceleration_mps2 =
+      (f.tractive_force_n - f.rolling_resistance_n - f.aero_drag_n - f.grade_resistance_n) / m;
+  f.inertia_force_n = m * f.acceleration_mps2;  // eq. 21
+  return f;
+}
+
+VehicleModel::State VehicleModel::advance(const State& from, double h,
+                                          const VehicleInputs& inputs, double friction_n,
+                                          double tractive_n) const {
+  const double m = config_.mass_kg;
+  const double v0 = from(1);
+  // dF_t/dv = eta G^2 / r^2 * dT/domega: the motor's line, continued inside the step.
+  const double tractive_slope =
+      tractive_force_n(drivetrain_, shaft_speed_radps(drivetrain_, 1.0) *
+                                        inputs.torque_speed_slope_nm_per_radps);
+  const double grade_n = m * config_.gravity_mps2 * std::sin(inputs.slope_rad);
+  auto derivative = [&](const State& x) {
+    const double v = x(1);
+    const double traction = tractive_n + tractive_slope * (v - v0);
+    return State(v, (traction - friction_n - drag_n(v) - grade_n) / m);
+  };
+  if (config_.integrator == Integrator::rk4) return rk4_step(from, h, derivative);
+  return euler_step(from, h, derivative);
+}
+
+VehicleStepOutputs VehicleModel::step(const VehicleInputs& inputs, double step_s) {
+  VehicleStepOutputs out;
+  out.position_m = position_m();
+  out.velocity_mps = velocity_mps();
+  out.forces = forces(inputs);
+  const double v0 = velocity_mps();
+  if (v0 == 0.0 && out.forces.acceleration_mps2 == 0.0) return out;  // held at rest
+
+  State next = advance(state_, step_s, inputs, out.forces.rolling_resistance_n,
+                       out.forces.tractive_force_n);
+  // The direction the vehicle moves in during this step (at rest: where it breaks away to).
+  const double direction = v0 != 0.0 ? sign(v0) : sign(out.forces.acceleration_mps2);
+  if (sign(next(1)) == -direction) {
+    // The speed reaches zero inside the step: stop there. Euler's speed is linear in time,
+    // so the instant is exact; RK4's is found by bisection on the step length.
+    double fraction = 0.0;
+    if (config_.integrator == Integrator::euler) {
+      fraction = v0 / (-out.forces.acceleration_mps2 * step_s);
+    } else {
+      double lo = 0.0, hi = 1.0;
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        const State probe = advance(state_, mid * step_s, inputs,
+                                    out.forces.rolling_resistance_n, out.forces.tractive_force_n);
+        (sign(probe(1)) == -direction ? hi : lo) = mid;
+      }
+      fraction = 0.5 * (lo + hi);
+    }
+    next = advance(state_, fraction * step_s, inputs, out.forces.rolling_resistance_n,
+                   out.forces.tractive_force_n);
+    next(1) = 0.0;
+    out.stop_fraction = fraction;
+  }
+  state_ = next;
+  return out;
+}
+
+}  // namespace cosim

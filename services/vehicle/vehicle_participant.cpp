@@ -1,0 +1,73 @@
+#include "vehicle/vehicle_participant.hpp"
+
+#include "motor/motor_model.hpp"
+
+namespace cosim {
+
+VehicleParticipant::VehicleParticipant(const Scenario& scenario,
+                                       Sink<VehicleKinematics>& kinematics_out,
+                                       Sink<VehicleState>& state_out)
+    : motor(TopicTraits<MotorState>::topic, scenario.motor.period_ns, scenario.vehicle_ids),
+      terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns,
+              scenario.vehicle_ids),
+      config_(scenario.vehicle),
+      drivetrain_(scenario.drivetrain),
+      drive_(scenario.drive),
+      end_(scenario.end),
+      vehicle_ids_(scenario.vehicle_ids),
+      kinematics_out_(kinematics_out),
+      state_out_(state_out) {
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) vehicles_.emplace_back(config_, drivetrain_);
+}
+
+void VehicleParticipant::publish_state_outputs(Step n, SimTimeNs time_ns) {
+  VehicleKinematics sample;
+  sample.step(static_cast<std::uint64_t>(n));
+  sample.sim_time_ns(time_ns);
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    sample.vehicle_id(vehicle_ids_[i]);
+    sample.position_m(vehicles_[i].position_m());
+    sample.velocity_mps(vehicles_[i].velocity_mps());
+    sample.shaft_speed_radps(shaft_speed_radps(drivetrain_, vehicles_[i].velocity_mps()));
+    kinematics_out_.write(sample);
+  }
+}
+
+std::string VehicleParticipant::missing_inputs(SimTimeNs time_ns) const {
+  std::string missing = motor.missing_at(time_ns, vehicle_ids_);
+  return missing.empty() ? terrain.missing_at(time_ns, vehicle_ids_) : missing;
+}
+
+StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
+  const double step_s = to_seconds(config_.period_ns);
+  VehicleState sample;
+  sample.step(static_cast<std::uint64_t>(n));
+  sample.sim_time_ns(time_ns);
+  bool all_held_at_rest = true;
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    const MotorState& m = *motor.at(i, time_ns);
+    const TerrainState& t = *terrain.at(i, time_ns);
+    const VehicleInputs inputs{m.shaft_torque_nm(), m.torque_speed_slope_nm_per_radps(),
+                               t.slope_rad(), t.rolling_coefficient()};
+    const VehicleStepOutputs o = vehicles_[i].step(inputs, step_s);
+    sample.vehicle_id(vehicle_ids_[i]);
+    sample.position_m(o.position_m);
+    sample.velocity_mps(o.velocity_mps);
+    sample.acceleration_mps2(o.forces.acceleration_mps2);
+    sample.tractive_force_n(o.forces.tractive_force_n);
+    sample.rolling_resistance_n(o.forces.rolling_resistance_n);
+    sample.grade_resistance_n(o.forces.grade_resistance_n);
+    sample.aero_drag_n(o.forces.aero_drag_n);
+    sample.inertia_force_n(o.forces.inertia_force_n);
+    state_out_.write(sample);
+    all_held_at_rest = all_held_at_rest && o.velocity_mps == 0.0 &&
+                       o.forces.acceleration_mps2 == 0.0;
+  }
+  motor.release_before(time_ns + config_.period_ns);
+  terrain.release_before(time_ns + config_.period_ns);
+  const bool after_cutoff = time_ns >= drive_.cutoff_ns;
+  return end_.stop_when_at_rest && after_cutoff && all_held_at_rest ? StepResult::finished
+                                                                     : StepResult::running;
+}
+
+}  // namespace cosim
