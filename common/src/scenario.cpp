@@ -334,7 +334,22 @@ class Section {
 
 const std::vector<std::string> kTopKeys{"scenario", "description", "vehicles", "drivetrain",
                                         "motor",    "vehicle",     "terrain",  "logger",
-                                        "drive",    "end",         "analysis", "timeouts"};
+                                        "drive",    "end",         "analysis", "timeouts",
+                                        "reference"};
+// Published values that the results table puts beside ours (keys of the table's rows).
+const std::vector<std::string> kReferenceKeys{
+    "source",
+    "top_speed_mps",
+    "distance_acceleration_m",
+    "distance_cruising_m",
+    "distance_powered_m",
+    "distance_deceleration_m",
+    "distance_total_m",
+    "deceleration_time_s",
+    "deceleration_time_paper_convention_s",
+    "tractive_force_n",
+    "rolling_resistance_n",
+    "grade_resistance_n"};
 const std::vector<std::string> kIdentityKeys{"implementation", "name"};
 const std::vector<std::pair<std::string, double>> kPeriodUnits{
     {"period_ns", 1.0}, {"period_us", 1e3}, {"period_ms", 1e6}, {"period_s", 1e9}};
@@ -684,6 +699,14 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section timeouts = top.child("timeouts", kTimeoutKeys);
   sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
   sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
+  const Section reference = top.child("reference", kReferenceKeys);
+  for (const std::string& key : reference.present(kReferenceKeys)) {
+    if (key == "source") {
+      sc.reference_source = reference.text(key, "");
+    } else {
+      sc.reference[key] = reference.number(key, 0.0, Range{-kInf, false, kInf, false});
+    }
+  }
   return sc;
 }
 

@@ -39,3 +39,17 @@ end:
 
 analysis:
   cruise_speed_fraction: 0.99   # cruising = speed within 1 % of the top speed
+
+# The paper's own figures (Table 2, section 5), printed beside ours in the results table.
+reference:
+  source: Pungle, Table 2 and section 5.3
+  top_speed_mps: 1.5
+  distance_acceleration_m: 5.52
+  distance_cruising_m: 8.29
+  distance_powered_m: 13.81
+  distance_deceleration_m: 1.0
+  distance_total_m: 14.81
+  deceleration_time_paper_convention_s: 1.1524
+  tractive_force_n: 1.0
+  rolling_resistance_n: 1.6
+  grade_resistance_n: -0.6

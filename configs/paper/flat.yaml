@@ -39,3 +39,17 @@ end:
 
 analysis:
   cruise_speed_fraction: 0.99   # cruising = speed within 1 % of the top speed
+
+# The paper's own figures (Table 2, section 5), printed beside ours in the results table.
+reference:
+  source: Pungle, Table 2 and section 5.1
+  top_speed_mps: 1.0
+  distance_acceleration_m: 4.25
+  distance_cruising_m: 4.87
+  distance_powered_m: 9.12
+  distance_deceleration_m: 0.45
+  distance_total_m: 9.57
+  deceleration_time_paper_convention_s: 0.76
+  tractive_force_n: 1.6
+  rolling_resistance_n: 1.6
+  grade_resistance_n: 0.0

@@ -39,3 +39,17 @@ end:
 
 analysis:
   cruise_speed_fraction: 0.99   # cruising = speed within 1 % of the top speed
+
+# The paper's own figures (Table 2, section 5), printed beside ours in the results table.
+reference:
+  source: Pungle, Table 2 and section 5.2
+  top_speed_mps: 0.5
+  distance_acceleration_m: 2.87
+  distance_cruising_m: 1.58
+  distance_powered_m: 4.45
+  distance_deceleration_m: 0.3
+  distance_total_m: 4.75
+  deceleration_time_paper_convention_s: 0.42973
+  tractive_force_n: 2.2
+  rolling_resistance_n: 1.6
+  grade_resistance_n: 0.6

@@ -1,1 +1,15 @@
-# Integration tests: real processes over DDS (see below).
+# Integration tests: the real cosim binary and its service processes over DDS (loopback /
+# shared memory). Every test uses its own DDS domain, so `ctest -j` stays correct.
+add_executable(cosim_integration_tests
+  run_test.cpp
+  process.cpp
+)
+target_link_libraries(cosim_integration_tests PRIVATE cosim_core GTest::gtest_main)
+target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
+target_compile_definitions(cosim_integration_tests PRIVATE
+  COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COSIM_BINARY="$<TARGET_FILE:cosim>")
+add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor
+  cosim-terrain cosim-vehicle)
+gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120 LABELS integration)

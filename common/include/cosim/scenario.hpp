@@ -65,6 +65,7 @@ struct Scenario {
   AnalysisConfig analysis;
   /// Published values to compare against (`reference:`), by results-table key.
   std::map<std::string, double> reference;
+  std::string reference_source;
   SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
   SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
 };

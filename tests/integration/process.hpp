@@ -1,0 +1,31 @@
+#pragma once
+// Running the cosim binary from a test, and reading what it recorded.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cosim::testing {
+
+struct ProcessResult {
+  int exit_code = -1;
+  std::string out;  ///< standard output
+  std::string err;  ///< standard error
+};
+
+/// Runs COSIM_BINARY with `args` to completion (no shell), capturing both streams.
+ProcessResult run_cosim(const std::vector<std::string>& args);
+
+/// Every row of `table`, ordered by (step, vehicle_id), as exact bit patterns: two tables
+/// compare equal only if every double is bit-identical.
+std::vector<std::vector<std::string>> table_bits(const std::string& db_path,
+                                                 const std::string& table);
+
+/// A fresh, empty folder for one test's output.
+std::string fresh_dir(const std::string& name);
+
+/// Process ids whose command line contains `needle` (other than this process).
+std::vector<int> processes_matching(const std::string& needle);
+
+std::string source_path(const std::string& relative);
+
+}  // namespace cosim::testing
