@@ -38,16 +38,55 @@ int expected_readers(const Scenario& scenario, const std::string& topic) {
   return 0;
 }
 
+ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::string role,
+                               std::string name)
+    : run_id_(std::move(run_id)),
+      role_(std::move(role)),
+      name_(std::move(name)),
+      status_(dds.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)),
+      commands_(dds.reader<RunControl>(QosKind::status, kRunControlTopic)) {}
+
+void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs last_time_ns,
+                             const std::string& message) {
+  ParticipantStatus status;
+  status.run_id(run_id_);
+  status.name(name_);
+  status.role(role_);
+  status.state(static_cast<int32_t>(state));
+  status.last_step(last_step);
+  status.last_sim_time_ns(last_time_ns);
+  status.message(message.substr(0, 255));
+  status_->write(status);
+}
+
+void ControlChannel::poll() {
+  commands_->take_all([&](const RunControl& c, const SampleOrigin&) {
+    if (c.run_id() != run_id_) return;  // another run in this domain
+    switch (static_cast<RunCommand>(c.command())) {
+      case RunCommand::start:
+        started_ = true;
+        break;
+      case RunCommand::stop:
+        stop_ = true;
+        final_time_ns_ = c.final_time_ns();
+        break;
+      case RunCommand::abort:
+        abort_ = true;
+        abort_reason_ = c.reason().c_str();
+        break;
+    }
+  });
+}
+
 ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options,
                                  std::string role, std::string name)
     : scenario_(scenario),
       options_(std::move(options)),
       role_(std::move(role)),
       name_(std::move(name)),
-      dds_(options_.domain_id, name_) {
-  status_writer_ = dds_.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
-  control_reader_ = dds_.reader<RunControl>(QosKind::status, kRunControlTopic);
-  waitset_.attach(*control_reader_);
+      dds_(options_.domain_id, name_),
+      control_(dds_, options_.run_id, role_, name_) {
+  control_.attach(waitset_);
 }
 
 ParticipantHost::~ParticipantHost() = default;
@@ -68,25 +107,6 @@ void ParticipantHost::drain_inputs() {
   for (auto& drain : drains_) drain();
 }
 
-void ParticipantHost::poll_control() {
-  control_reader_->take_all([&](const RunControl& c, const SampleOrigin&) {
-    if (c.run_id() != options_.run_id) return;  // another run in this domain
-    switch (static_cast<RunCommand>(c.command())) {
-      case RunCommand::start:
-        started_ = true;
-        break;
-      case RunCommand::stop:
-        stop_ = true;
-        final_time_ns_ = c.final_time_ns();
-        break;
-      case RunCommand::abort:
-        abort_ = true;
-        abort_reason_ = c.reason().c_str();
-        break;
-    }
-  });
-}
-
 std::string ParticipantHost::unmatched() const {
   for (const Expectation& e : expected_) {
     if (e.writer != nullptr && e.writer->matched_readers() < e.count) {
@@ -100,41 +120,28 @@ std::string ParticipantHost::unmatched() const {
   return {};
 }
 
-void ParticipantHost::publish_status(ParticipantState state, Step last_step,
-                                     SimTimeNs last_time_ns, const std::string& message) {
-  ParticipantStatus status;
-  status.run_id(options_.run_id);
-  status.name(name_);
-  status.role(role_);
-  status.state(static_cast<int32_t>(state));
-  status.last_step(last_step);
-  status.last_sim_time_ns(last_time_ns);
-  status.message(message.substr(0, 255));
-  status_writer_->write(status);
-}
-
 bool ParticipantHost::wait_admitted() {
-  publish_status(ParticipantState::joining, -1, -1);
+  control_.publish(ParticipantState::joining, -1, -1);
   const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
   bool ready_sent = false;
-  while (!started_) {
-    if (interrupt_requested() || abort_ || stop_) return false;
+  while (!control_.started()) {
+    if (interrupt_requested() || control_.aborted() || control_.stop_requested()) return false;
     const std::string missing = unmatched();
     if (missing.empty() && !ready_sent) {
-      publish_status(ParticipantState::ready, -1, -1);
+      control_.publish(ParticipantState::ready, -1, -1);
       ready_sent = true;
       spdlog::debug("matched every peer; ready");
     }
     if (Clock::now() > deadline) {
       const std::string why = ready_sent ? "no START from the orchestrator" : missing;
       spdlog::error("not admitted within {} s: {}", to_seconds(scenario_.join_timeout_ns), why);
-      publish_status(ParticipantState::failed, -1, -1, "not admitted: " + why);
+      control_.publish(ParticipantState::failed, -1, -1, "not admitted: " + why);
       return false;
     }
     // Matching is reported by listeners, not by the wait set: poll it in short slices.
     waitset_.wait(ready_sent ? std::chrono::microseconds(kWaitSlice)
                              : std::chrono::microseconds(2000));
-    poll_control();
+    control_.poll();
   }
   return true;
 }
@@ -149,12 +156,12 @@ void ParticipantHost::flush_writers() {
 
 int ParticipantHost::run(SteppedParticipant& participant) {
   if (!wait_admitted()) {
-    if (abort_) return kExitAborted;
+    if (control_.aborted()) return kExitAborted;
     return interrupt_requested() ? kExitInterrupted : kExitTimeout;
   }
   const Step last_step = last_step_for(scenario_.end.max_time_ns, participant.period_ns());
   LockstepRunner runner(participant, last_step);
-  publish_status(ParticipantState::running, -1, -1);
+  control_.publish(ParticipantState::running, -1, -1);
   spdlog::info("started: period {} ms, last step {}", to_seconds(participant.period_ns()) * 1e3,
                last_step);
 
@@ -163,7 +170,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   auto last_report = wall_start;
   bool reported_done = false;
   const auto step_timeout = std::chrono::nanoseconds(scenario_.step_timeout_ns);
-  while (!stop_ && !abort_ && !interrupt_requested()) {
+  while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
     drain_inputs();
     Step limit = std::numeric_limits<Step>::max();
     if (options_.realtime_factor > 0.0) {
@@ -176,17 +183,17 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     if (progress == LockstepRunner::Progress::advanced) last_progress = now;
     if (runner.done() && !reported_done) {
       const Step last = runner.last_completed_step();
-      publish_status(runner.finished_early() ? ParticipantState::finished_early
+      control_.publish(runner.finished_early() ? ParticipantState::finished_early
                                              : ParticipantState::finished,
                      last, runner.time_of(last));
       reported_done = true;
     } else if (now - last_report > kProgressReportInterval) {
       const Step last = runner.last_completed_step();
-      publish_status(ParticipantState::running, last, last >= 0 ? runner.time_of(last) : -1);
+      control_.publish(ParticipantState::running, last, last >= 0 ? runner.time_of(last) : -1);
       last_report = now;
     }
     if (progress == LockstepRunner::Progress::advanced) {
-      poll_control();
+      control_.poll();
       continue;
     }
     const bool paced = runner.next_step() >= limit && !runner.done();
@@ -195,29 +202,29 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       spdlog::error("step {} (t = {} s) timed out after {} s waiting for {}", runner.next_step(),
                     to_seconds(runner.time_of(runner.next_step())), to_seconds(scenario_.step_timeout_ns),
                     waiting);
-      publish_status(ParticipantState::failed, runner.last_completed_step(),
+      control_.publish(ParticipantState::failed, runner.last_completed_step(),
                      runner.time_of(runner.last_completed_step()),
                      "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
       flush_writers();
       return kExitTimeout;
     }
     waitset_.wait(paced ? std::chrono::microseconds(500) : std::chrono::microseconds(kWaitSlice));
-    poll_control();
+    control_.poll();
   }
   if (interrupt_requested()) {
     spdlog::warn("interrupted at step {}", runner.next_step());
     flush_writers();
     return kExitInterrupted;
   }
-  if (abort_) {
-    spdlog::error("run aborted by the orchestrator: {}", abort_reason_);
+  if (control_.aborted()) {
+    spdlog::error("run aborted by the orchestrator: {}", control_.abort_reason());
     return kExitAborted;
   }
   flush_writers();
-  publish_status(ParticipantState::exited, runner.last_completed_step(),
+  control_.publish(ParticipantState::exited, runner.last_completed_step(),
                  runner.time_of(runner.last_completed_step()));
   spdlog::info("stopped after step {} (final time {} s)", runner.last_completed_step(),
-               to_seconds(final_time_ns_));
+               to_seconds(control_.final_time_ns()));
   return kExitOk;
 }
 

@@ -25,11 +25,17 @@ int run_service(int argc, char** argv, const std::string& role,
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-  try {
+  return run_reporting_errors([&] {
     const Scenario scenario = load_scenario(args.scenario_path);
     setup_logging(role, name_of(scenario), args.log_level);
     install_interrupt_handlers();
     return body(scenario, args);
+  });
+}
+
+int run_reporting_errors(const std::function<int()>& body) {
+  try {
+    return body();
   } catch (const ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return kExitUsage;

@@ -7,6 +7,7 @@
 #include "cosim/host.hpp"
 #include "cosim/launcher.hpp"
 #include "cosim/logging.hpp"
+#include "cosim/service_main.hpp"
 #include "cosim/version.hpp"
 
 int main(int argc, char** argv) {
@@ -36,19 +37,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-  try {
+  return run_reporting_errors([&] {
     setup_logging("cosim", "launcher", run.log_level);
     install_interrupt_handlers();
-    if (*run_cmd) return run_scenarios(run);
-  } catch (const ScenarioError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitFailed;
-  }
-  return kExitOk;
+    return *run_cmd ? run_scenarios(run) : kExitOk;
+  });
 }

@@ -57,10 +57,9 @@ class LoggerService {
       : scenario_(scenario),
         args_(args),
         dds_(args.host.domain_id, scenario.logger.name),
+        control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed") {
-    status_ = dds_.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
-    control_ = dds_.reader<RunControl>(QosKind::status, kRunControlTopic);
-    waitset_.attach(*control_);
+    control_.attach(waitset_);
     add_topic<VehicleKinematics>(scenario.vehicle.period_ns);
     add_topic<MotorState>(scenario.motor.period_ns);
     add_topic<TerrainState>(scenario.terrain.period_ns);
@@ -68,35 +67,35 @@ class LoggerService {
   }
 
   int run() {
-    publish(ParticipantState::joining);
+    control_.publish(ParticipantState::joining);
     const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
     while (!all_matched()) {
       if (interrupt_requested()) return finish_interrupted();
       if (Clock::now() > deadline) {
         spdlog::error("not admitted: a step topic has no writer");
-        publish(ParticipantState::failed, "not admitted: a step topic has no writer");
+        control_.publish(ParticipantState::failed, -1, -1, "not admitted: a step topic has no writer");
         return kExitTimeout;
       }
       waitset_.wait(std::chrono::milliseconds(2));
-      poll_control();
+      control_.poll();
     }
-    publish(ParticipantState::ready);
+    control_.publish(ParticipantState::ready);
     while (true) {
       for (auto& drain : drains_) drain();
-      poll_control();
-      if (abort_) {
-        recorder_.finish(recorder_.committed_time_ns(), "aborted: " + abort_reason_);
+      control_.poll();
+      if (control_.aborted()) {
+        recorder_.finish(recorder_.committed_time_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
       }
       if (interrupt_requested()) return finish_interrupted();
-      if (final_time_ns_ >= 0 && missing().empty()) break;
+      if (control_.stop_requested() && missing().empty()) break;
       waitset_.wait(std::chrono::milliseconds(50));
     }
-    recorder_.finish(final_time_ns_, "completed");
+    recorder_.finish(control_.final_time_ns(), "completed");
     spdlog::info("committed every step up to t = {} s ({} rejected samples)",
-                 to_seconds(final_time_ns_), rejected_);
-    publish(ParticipantState::committed, {}, final_time_ns_);
-    status_->wait_for_acknowledgments(std::chrono::seconds(5));
+                 to_seconds(control_.final_time_ns()), rejected_);
+    control_.publish(ParticipantState::committed, -1, control_.final_time_ns());
+    control_.flush();
     return kExitOk;
   }
 
@@ -133,21 +132,10 @@ class LoggerService {
 
   std::string missing() const {
     for (const auto& [topic, c] : completeness_) {
-      std::string gap = c.missing(topic, final_time_ns_);
+      std::string gap = c.missing(topic, control_.final_time_ns());
       if (!gap.empty()) return gap;
     }
     return {};
-  }
-
-  void poll_control() {
-    control_->take_all([&](const RunControl& c, const SampleOrigin&) {
-      if (c.run_id() != args_.host.run_id) return;
-      if (c.command() == static_cast<int32_t>(RunCommand::stop)) final_time_ns_ = c.final_time_ns();
-      if (c.command() == static_cast<int32_t>(RunCommand::abort)) {
-        abort_ = true;
-        abort_reason_ = c.reason().c_str();
-      }
-    });
   }
 
   int finish_interrupted() {
@@ -157,32 +145,15 @@ class LoggerService {
     return kExitInterrupted;
   }
 
-  void publish(ParticipantState state, const std::string& message = {},
-               SimTimeNs time_ns = -1) {
-    ParticipantStatus status;
-    status.run_id(args_.host.run_id);
-    status.name(scenario_.logger.name);
-    status.role("logger");
-    status.state(static_cast<int32_t>(state));
-    status.last_step(-1);
-    status.last_sim_time_ns(time_ns);
-    status.message(message.substr(0, 255));
-    status_->write(status);
-  }
-
   const Scenario& scenario_;
   const ServiceArgs& args_;
   DdsParticipant dds_;
+  ControlChannel control_;
   Recorder recorder_;
   WaitSet waitset_;
-  std::unique_ptr<DdsWriter<ParticipantStatus>> status_;
-  std::unique_ptr<DdsReader<RunControl>> control_;
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   std::vector<std::function<void()>> drains_;
   std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
-  SimTimeNs final_time_ns_ = -1;
-  bool abort_ = false;
-  std::string abort_reason_;
   std::size_t rejected_ = 0;
 };
 

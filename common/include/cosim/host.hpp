@@ -40,6 +40,35 @@ void install_interrupt_handlers();
 /// How many readers/writers of a topic the scenario's built-in topology has.
 int expected_readers(const Scenario& scenario, const std::string& topic);
 
+/// A participant's side of the run control: its status out, the orchestrator's commands in.
+class ControlChannel {
+ public:
+  ControlChannel(DdsParticipant& dds, std::string run_id, std::string role, std::string name);
+
+  void publish(ParticipantState state, Step last_step = -1, SimTimeNs last_time_ns = -1,
+               const std::string& message = {});
+  /// Takes the commands that arrived (of this run only).
+  void poll();
+  void attach(WaitSet& waitset) { waitset.attach(*commands_); }
+  void flush() { status_->wait_for_acknowledgments(std::chrono::seconds(5)); }
+
+  bool started() const { return started_; }
+  bool stop_requested() const { return stop_; }
+  bool aborted() const { return abort_; }
+  SimTimeNs final_time_ns() const { return final_time_ns_; }
+  const std::string& abort_reason() const { return abort_reason_; }
+
+ private:
+  std::string run_id_, role_, name_;
+  std::unique_ptr<DdsWriter<ParticipantStatus>> status_;
+  std::unique_ptr<DdsReader<RunControl>> commands_;
+  bool started_ = false;
+  bool stop_ = false;
+  bool abort_ = false;
+  SimTimeNs final_time_ns_ = -1;
+  std::string abort_reason_;
+};
+
 class ParticipantHost {
  public:
   ParticipantHost(const Scenario& scenario, HostOptions options, std::string role,
@@ -91,10 +120,7 @@ class ParticipantHost {
   void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
               const std::function<bool()>& deliver);
   void drain_inputs();
-  void poll_control();
   std::string unmatched() const;
-  void publish_status(ParticipantState state, Step last_step, SimTimeNs last_time_ns,
-                      const std::string& message = {});
   bool wait_admitted();
   void flush_writers();
 
@@ -108,13 +134,7 @@ class ParticipantHost {
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   std::vector<std::function<void()>> drains_;
   std::vector<Expectation> expected_;
-  std::unique_ptr<DdsWriter<ParticipantStatus>> status_writer_;
-  std::unique_ptr<DdsReader<RunControl>> control_reader_;
-  bool started_ = false;
-  bool stop_ = false;
-  bool abort_ = false;
-  SimTimeNs final_time_ns_ = -1;
-  std::string abort_reason_;
+  ControlChannel control_;
 };
 
 /// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.

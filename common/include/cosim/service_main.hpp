@@ -26,4 +26,8 @@ int run_service(int argc, char** argv, const std::string& role,
                 const std::function<std::string(const Scenario&)>& name_of, const ServiceBody& body,
                 bool wants_db = false);
 
+/// Runs `body`; a bad scenario or argument becomes one line on stderr and exit code 2,
+/// any other error one log line and exit code 1.
+int run_reporting_errors(const std::function<int()>& body);
+
 }  // namespace cosim
