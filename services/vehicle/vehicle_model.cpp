@@ -33,17 +33,20 @@ VehicleForces VehicleModel::forces(const VehicleInputs& inputs) const {
   f.aero_drag_n = drag_n(v);                                                    // eq. 8
   const double rolling_max_n =
       inputs.rolling_coefficient * m * g * std::cos(inputs.slope_rad);         // eq. 7
+  const double driving_n = f.tractive_force_n - f.grade_resistance_n;
+  const bool held = v == 0.0 && std::abs(driving_n) <= rolling_max_n;
   if (v != 0.0) {
     f.rolling_resistance_n = rolling_max_n * sign(v);
   } else {
     // At rest: static friction holds the vehicle unless the other forces exceed it.
-    const double driving_n = f.tractive_force_n - f.grade_resistance_n;
-    f.rolling_resistance_n =
-        std::abs(driving_n) <= rolling_max_n ? driving_n : rolling_max_n * sign(driving_n);
+    f.rolling_resistance_n = held ? driving_n : rolling_max_n * sign(driving_n);
   }
-  // Eq. 14 (eq. 16 with the motor line; eq. 22 flat, eq. 23 downslope).
+  // Eq. 14 (eq. 16 with the motor line; eq. 22 flat, eq. 23 downslope). Held at rest the
+  // acceleration is exactly zero: F_t - (F_t - F_g) - F_g may round to +-1e-17.
   f.acceleration_mps2 =
-      (f.tractive_force_n - f.rolling_resistance_n - f.aero_drag_n - f.grade_resistance_n) / m;
+      held ? 0.0
+           : (f.tractive_force_n - f.rolling_resistance_n - f.aero_drag_n - f.grade_resistance_n) /
+                 m;
   f.inertia_force_n = m * f.acceleration_mps2;  // eq. 21
   return f;
 }

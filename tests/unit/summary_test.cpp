@@ -60,6 +60,15 @@ VehicleState vehicle_sample(Step step, double position_m) {
   return s;
 }
 
+/// Distance of eq. 20 while eq. 19 decelerates from `v` at mu g in steps of `h`, the last
+/// step cut where the speed reaches 0.
+double euler_coasting_distance(double v, double h) {
+  const double deceleration = kRolling * kGravity;
+  double distance = 0.0;
+  for (; v - deceleration * h > 0.0; v -= deceleration * h) distance += v * h;
+  return distance + v * (v / deceleration);
+}
+
 std::set<std::string> keys_of(const nlohmann::json& object) {
   std::set<std::string> keys;
   for (const auto& item : object.items()) keys.insert(item.key());
@@ -119,9 +128,9 @@ TEST(RunSummary, FlatFloorMatchesSection51AndTable2) {
   ASSERT_TRUE(s.deceleration_time_s.has_value());
   EXPECT_NEAR(*s.deceleration_time_s, 0.76, 0.01 * 0.76);
   EXPECT_NEAR(*s.deceleration_time_s, s.top_speed_mps / (kRolling * kGravity), 1e-3);
-  // Coasting at mu g from the cut-off speed: v^2 / (2 mu g).
-  EXPECT_NEAR(s.distance_m.deceleration,
-              s.top_speed_mps * s.top_speed_mps / (2.0 * kRolling * kGravity), 0.05);
+  // Coasting at mu g from the cut-off speed along eq. 19-20 (Euler's path, which lies a
+  // little beyond the exact v^2 / (2 mu g)).
+  EXPECT_NEAR(s.distance_m.deceleration, euler_coasting_distance(s.top_speed_mps, 0.2), 1e-9);
   EXPECT_NEAR(s.distance_m.total, powered_m + s.distance_m.deceleration, 1e-12);
   // At top speed the tractive force equals the rolling resistance, 1.6 N (Figure 3).
   EXPECT_NEAR(s.steady_state_forces_n.tractive, 1.6, 0.05);

@@ -3,12 +3,12 @@
 // directory, and the three real participants wired together in memory.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -88,12 +88,13 @@ class TempDir {
   TempDir() {
     static std::atomic<int> counter{0};
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string test_name =
+    std::string test_name =
         info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "test";
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    for (char& c : test_name) c = c == '/' ? '_' : c;  // parameterised names hold '/'
     path_ = std::filesystem::temp_directory_path() /
-            ("cosim_unit_" + test_name + "_" + std::to_string(stamp) + "_" +
+            ("cosim_unit_" + test_name + "_" + std::to_string(::getpid()) + "_" +
              std::to_string(counter++));
+    std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -120,10 +121,15 @@ class MemoryTopic final : public Sink<T> {
   void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
   void write(const T& sample) override {
     for (InputPort<T>* port : ports_) {
-      EXPECT_TRUE(port->deliver(sample.vehicle_id(), static_cast<Step>(sample.step()), sample));
+      const bool known =
+          port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
+      EXPECT_TRUE(known) << sample.vehicle_id().c_str();
     }
     written.push_back(sample);
-    if (recorder != nullptr) EXPECT_TRUE(recorder->record(sample));
+    if (recorder != nullptr) {
+      const bool inserted = recorder->record(sample);
+      EXPECT_TRUE(inserted) << "duplicate sample";
+    }
   }
 
   std::vector<T> written;

@@ -29,17 +29,17 @@ VehicleInputs powered_inputs(const VehicleModel& vehicle, double slope_rad) {
 
 VehicleInputs coasting_inputs(double slope_rad) { return {0.0, 0.0, slope_rad, kRolling}; }
 
-/// Speed after running powered from rest for `steps` steps of `h`.
-double speed_after(Integrator integrator, double h, int steps, double slope_rad = 0.0) {
+/// The vehicle after running powered on the flat floor from rest for 5 s in steps of `h`.
+VehicleModel after_5s(Integrator integrator, double h) {
   VehicleModel vehicle(paper_vehicle(integrator), paper_drivetrain());
-  for (int n = 0; n < steps; ++n) vehicle.step(powered_inputs(vehicle, slope_rad), h);
-  return vehicle.velocity_mps();
+  const long steps = std::lround(5.0 / h);
+  for (long n = 0; n < steps; ++n) vehicle.step(powered_inputs(vehicle, 0.0), h);
+  return vehicle;
 }
 
 /// |v_h(5 s) - v(5 s)| for a step of h.
 double error_at_5s(Integrator integrator, double h) {
-  const int steps = static_cast<int>(std::lround(5.0 / h));
-  return std::abs(speed_after(integrator, h, steps) - exact_speed(0.0, 5.0));
+  return std::abs(after_5s(integrator, h).velocity_mps() - exact_speed(0.0, 5.0));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -156,12 +156,16 @@ TEST(EulerVehicle, ErrorHalvesWhenTheStepHalves) {
 TEST(Rk4Vehicle, ConvergesToTheClosedFormAtFourthOrder) {
   // With the motor's slope continued inside the step, RK4 integrates eq. 16 itself: the
   // error at t = 5 s shrinks about 16x when the step halves.
-  const double coarse = error_at_5s(Integrator::rk4, 0.2);
-  const double fine = error_at_5s(Integrator::rk4, 0.1);
-  EXPECT_LT(coarse, 1e-4);
+  const double coarse = error_at_5s(Integrator::rk4, 0.1);
+  const double fine = error_at_5s(Integrator::rk4, 0.05);
+  EXPECT_LT(coarse, 1e-6);
   EXPECT_GT(coarse / fine, 14.0);
   EXPECT_LT(coarse / fine, 18.0);
-  EXPECT_LT(error_at_5s(Integrator::rk4, 0.01), 1e-9);
+  // And the distance: x(t) = v_max (t - tau (1 - exp(-t/tau))).
+  const VehicleModel vehicle = after_5s(Integrator::rk4, 0.01);
+  EXPECT_NEAR(vehicle.velocity_mps(), exact_speed(0.0, 5.0), 1e-9);
+  EXPECT_NEAR(vehicle.position_m(), top_speed(0.0) * (5.0 - kTau * (1.0 - std::exp(-5.0 / kTau))),
+              1e-9);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -211,7 +215,7 @@ INSTANTIATE_TEST_SUITE_P(
                       CoastCase{"FlatRk4", 0.0, Integrator::rk4},
                       CoastCase{"UpslopeRk4", kSlopeRad, Integrator::rk4},
                       CoastCase{"DownslopeRk4", -kSlopeRad, Integrator::rk4}),
-    [](const ::testing::TestParamInfo<CoastCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<CoastCase>& p) { return std::string(p.param.name); });
 
 TEST(VehicleAtRest, OnASlopeWithoutTorqueStaticFrictionBalancesTheGradeForce) {
   // tan 3 deg < 0.136: the rolling resistance (eq. 7) as static friction holds eq. 9.
@@ -227,6 +231,30 @@ TEST(VehicleAtRest, OnASlopeWithoutTorqueStaticFrictionBalancesTheGradeForce) {
     EXPECT_EQ(vehicle.velocity_mps(), 0.0);
     EXPECT_EQ(vehicle.position_m(), 0.0);
   }
+}
+
+TEST(VehicleAtRest, WithTooLittleTorqueToBreakAwayStaysExactlyAtRest) {
+  // Static friction (eq. 7 as the limit) balances F_t - F_g: a = 0 exactly, the vehicle
+  // neither creeps nor rolls back, whatever the rounding of F_t - (F_t - F_g) - F_g.
+  const DrivetrainConfig drivetrain = paper_drivetrain();
+  int cases = 0;
+  std::string moved;  // the cases that did not stay at rest
+  for (double slope : {0.0, kSlopeRad, -kSlopeRad}) {
+    for (int i = 1; i <= 100; ++i, ++cases) {
+      const double force_n = 0.01 * i;  // below the breakaway force on every floor
+      const VehicleInputs inputs{force_n * kWheelRadiusM / kGearRatio, 0.0, slope, kRolling};
+      VehicleModel vehicle(paper_vehicle(), drivetrain);
+      const VehicleStepOutputs out = vehicle.step(inputs, 0.2);
+      ASSERT_NEAR(out.forces.tractive_force_n, force_n, 1e-12);
+      if (out.forces.acceleration_mps2 != 0.0 || vehicle.velocity_mps() != 0.0) {
+        moved += "\n  slope " + std::to_string(slope) + " rad, F_t " + std::to_string(force_n) +
+                 " N: a = " + std::to_string(out.forces.acceleration_mps2 * 1e17) +
+                 "e-17, v after the step = " + std::to_string(vehicle.velocity_mps() * 1e17) +
+                 "e-17";
+      }
+    }
+  }
+  EXPECT_TRUE(moved.empty()) << "not held at rest in these of " << cases << " cases:" << moved;
 }
 
 TEST(VehicleAtRest, WithStallTorqueBreaksAwayForwards) {
