@@ -240,8 +240,10 @@ TEST(VehicleAtRest, WithTooLittleTorqueToBreakAwayStaysExactlyAtRest) {
   int cases = 0;
   std::string moved;  // the cases that did not stay at rest
   for (double slope : {0.0, kSlopeRad, -kSlopeRad}) {
-    for (int i = 1; i <= 100; ++i, ++cases) {
-      const double force_n = 0.01 * i;  // below the breakaway force on every floor
+    // Breakaway where F_t - m g sin(phi) exceeds mu m g cos(phi): 0.98 N on the downslope.
+    const double breakaway_n = kMassKg * kGravity * (kRolling * std::cos(slope) + std::sin(slope));
+    for (int i = 1; 0.01 * i < breakaway_n; ++i, ++cases) {
+      const double force_n = 0.01 * i;
       const VehicleInputs inputs{force_n * kWheelRadiusM / kGearRatio, 0.0, slope, kRolling};
       VehicleModel vehicle(paper_vehicle(), drivetrain);
       const VehicleStepOutputs out = vehicle.step(inputs, 0.2);
