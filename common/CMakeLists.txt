@@ -5,6 +5,7 @@ add_library(cosim_core STATIC
   src/logging.cpp
   src/recorder.cpp
   src/summary.cpp
+  src/recording.cpp
   src/lockstep.cpp
 )
 target_include_directories(cosim_core PUBLIC include ${PROJECT_SOURCE_DIR}/services)

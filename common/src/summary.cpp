@@ -1,11 +1,11 @@
 #include "cosim/summary.hpp"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
+
+#include "cosim/recording.hpp"
 
 namespace cosim {
 namespace {
@@ -16,59 +16,54 @@ struct Row {
   double tractive_n, rolling_n, grade_n;
 };
 
-class Database {
- public:
-  explicit Database(const std::string& path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      std::string message = path + ": " + sqlite3_errmsg(db_);
-      sqlite3_close(db_);
-      throw std::runtime_error(message);
-    }
+/// Reads the named columns of `table` for one vehicle, in step order.
+std::vector<std::vector<double>> numeric_columns(const Recording& recording,
+                                                 const std::string& table,
+                                                 const std::string& where,
+                                                 const std::vector<std::string>& wanted) {
+  const std::vector<std::string> columns = recording.columns(table);
+  std::vector<std::size_t> index;
+  for (const std::string& name : wanted) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    if (it == columns.end()) throw RecordingError(recording.path() + ": " + table + " has no " + name);
+    index.push_back(static_cast<std::size_t>(it - columns.begin()));
   }
-  ~Database() { sqlite3_close(db_); }
-  sqlite3_stmt* prepare(const std::string& sql) {
-    sqlite3_stmt* statement = nullptr;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement, nullptr) != SQLITE_OK) {
-      throw std::runtime_error(std::string("run.db: ") + sqlite3_errmsg(db_));
-    }
-    return statement;
-  }
+  std::vector<std::vector<double>> rows;
+  recording.for_each_row(
+      table,
+      [&](const std::vector<CellValue>& values) {
+        std::vector<double> row;
+        for (std::size_t i : index) {
+          row.push_back(std::holds_alternative<double>(values[i])
+                            ? std::get<double>(values[i])
+                            : static_cast<double>(std::get<std::int64_t>(values[i])));
+        }
+        rows.push_back(std::move(row));
+      },
+      where);
+  return rows;
+}
 
- private:
-  sqlite3* db_ = nullptr;
-};
-
-std::vector<Row> vehicle_rows(Database& db, const std::string& vehicle_id) {
-  sqlite3_stmt* s = db.prepare(
-      "SELECT sim_time_ns, position_m, velocity_mps, acceleration_mps2, tractive_force_n, "
-      "rolling_resistance_n, grade_resistance_n FROM vehicle_state WHERE vehicle_id = ? "
-      "ORDER BY step");
-  sqlite3_bind_text(s, 1, vehicle_id.c_str(), -1, SQLITE_TRANSIENT);
+std::vector<Row> vehicle_rows(const Recording& recording, const std::string& vehicle_id) {
   std::vector<Row> rows;
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    rows.push_back({sqlite3_column_int64(s, 0), sqlite3_column_double(s, 1),
-                    sqlite3_column_double(s, 2), sqlite3_column_double(s, 3),
-                    sqlite3_column_double(s, 4), sqlite3_column_double(s, 5),
-                    sqlite3_column_double(s, 6)});
+  for (const auto& r : numeric_columns(recording, "vehicle_state", "vehicle_id = '" + vehicle_id + "'",
+                                       {"sim_time_ns", "position_m", "velocity_mps",
+                                        "acceleration_mps2", "tractive_force_n",
+                                        "rolling_resistance_n", "grade_resistance_n"})) {
+    rows.push_back({static_cast<SimTimeNs>(r[0]), r[1], r[2], r[3], r[4], r[5], r[6]});
   }
-  sqlite3_finalize(s);
   return rows;
 }
 
 /// (slope_rad, rolling_coefficient) of the terrain sample holding at `time_ns`.
-std::pair<double, double> floor_at(Database& db, const std::string& vehicle_id,
+std::pair<double, double> floor_at(const Recording& recording, const std::string& vehicle_id,
                                    SimTimeNs time_ns) {
-  sqlite3_stmt* s = db.prepare(
-      "SELECT slope_rad, rolling_coefficient FROM terrain_state WHERE vehicle_id = ? AND "
-      "sim_time_ns <= ? ORDER BY step DESC LIMIT 1");
-  sqlite3_bind_text(s, 1, vehicle_id.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_int64(s, 2, time_ns);
-  std::pair<double, double> floor{0.0, 0.0};
-  if (sqlite3_step(s) == SQLITE_ROW) {
-    floor = {sqlite3_column_double(s, 0), sqlite3_column_double(s, 1)};
-  }
-  sqlite3_finalize(s);
-  return floor;
+  const auto rows = numeric_columns(
+      recording, "terrain_state",
+      "vehicle_id = '" + vehicle_id + "' AND sim_time_ns <= " + std::to_string(time_ns),
+      {"slope_rad", "rolling_coefficient"});
+  if (rows.empty()) return {0.0, 0.0};
+  return {rows.back()[0], rows.back()[1]};
 }
 
 /// Position at `time_ns` on the Euler path: x_k + v_k (t - t_k) from the last step before.
@@ -143,7 +138,7 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
 }  // namespace
 
 RunSummary summarize_recording(const std::string& db_path, const Scenario& scenario) {
-  Database db(db_path);
+  const Recording db(db_path);
   RunSummary summary;
   summary.scenario = scenario.name;
   SimTimeNs final_time_ns = 0;

@@ -25,7 +25,4 @@ int run_scenarios(const RunOptions& options);
 int run_distributed(const Scenario& scenario, const std::string& db_path,
                     const RunOptions& options, int domain_id);
 
-/// The results table of one run beside the scenario's reference values.
-std::string results_table(const Scenario& scenario, const RunSummary& summary);
-
 }  // namespace cosim

@@ -49,6 +49,8 @@ struct PaperFloor {
   double paper_convention_deceleration_s;  ///< < 0: the paper's figure is not reproducible
 };
 
+void PrintTo(const PaperFloor& floor, std::ostream* out) { *out << floor.file; }
+
 class PaperFloorRun : public ::testing::TestWithParam<PaperFloor> {};
 
 TEST_P(PaperFloorRun, DistributedRunMatchesInProcessBitForBitAndThePaper) {
