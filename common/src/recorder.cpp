@@ -26,7 +26,7 @@ std::string create_table_sql(const std::string& table) {
     void operator()(const char* c, double) { add(c, "REAL"); }
     void operator()(const char* c, std::string_view) { add(c, "TEXT"); }
   };
-  TopicTraits<T>::visit(T{}, Declare{sql});
+  visit_sample(T{}, Declare{sql});
   return sql + "PRIMARY KEY (step, vehicle_id)) WITHOUT ROWID";
 }
 
@@ -70,12 +70,12 @@ bool RowInserter::insert() {
 
 std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
   return {
-      {TopicTraits<VehicleKinematics>::topic, "cosim::VehicleKinematics", s.vehicle.name,
+      {TopicTraits<VehicleKinematics>::topic, TopicTraits<VehicleKinematics>::type_name, s.vehicle.name,
        s.vehicle.period_ns},
-      {TopicTraits<MotorState>::topic, "cosim::MotorState", s.motor.name, s.motor.period_ns},
-      {TopicTraits<TerrainState>::topic, "cosim::TerrainState", s.terrain.name,
+      {TopicTraits<MotorState>::topic, TopicTraits<MotorState>::type_name, s.motor.name, s.motor.period_ns},
+      {TopicTraits<TerrainState>::topic, TopicTraits<TerrainState>::type_name, s.terrain.name,
        s.terrain.period_ns},
-      {TopicTraits<VehicleState>::topic, "cosim::VehicleState", s.vehicle.name,
+      {TopicTraits<VehicleState>::topic, TopicTraits<VehicleState>::type_name, s.vehicle.name,
        s.vehicle.period_ns},
   };
 }

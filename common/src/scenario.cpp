@@ -231,6 +231,7 @@ class Section {
   /// Dotted path of `key` ("motor.period_ms"; just the key in the root map).
   std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   int line() const { return line_; }
+  const std::string& file() const { return *file_; }
   bool has(const std::string& key) const { return find(key) != nullptr; }
 
   /// Those of `keys` that are present, in file order.
@@ -362,7 +363,7 @@ const std::vector<std::string> kElectricalKeys{
     "armature_resistance_ohm", "torque_constant_nm_per_a", "back_emf_constant_v_per_radps"};
 const std::vector<std::string> kMotorKeys = concat({kIdentityKeys,
                                                     kPeriodKeys,
-                                                    {"model", "armature_inductance_h"},
+                                                    {"model", "armature_inductance_h", "replay"},
                                                     kWheelForm,
                                                     kShaftForm,
                                                     kElectricalKeys});
@@ -371,7 +372,8 @@ const std::vector<std::string> kVehicleKeys =
             kPeriodKeys,
             {"mass_kg", "gravity_mps2", "air_density_kgpm3", "frontal_area_m2", "drag_coefficient",
              "integrator", "initial_position_m", "initial_velocity_mps"}});
-const std::vector<std::string> kTerrainKeys = concat({kIdentityKeys, kPeriodKeys, {"segments"}});
+const std::vector<std::string> kTerrainKeys =
+    concat({kIdentityKeys, kPeriodKeys, {"segments", "replay"}});
 const std::vector<std::string> kSegmentKeys{"start_m", "slope_deg", "slope_rad",
                                             "rolling_coefficient"};
 const std::vector<std::string> kLoggerKeys =
@@ -413,11 +415,28 @@ Where where(const Section& s, const std::string& key) {
                     : Where{s.path(key), s.line(), false};
 }
 
-/// implementation and name, common to every participant.
-Participant read_identity(const Section& s, std::string& implementation, std::string& name) {
+/// implementation and name, common to every participant. `replay_path` is null for roles
+/// that cannot be replayed.
+Participant read_identity(const Section& s, std::string& implementation, std::string& name,
+                          std::string* replay_path = nullptr) {
   implementation = s.text("implementation", implementation);
-  if (implementation != "builtin")
-    s.fail("implementation", ticked(implementation) + " is not supported yet (only `builtin` is)");
+  const bool can_replay = replay_path != nullptr;
+  if (can_replay && s.has("replay")) {
+    if (s.has("implementation") && implementation != "replay")
+      s.fail("implementation", "must be `replay` (or absent) with " + ticked(s.path("replay")));
+    implementation = "replay";
+    const std::filesystem::path given = s.get("replay").text();
+    const std::filesystem::path resolved =
+        given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
+    if (!std::filesystem::is_regular_file(resolved))
+      s.fail("replay", "no such recording: " + resolved.string());
+    *replay_path = resolved.string();
+  } else if (implementation == "replay") {
+    s.fail("implementation", can_replay ? "`replay` needs " + ticked(s.path("replay")) + ": PATH"
+                                        : "this role cannot be replayed");
+  }
+  if (implementation != "builtin" && implementation != "replay")
+    s.fail("implementation", ticked(implementation) + " is not supported yet (`builtin` or `replay`)");
   if (s.has("name")) name = s.get("name").identifier(63);
   Participant who;
   who.name = name;
@@ -524,13 +543,16 @@ void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m
 MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double supply_voltage_v,
                        std::vector<Participant>& participants) {
   MotorConfig m;
-  Participant who = read_identity(s, m.implementation, m.name);
+  Participant who = read_identity(s, m.implementation, m.name, &m.replay_path);
   read_period(s, m.period_ns, who);
   participants.push_back(who);
   m.rated_voltage_v = supply_voltage_v;
   m.model = s.choice<MotorModelKind>(
       "model", m.model,
       {{"quasi_static", MotorModelKind::quasi_static}, {"dynamic", MotorModelKind::dynamic}});
+  if (m.implementation == "replay") {
+    return m;  // the recording stands in for the model: no torque line needed
+  }
   if (m.model == MotorModelKind::dynamic) {
     read_electrical(s, d, m);
   } else {
@@ -589,7 +611,7 @@ std::vector<FloorSegment> read_segments(const Section& terrain) {
 
 TerrainConfig read_terrain(const Section& s, std::vector<Participant>& participants) {
   TerrainConfig t;
-  Participant who = read_identity(s, t.implementation, t.name);
+  Participant who = read_identity(s, t.implementation, t.name, &t.replay_path);
   read_period(s, t.period_ns, who);
   participants.push_back(who);
   if (s.has("segments")) t.segments = read_segments(s);

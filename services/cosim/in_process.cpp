@@ -47,14 +47,16 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   LocalTopic<TerrainState> terrain_state(recorder.get());
 
   VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
-  MotorParticipant motor(scenario, motor_state);
-  TerrainParticipant terrain(scenario, terrain_state);
-  kinematics.subscribe(motor.kinematics);
-  kinematics.subscribe(terrain.kinematics);
+  InputPort<VehicleKinematics>* motor_kinematics = nullptr;
+  InputPort<VehicleKinematics>* terrain_kinematics = nullptr;
+  auto motor = make_motor_participant(scenario, motor_state, motor_kinematics);
+  auto terrain = make_terrain_participant(scenario, terrain_state, terrain_kinematics);
+  kinematics.subscribe(*motor_kinematics);
+  kinematics.subscribe(*terrain_kinematics);
   motor_state.subscribe(vehicle.motor);
   terrain_state.subscribe(vehicle.terrain);
 
-  std::vector<SteppedParticipant*> participants{&vehicle, &motor, &terrain};
+  std::vector<SteppedParticipant*> participants{&vehicle, motor.get(), terrain.get()};
   std::vector<LockstepRunner> runners;
   for (SteppedParticipant* p : participants) {
     runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));

@@ -6,7 +6,9 @@
 // `committed`; only then does the orchestrator end the run.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <deque>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -35,6 +37,12 @@ class Completeness {
       if (*extra.begin() == it->second) ++it->second;
       extra.erase(extra.begin());
     }
+  }
+  /// The latest instant up to which every vehicle's steps are all held (-1: none).
+  SimTimeNs complete_through_ns() const {
+    Step next = std::numeric_limits<Step>::max();
+    for (const auto& entry : next_) next = std::min(next, entry.second);
+    return next == 0 ? -1 : (next - 1) * period_ns_;
   }
   /// "" when every step up to final_time_ns is held, else the first gap.
   std::string missing(const std::string& topic, SimTimeNs final_time_ns) const {
@@ -84,7 +92,7 @@ class LoggerService {
       for (auto& drain : drains_) drain();
       control_.poll();
       if (control_.aborted()) {
-        recorder_.finish(recorder_.committed_time_ns(), "aborted: " + control_.abort_reason());
+        recorder_.finish(complete_through_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
       }
       if (interrupt_requested()) return finish_interrupted();
@@ -138,10 +146,18 @@ class LoggerService {
     return {};
   }
 
+  /// The instant up to which every topic holds every step: a recording cut there is
+  /// complete and has no gaps.
+  SimTimeNs complete_through_ns() const {
+    SimTimeNs through = std::numeric_limits<SimTimeNs>::max();
+    for (const auto& entry : completeness_) through = std::min(through, entry.second.complete_through_ns());
+    return through;
+  }
+
   int finish_interrupted() {
-    recorder_.finish(recorder_.committed_time_ns(), "interrupted");
-    spdlog::warn("interrupted; recording closed at t = {} s",
-                 to_seconds(recorder_.committed_time_ns()));
+    const SimTimeNs through = complete_through_ns();
+    recorder_.finish(through, "interrupted");
+    spdlog::warn("interrupted; recording complete up to t = {} s", to_seconds(through));
     return kExitInterrupted;
   }
 

@@ -8,8 +8,9 @@ int main(int argc, char** argv) {
       argc, argv, "motor", [](const Scenario& s) { return s.motor.name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "motor", s.motor.name);
-        MotorParticipant motor(s, host.output<MotorState>());
-        host.input(motor.kinematics);
-        return host.run(motor);
+        InputPort<VehicleKinematics>* kinematics = nullptr;
+        auto motor = make_motor_participant(s, host.output<MotorState>(), kinematics);
+        host.input(*kinematics);
+        return host.run(*motor);
       });
 }

@@ -28,6 +28,7 @@ struct DrivetrainConfig {
 struct MotorConfig {
   std::string implementation = "builtin";
   std::string name = "motor";
+  std::string replay_path;  ///< implementation "replay": the recording that stands in
   MotorModelKind model = MotorModelKind::quasi_static;
   SimTimeNs period_ns = 200'000'000;
   double stall_torque_nm = 0.0;             ///< T_stall at the rated supply voltage

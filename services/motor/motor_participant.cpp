@@ -1,5 +1,7 @@
 #include "motor/motor_participant.hpp"
 
+#include "cosim/replay.hpp"
+
 namespace cosim {
 
 MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& out)
@@ -35,6 +37,21 @@ StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
   }
   kinematics.release_before(time_ns + config_.period_ns);
   return StepResult::running;
+}
+
+std::unique_ptr<SteppedParticipant> make_motor_participant(
+    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics) {
+  const auto& config = scenario.motor;
+  if (config.implementation == "replay") {
+    auto replay = std::make_unique<ReplayParticipant<MotorState, VehicleKinematics>>(
+        "motor", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
+        scenario.vehicle_ids, out);
+    kinematics = &replay->gate;
+    return replay;
+  }
+  auto live = std::make_unique<MotorParticipant>(scenario, out);
+  kinematics = &live->kinematics;
+  return live;
 }
 
 }  // namespace cosim

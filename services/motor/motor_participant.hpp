@@ -32,4 +32,9 @@ class MotorParticipant final : public SteppedParticipant {
   Sink<MotorState>& out_;
 };
 
+/// The motor role as the scenario configures it: the built-in model, or a replay of a
+/// recording (`motor.replay`). `kinematics` is set to the input port the host must feed.
+std::unique_ptr<SteppedParticipant> make_motor_participant(
+    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics);
+
 }  // namespace cosim

@@ -8,8 +8,9 @@ int main(int argc, char** argv) {
       argc, argv, "terrain", [](const Scenario& s) { return s.terrain.name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "terrain", s.terrain.name);
-        TerrainParticipant terrain(s, host.output<TerrainState>());
-        host.input(terrain.kinematics);
-        return host.run(terrain);
+        InputPort<VehicleKinematics>* kinematics = nullptr;
+        auto terrain = make_terrain_participant(s, host.output<TerrainState>(), kinematics);
+        host.input(*kinematics);
+        return host.run(*terrain);
       });
 }

@@ -17,6 +17,7 @@ struct FloorSegment {
 struct TerrainConfig {
   std::string implementation = "builtin";
   std::string name = "terrain";
+  std::string replay_path;  ///< implementation "replay": the recording that stands in
   SimTimeNs period_ns = 200'000'000;
   std::vector<FloorSegment> segments{FloorSegment{}};  ///< sorted, first starts at 0
 };

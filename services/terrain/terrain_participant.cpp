@@ -1,5 +1,7 @@
 #include "terrain/terrain_participant.hpp"
 
+#include "cosim/replay.hpp"
+
 namespace cosim {
 
 TerrainParticipant::TerrainParticipant(const Scenario& scenario, Sink<TerrainState>& out)
@@ -27,6 +29,21 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
   }
   kinematics.release_before(time_ns + config_.period_ns);
   return StepResult::running;
+}
+
+std::unique_ptr<SteppedParticipant> make_terrain_participant(
+    const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
+  const auto& config = scenario.terrain;
+  if (config.implementation == "replay") {
+    auto replay = std::make_unique<ReplayParticipant<TerrainState, VehicleKinematics>>(
+        "terrain", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
+        scenario.vehicle_ids, out);
+    kinematics = &replay->gate;
+    return replay;
+  }
+  auto live = std::make_unique<TerrainParticipant>(scenario, out);
+  kinematics = &live->kinematics;
+  return live;
 }
 
 }  // namespace cosim

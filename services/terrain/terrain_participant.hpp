@@ -1,6 +1,7 @@
 #pragma once
 // The terrain in lockstep: vehicle positions from vehicle_kinematics in, the floor under
 // each vehicle (terrain_state) out.
+#include <memory>
 #include <vector>
 
 #include "cosim/lockstep.hpp"
@@ -29,5 +30,10 @@ class TerrainParticipant final : public SteppedParticipant {
   std::vector<std::string> vehicle_ids_;
   Sink<TerrainState>& out_;
 };
+
+/// The terrain role as the scenario configures it: the built-in model, or a replay of a
+/// recording (`terrain.replay`). `kinematics` is set to the input port the host must feed.
+std::unique_ptr<SteppedParticipant> make_terrain_participant(
+    const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics);
 
 }  // namespace cosim

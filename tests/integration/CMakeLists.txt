@@ -2,9 +2,10 @@
 # shared memory). Every test uses its own DDS domain, so `ctest -j` stays correct.
 add_executable(cosim_integration_tests
   run_test.cpp
+  replay_test.cpp
   process.cpp
 )
-target_link_libraries(cosim_integration_tests PRIVATE cosim_core GTest::gtest_main)
+target_link_libraries(cosim_integration_tests PRIVATE cosim_core SQLite::SQLite3 GTest::gtest_main)
 target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

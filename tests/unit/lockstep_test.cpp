@@ -230,7 +230,7 @@ std::vector<double> doubles_of(const std::vector<VehicleState>& samples) {
     void operator()(const char*, std::string_view) {}
   };
   std::vector<double> out;
-  for (const VehicleState& s : samples) TopicTraits<VehicleState>::visit(s, Collect{out});
+  for (const VehicleState& s : samples) visit_sample(s, Collect{out});
   return out;
 }
 

@@ -153,7 +153,7 @@ std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs pro
       if (problem.empty() && !std::isfinite(value)) problem = std::string(column) + " is not finite";
     }
   };
-  TopicTraits<T>::visit(sample, Check{problem});
+  visit_sample(sample, Check{problem});
   return problem;
 }
 

@@ -55,7 +55,7 @@ std::vector<std::string> topic_columns() {
     void operator()(const char* c, double) { out.emplace_back(c); }
     void operator()(const char* c, std::string_view) { out.emplace_back(c); }
   };
-  TopicTraits<T>::visit(T{}, Collect{columns});
+  visit_sample(T{}, Collect{columns});
   return columns;
 }
 
@@ -79,7 +79,7 @@ class Recorder {
   template <class T>
   bool record(const T& sample) {
     RowInserter& inserter = *inserters_[index_of<T>()];
-    TopicTraits<T>::visit(sample, inserter);
+    visit_sample(sample, inserter);
     const bool inserted = inserter.insert();
     note_pending(static_cast<SimTimeNs>(sample.sim_time_ns()));
     return inserted;

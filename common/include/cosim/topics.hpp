@@ -16,19 +16,16 @@ namespace cosim {
 template <class T>
 struct TopicTraits;
 
-// Each traits type gives the topic name and visits every field as (column, value), in
-// IDL order. `visit` accepts std::string_view, std::int64_t and double values.
-#define COSIM_STEP_HEADER(visitor, sample)                                     \
-  visitor("step", static_cast<std::int64_t>(sample.step()));                   \
-  visitor("sim_time_ns", static_cast<std::int64_t>(sample.sim_time_ns()));     \
-  visitor("vehicle_id", std::string_view(sample.vehicle_id().c_str()))
+// Each traits type gives the topic and DDS type names, and `fields(sample, visitor)`
+// calls visitor(column, field) for every field after the step header, in IDL order. With
+// a const sample the visitor gets values, with a mutable one references (to assign).
 
 template <>
 struct TopicTraits<MotorState> {
   static constexpr const char* topic = "motor_state";
-  template <class Visitor>
-  static void visit(const MotorState& s, Visitor&& v) {
-    COSIM_STEP_HEADER(v, s);
+  static constexpr const char* type_name = "cosim::MotorState";
+  template <class Sample, class Visitor>
+  static void fields(Sample& s, Visitor&& v) {
     v("shaft_torque_nm", s.shaft_torque_nm());
     v("shaft_speed_radps", s.shaft_speed_radps());
     v("current_a", s.current_a());
@@ -40,9 +37,9 @@ struct TopicTraits<MotorState> {
 template <>
 struct TopicTraits<TerrainState> {
   static constexpr const char* topic = "terrain_state";
-  template <class Visitor>
-  static void visit(const TerrainState& s, Visitor&& v) {
-    COSIM_STEP_HEADER(v, s);
+  static constexpr const char* type_name = "cosim::TerrainState";
+  template <class Sample, class Visitor>
+  static void fields(Sample& s, Visitor&& v) {
     v("slope_rad", s.slope_rad());
     v("rolling_coefficient", s.rolling_coefficient());
   }
@@ -51,9 +48,9 @@ struct TopicTraits<TerrainState> {
 template <>
 struct TopicTraits<VehicleKinematics> {
   static constexpr const char* topic = "vehicle_kinematics";
-  template <class Visitor>
-  static void visit(const VehicleKinematics& s, Visitor&& v) {
-    COSIM_STEP_HEADER(v, s);
+  static constexpr const char* type_name = "cosim::VehicleKinematics";
+  template <class Sample, class Visitor>
+  static void fields(Sample& s, Visitor&& v) {
     v("position_m", s.position_m());
     v("velocity_mps", s.velocity_mps());
     v("shaft_speed_radps", s.shaft_speed_radps());
@@ -63,9 +60,9 @@ struct TopicTraits<VehicleKinematics> {
 template <>
 struct TopicTraits<VehicleState> {
   static constexpr const char* topic = "vehicle_state";
-  template <class Visitor>
-  static void visit(const VehicleState& s, Visitor&& v) {
-    COSIM_STEP_HEADER(v, s);
+  static constexpr const char* type_name = "cosim::VehicleState";
+  template <class Sample, class Visitor>
+  static void fields(Sample& s, Visitor&& v) {
     v("position_m", s.position_m());
     v("velocity_mps", s.velocity_mps());
     v("acceleration_mps2", s.acceleration_mps2());
@@ -77,7 +74,15 @@ struct TopicTraits<VehicleState> {
   }
 };
 
-#undef COSIM_STEP_HEADER
+/// Visits every column of a step sample, header first: (column, value) with
+/// std::int64_t, std::string_view or double values.
+template <class T, class Visitor>
+void visit_sample(const T& s, Visitor&& v) {
+  v("step", static_cast<std::int64_t>(s.step()));
+  v("sim_time_ns", static_cast<std::int64_t>(s.sim_time_ns()));
+  v("vehicle_id", std::string_view(s.vehicle_id().c_str()));
+  TopicTraits<T>::fields(s, v);
+}
 
 /// Control topics (not recorded as step tables).
 inline constexpr const char* kParticipantStatusTopic = "participant_status";

@@ -1,0 +1,115 @@
+#pragma once
+// Replay: a recorded participant stands in for a live one. It publishes the recorded
+// samples of its topic step by step, in lockstep: step n is published only once the
+// inputs the live participant would have needed for step n exist, so the run's order of
+// events is the live run's and the consumers see exactly the recorded values.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cosim/lockstep.hpp"
+#include "cosim/recording.hpp"
+#include "cosim/topics.hpp"
+
+namespace cosim {
+
+/// Every recorded sample of topic T, by vehicle and step.
+template <class T>
+class RecordedTopic {
+ public:
+  RecordedTopic(const Recording& recording, const std::vector<std::string>& vehicle_ids)
+      : path_(recording.path()), period_ns_(recording.topic(TopicTraits<T>::topic).period_ns) {
+    std::map<std::string, std::size_t> index;
+    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index[vehicle_ids[i]] = i;
+    samples_.resize(vehicle_ids.size());
+    const std::vector<std::string> columns = recording.columns(TopicTraits<T>::topic);
+    recording.for_each_row(TopicTraits<T>::topic, [&](const std::vector<CellValue>& row) {
+      const T sample = from_row(columns, row);
+      auto it = index.find(sample.vehicle_id().c_str());
+      if (it != index.end()) samples_[it->second][static_cast<Step>(sample.step())] = sample;
+    });
+  }
+
+  SimTimeNs period_ns() const { return period_ns_; }
+  const T* find(std::size_t vehicle, Step step) const {
+    auto it = samples_[vehicle].find(step);
+    return it == samples_[vehicle].end() ? nullptr : &it->second;
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  static T from_row(const std::vector<std::string>& columns, const std::vector<CellValue>& row) {
+    auto value = [&](const char* column) -> const CellValue& {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (columns[c] == column) return row[c];
+      }
+      throw RecordingError(std::string(TopicTraits<T>::topic) + ": no column " + column);
+    };
+    T sample;
+    sample.step(static_cast<std::uint64_t>(std::get<std::int64_t>(value("step"))));
+    sample.sim_time_ns(std::get<std::int64_t>(value("sim_time_ns")));
+    sample.vehicle_id(std::get<std::string>(value("vehicle_id")));
+    TopicTraits<T>::fields(sample, [&](const char* column, double& field) {
+      field = std::get<double>(value(column));
+    });
+    return sample;
+  }
+
+  std::string path_;
+  SimTimeNs period_ns_;
+  std::vector<std::map<Step, T>> samples_;
+};
+
+/// Plays role `role` from a recording: publishes topic Output, gated by input topic Gate.
+template <class Output, class Gate>
+class ReplayParticipant final : public SteppedParticipant {
+ public:
+  ReplayParticipant(std::string role, std::string name, const std::string& recording_path,
+                    SimTimeNs period_ns, SimTimeNs gate_period_ns,
+                    const std::vector<std::string>& vehicle_ids, Sink<Output>& out)
+      : gate(TopicTraits<Gate>::topic, gate_period_ns, vehicle_ids),
+        role_(std::move(role)),
+        name_(std::move(name)),
+        vehicle_ids_(vehicle_ids),
+        recorded_(Recording(recording_path), vehicle_ids),
+        out_(out) {
+    if (recorded_.period_ns() != period_ns) {
+      throw RecordingError(recording_path + ": " + TopicTraits<Output>::topic + " was recorded every " +
+                           std::to_string(recorded_.period_ns()) + " ns, but the scenario's " +
+                           role_ + " period is " + std::to_string(period_ns) + " ns");
+    }
+    period_ns_ = period_ns;
+  }
+
+  const std::string& role() const override { return role_; }
+  const std::string& name() const override { return name_; }
+  SimTimeNs period_ns() const override { return period_ns_; }
+  std::string missing_inputs(SimTimeNs time_ns) const override {
+    return gate.missing_at(time_ns, vehicle_ids_);
+  }
+  StepResult step(Step n, SimTimeNs time_ns) override {
+    for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+      const Output* sample = recorded_.find(i, n);
+      if (sample == nullptr) {
+        throw RecordingError("replay of " + std::string(TopicTraits<Output>::topic) + " from " +
+                             recorded_.path() + ": step " + std::to_string(n) + " for " +
+                             vehicle_ids_[i] + " is not in the recording");
+      }
+      out_.write(*sample);
+    }
+    gate.release_before(time_ns + period_ns_);
+    return StepResult::running;
+  }
+
+  InputPort<Gate> gate;
+
+ private:
+  std::string role_;
+  std::string name_;
+  std::vector<std::string> vehicle_ids_;
+  RecordedTopic<Output> recorded_;
+  SimTimeNs period_ns_ = 0;
+  Sink<Output>& out_;
+};
+
+}  // namespace cosim
