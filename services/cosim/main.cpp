@@ -1,10 +1,11 @@
-// cosim: the command line. `cosim run` runs scenarios (docs in README.md).
+// cosim: the command line: run scenarios; inspect, export and replay recordings (README.md).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "cosim/host.hpp"
+#include "cosim/inspect.hpp"
 #include "cosim/launcher.hpp"
 #include "cosim/logging.hpp"
 #include "cosim/service_main.hpp"
@@ -32,6 +33,32 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--service-log-level", run.service_log_level,
                       std::string("log level of the participant processes: ") + kLogLevels);
 
+  std::string info_db;
+  CLI::App* info_cmd = app.add_subcommand("info", "describe a recording (run.db)");
+  info_cmd->add_option("recording", info_db, "run.db")->required();
+
+  ExportOptions export_options;
+  CLI::App* export_cmd = app.add_subcommand("export", "write one recorded topic as CSV or JSON lines");
+  export_cmd->add_option("recording", export_options.db_path, "run.db")->required();
+  export_cmd->add_option("--topic", export_options.topic, "topic (table) to export")->required();
+  export_cmd->add_option("--format", export_options.format, "csv (default) or json (JSON lines)");
+  export_cmd->add_option("--out", export_options.out_path, "file to write (default: stdout)");
+
+  ReplayOptions replay_options;
+  CLI::App* replay_cmd =
+      app.add_subcommand("replay", "publish recorded topics into a live DDS domain");
+  replay_cmd->add_option("recording", replay_options.db_path, "run.db")->required();
+  replay_cmd->add_option("--topics", replay_options.topics, "topics to publish (default: all)")
+      ->delimiter(',');
+  replay_cmd->add_option("--domain", replay_options.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, 232));
+  replay_cmd->add_option("--realtime-factor", replay_options.realtime_factor,
+                         "pace against the wall clock (default: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
+  replay_cmd->add_option("--wait-for-readers", replay_options.wait_for_readers_s,
+                         "seconds to wait for a reader of each topic")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,6 +67,9 @@ int main(int argc, char** argv) {
   return run_reporting_errors([&] {
     setup_logging("cosim", "launcher", run.log_level);
     install_interrupt_handlers();
+    if (*info_cmd) return print_recording_info(info_db);
+    if (*export_cmd) return export_topic(export_options);
+    if (*replay_cmd) return replay_to_domain(replay_options);
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });
 }

@@ -3,9 +3,10 @@
 add_executable(cosim_integration_tests
   run_test.cpp
   replay_test.cpp
+  inspect_test.cpp
   process.cpp
 )
-target_link_libraries(cosim_integration_tests PRIVATE cosim_core SQLite::SQLite3 GTest::gtest_main)
+target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)
 target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,6 +13,34 @@
 
 namespace cosim {
 
+/// One row of a topic table (columns as Recording::columns gives them) as a sample.
+template <class T>
+T sample_from_row(const std::vector<std::string>& columns, const std::vector<CellValue>& row) {
+  auto value = [&](const char* column) -> const CellValue& {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c] == column) return row[c];
+    }
+    throw RecordingError(std::string(TopicTraits<T>::topic) + ": no column " + column);
+  };
+  T sample;
+  sample.step(static_cast<std::uint64_t>(std::get<std::int64_t>(value("step"))));
+  sample.sim_time_ns(std::get<std::int64_t>(value("sim_time_ns")));
+  sample.vehicle_id(std::get<std::string>(value("vehicle_id")));
+  TopicTraits<T>::fields(sample, [&](const char* column, double& field) {
+    field = std::get<double>(value(column));
+  });
+  return sample;
+}
+
+/// Calls `on_sample` for every recorded sample of topic T, in (step, vehicle) order.
+template <class T, class F>
+void for_each_recorded(const Recording& recording, F&& on_sample) {
+  const std::vector<std::string> columns = recording.columns(TopicTraits<T>::topic);
+  recording.for_each_row(TopicTraits<T>::topic, [&](const std::vector<CellValue>& row) {
+    on_sample(sample_from_row<T>(columns, row));
+  });
+}
+
 /// Every recorded sample of topic T, by vehicle and step.
 template <class T>
 class RecordedTopic {
@@ -22,9 +50,7 @@ class RecordedTopic {
     std::map<std::string, std::size_t> index;
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index[vehicle_ids[i]] = i;
     samples_.resize(vehicle_ids.size());
-    const std::vector<std::string> columns = recording.columns(TopicTraits<T>::topic);
-    recording.for_each_row(TopicTraits<T>::topic, [&](const std::vector<CellValue>& row) {
-      const T sample = from_row(columns, row);
+    for_each_recorded<T>(recording, [&](const T& sample) {
       auto it = index.find(sample.vehicle_id().c_str());
       if (it != index.end()) samples_[it->second][static_cast<Step>(sample.step())] = sample;
     });
@@ -38,23 +64,6 @@ class RecordedTopic {
   const std::string& path() const { return path_; }
 
  private:
-  static T from_row(const std::vector<std::string>& columns, const std::vector<CellValue>& row) {
-    auto value = [&](const char* column) -> const CellValue& {
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        if (columns[c] == column) return row[c];
-      }
-      throw RecordingError(std::string(TopicTraits<T>::topic) + ": no column " + column);
-    };
-    T sample;
-    sample.step(static_cast<std::uint64_t>(std::get<std::int64_t>(value("step"))));
-    sample.sim_time_ns(std::get<std::int64_t>(value("sim_time_ns")));
-    sample.vehicle_id(std::get<std::string>(value("vehicle_id")));
-    TopicTraits<T>::fields(sample, [&](const char* column, double& field) {
-      field = std::get<double>(value(column));
-    });
-    return sample;
-  }
-
   std::string path_;
   SimTimeNs period_ns_;
   std::vector<std::map<Step, T>> samples_;
