@@ -38,7 +38,8 @@ class LocalTopic final : public Sink<T> {
 }  // namespace
 
 SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
-                         double realtime_factor) {
+                         double realtime_factor,
+                         const std::function<void(SimTimeNs)>& on_progress) {
   std::unique_ptr<Recorder> recorder;
   if (scenario.logger.enabled) recorder = std::make_unique<Recorder>(db_path, scenario, "in-process");
   LocalTopic<VehicleKinematics> kinematics(recorder.get());
@@ -83,6 +84,7 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
       if (runner.finished_early()) break;
     }
     if (all_done) break;
+    if (on_progress) on_progress(runners.front().time_of(runners.front().last_completed_step()));
     if (!progressed) {
       if (realtime_factor > 0.0) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));  // pacing, not syncing

@@ -16,7 +16,9 @@
 #include <thread>
 
 #include "cosim/host.hpp"
+#include "cosim/dds.hpp"
 #include "cosim/in_process.hpp"
+#include "cosim/progress.hpp"
 #include "cosim/results.hpp"
 
 namespace cosim {
@@ -145,13 +147,28 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
     throw;
   }
 
+  // On a terminal, follow the vehicle's progress reports for the progress line.
+  ProgressDisplay progress(scenario.name, scenario.end.max_time_ns, scenario.vehicle.period_ns);
+  std::unique_ptr<DdsParticipant> watcher;
+  std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
+  if (progress.enabled()) {
+    watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher");
+    statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+  }
   while (any_running(children)) {
+    if (statuses) {
+      statuses->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
+        if (s.run_id() == run_id && s.role() == "vehicle") progress.update(s.last_sim_time_ns());
+      });
+    }
     if (interrupt_requested()) {
+      progress.finish();
       spdlog::warn("interrupted: stopping every participant");
       stop_all(children, std::chrono::milliseconds(1500));
       return kExitInterrupted;
     }
     if (Child* failed = reap(children)) {
+      progress.finish();
       spdlog::error("participant {} (role {}, pid {}) {}", failed->name, failed->role,
                     failed->pid, failed->how);
       const int code = failed->exit_code == kExitUsage ? kExitFailed : failed->exit_code;
@@ -177,7 +194,9 @@ int run_scenarios(const RunOptions& options) {
     spdlog::info("running {} ({}) into {}", scenario.name, options.mode, out.string());
     const auto wall_start = Clock::now();
     if (options.mode == "in-process") {
-      run_in_process(scenario, db_path, options.realtime_factor);
+      ProgressDisplay progress(scenario.name, scenario.end.max_time_ns, scenario.vehicle.period_ns);
+      run_in_process(scenario, db_path, options.realtime_factor,
+                     [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;
     } else {
       exit_code = run_distributed(scenario, db_path, options,
