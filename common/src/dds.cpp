@@ -68,6 +68,8 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
 fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
   fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
   apply_common(qos, kind);
+  // A reader keeps several samples per key: two writers claiming one name must both be seen.
+  if (kind == QosKind::status) qos.history().depth = 32;
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
   return qos;
 }
@@ -218,6 +220,24 @@ std::string SampleOrigin::writer() const {
     out << static_cast<int>(writer_guid[i] >> 4) << static_cast<int>(writer_guid[i] & 0xf);
   }
   return out.str();
+}
+
+namespace {
+std::string hex(const std::uint8_t* bytes, std::size_t count) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < count; ++i) {
+    out += digits[bytes[i] >> 4];
+    out += digits[bytes[i] & 0xf];
+  }
+  return out;
+}
+}  // namespace
+
+std::string SampleOrigin::participant() const { return hex(writer_guid.data(), 12); }
+
+std::string DdsParticipant::guid_prefix() const {
+  return hex(participant_->guid().guidPrefix.value, 12);
 }
 
 WaitSet::WaitSet() : waitset_(std::make_unique<fdds::WaitSet>()) {}

@@ -63,9 +63,17 @@ void ControlChannel::poll() {
   commands_->take_all([&](const RunControl& c, const SampleOrigin&) {
     if (c.run_id() != run_id_) return;  // another run in this domain
     switch (static_cast<RunCommand>(c.command())) {
-      case RunCommand::start:
+      case RunCommand::start: {
         started_ = true;
+        admitted_.clear();
+        std::string list = c.admitted().c_str();
+        for (std::size_t at = 0; at < list.size();) {
+          const std::size_t comma = std::min(list.find(',', at), list.size());
+          admitted_.push_back(list.substr(at, comma - at));
+          at = comma + 1;
+        }
         break;
+      }
       case RunCommand::stop:
         stop_ = true;
         final_time_ns_ = c.final_time_ns();
@@ -76,6 +84,16 @@ void ControlChannel::poll() {
         break;
     }
   });
+}
+
+bool ControlChannel::admits(const SampleOrigin& origin) const {
+  return admitted_.empty() ||
+         std::find(admitted_.begin(), admitted_.end(), origin.participant()) != admitted_.end();
+}
+
+bool ControlChannel::admitted_self(const std::string& own_guid_prefix) const {
+  return admitted_.empty() ||
+         std::find(admitted_.begin(), admitted_.end(), own_guid_prefix) != admitted_.end();
 }
 
 ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options,
@@ -93,6 +111,13 @@ ParticipantHost::~ParticipantHost() = default;
 
 void ParticipantHost::accept(const std::string& topic, const SampleOrigin& origin,
                              const std::string& problem, const std::function<bool()>& deliver) {
+  if (!control_.admits(origin)) {
+    if (refused_writers_.insert(origin.participant()).second) {
+      spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
+                   origin.writer());
+    }
+    return;
+  }
   if (!problem.empty()) {
     spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), problem);
     return;
@@ -122,7 +147,10 @@ std::string ParticipantHost::unmatched() const {
 
 bool ParticipantHost::wait_admitted() {
   control_.publish(ParticipantState::joining, -1, -1);
-  const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
+  // Longer than the orchestrator's own admission timeout, so that when someone never joins
+  // the orchestrator, which knows who is missing, is the one that says so.
+  const auto deadline = Clock::now() + 2 * std::chrono::nanoseconds(scenario_.join_timeout_ns) +
+                        std::chrono::seconds(1);
   bool ready_sent = false;
   while (!control_.started()) {
     if (interrupt_requested() || control_.aborted() || control_.stop_requested()) return false;
@@ -158,6 +186,11 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   if (!wait_admitted()) {
     if (control_.aborted()) return kExitAborted;
     return interrupt_requested() ? kExitInterrupted : kExitTimeout;
+  }
+  if (!control_.admitted_self(dds_.guid_prefix())) {
+    spdlog::error("refused by the orchestrator: role {} is already taken in run {}", role_,
+                  options_.run_id);
+    return kExitRefused;
   }
   const Step last_step = last_step_for(scenario_.end.max_time_ns, participant.period_ns());
   LockstepRunner runner(participant, last_step);

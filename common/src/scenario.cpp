@@ -363,7 +363,7 @@ const std::vector<std::string> kElectricalKeys{
     "armature_resistance_ohm", "torque_constant_nm_per_a", "back_emf_constant_v_per_radps"};
 const std::vector<std::string> kMotorKeys = concat({kIdentityKeys,
                                                     kPeriodKeys,
-                                                    {"model", "armature_inductance_h", "replay"},
+                                                    {"model", "armature_inductance_h", "replay", "exec"},
                                                     kWheelForm,
                                                     kShaftForm,
                                                     kElectricalKeys});
@@ -371,9 +371,9 @@ const std::vector<std::string> kVehicleKeys =
     concat({kIdentityKeys,
             kPeriodKeys,
             {"mass_kg", "gravity_mps2", "air_density_kgpm3", "frontal_area_m2", "drag_coefficient",
-             "integrator", "initial_position_m", "initial_velocity_mps"}});
+             "integrator", "initial_position_m", "initial_velocity_mps", "exec"}});
 const std::vector<std::string> kTerrainKeys =
-    concat({kIdentityKeys, kPeriodKeys, {"segments", "replay"}});
+    concat({kIdentityKeys, kPeriodKeys, {"segments", "replay", "exec"}});
 const std::vector<std::string> kSegmentKeys{"start_m", "slope_deg", "slope_rad",
                                             "rolling_coefficient"};
 const std::vector<std::string> kLoggerKeys =
@@ -415,31 +415,49 @@ Where where(const Section& s, const std::string& key) {
                     : Where{s.path(key), s.line(), false};
 }
 
-/// implementation and name, common to every participant. `replay_path` is null for roles
-/// that cannot be replayed.
-Participant read_identity(const Section& s, std::string& implementation, std::string& name,
-                          std::string* replay_path = nullptr) {
-  implementation = s.text("implementation", implementation);
-  const bool can_replay = replay_path != nullptr;
-  if (can_replay && s.has("replay")) {
-    if (s.has("implementation") && implementation != "replay")
-      s.fail("implementation", "must be `replay` (or absent) with " + ticked(s.path("replay")));
-    implementation = "replay";
+/// Which roles may be played how.
+struct RoleAbilities {
+  bool replay = false;    ///< from a recording (motor, terrain)
+  bool external = false;  ///< by a process started elsewhere, or by `exec:` (stepped roles)
+};
+
+Implementation read_implementation(const Section& s, RoleAbilities can) {
+  std::vector<std::pair<std::string, Implementation>> options{{"builtin", Implementation::builtin}};
+  if (can.replay) options.emplace_back("replay", Implementation::replay);
+  if (can.external) {
+    options.emplace_back("external", Implementation::external);
+    options.emplace_back("exec", Implementation::exec);
+  }
+  const Implementation fallback = s.has("replay")  ? Implementation::replay
+                                  : s.has("exec") ? Implementation::exec
+                                                  : Implementation::builtin;
+  const Implementation chosen = s.choice<Implementation>("implementation", fallback, options);
+  if (s.has("implementation") && chosen != fallback && fallback != Implementation::builtin)
+    s.fail("implementation", "contradicts " + ticked(s.path(s.has("replay") ? "replay" : "exec")));
+  return chosen;
+}
+
+/// implementation, name, replay and exec, common to every participant.
+Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbilities can = {}) {
+  config.implementation = read_implementation(s, can);
+  if (config.implementation == Implementation::replay) {
+    if (!s.has("replay")) s.fail("implementation", "`replay` needs " + ticked(s.path("replay")) + ": PATH");
     const std::filesystem::path given = s.get("replay").text();
     const std::filesystem::path resolved =
         given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
     if (!std::filesystem::is_regular_file(resolved))
       s.fail("replay", "no such recording: " + resolved.string());
-    *replay_path = resolved.string();
-  } else if (implementation == "replay") {
-    s.fail("implementation", can_replay ? "`replay` needs " + ticked(s.path("replay")) + ": PATH"
-                                        : "this role cannot be replayed");
+    config.replay_path = resolved.string();
   }
-  if (implementation != "builtin" && implementation != "replay")
-    s.fail("implementation", ticked(implementation) + " is not supported yet (`builtin` or `replay`)");
-  if (s.has("name")) name = s.get("name").identifier(63);
+  if (config.implementation == Implementation::exec) {
+    if (!s.has("exec")) s.fail("implementation", "`exec` needs " + ticked(s.path("exec")) + ": COMMAND");
+    config.exec_command = s.get("exec").text();
+    if (config.exec_command.find_first_not_of(" \t") == std::string::npos)
+      s.fail("exec", "must be a command line");
+  }
+  if (s.has("name")) config.name = s.get("name").identifier(63);
   Participant who;
-  who.name = name;
+  who.name = config.name;
   who.name_at = where(s, "name");
   return who;
 }
@@ -543,15 +561,15 @@ void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m
 MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double supply_voltage_v,
                        std::vector<Participant>& participants) {
   MotorConfig m;
-  Participant who = read_identity(s, m.implementation, m.name, &m.replay_path);
+  Participant who = read_identity(s, m, {true, true});
   read_period(s, m.period_ns, who);
   participants.push_back(who);
   m.rated_voltage_v = supply_voltage_v;
   m.model = s.choice<MotorModelKind>(
       "model", m.model,
       {{"quasi_static", MotorModelKind::quasi_static}, {"dynamic", MotorModelKind::dynamic}});
-  if (m.implementation == "replay") {
-    return m;  // the recording stands in for the model: no torque line needed
+  if (m.implementation != Implementation::builtin) {
+    return m;  // someone else's model (or a recording) answers for the torque line
   }
   if (m.model == MotorModelKind::dynamic) {
     read_electrical(s, d, m);
@@ -565,7 +583,7 @@ MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double suppl
 
 VehicleConfig read_vehicle(const Section& s, std::vector<Participant>& participants) {
   VehicleConfig v;
-  Participant who = read_identity(s, v.implementation, v.name);
+  Participant who = read_identity(s, v, {false, true});
   read_period(s, v.period_ns, who);
   participants.push_back(who);
   v.mass_kg = s.number("mass_kg", v.mass_kg, kPositive);
@@ -611,7 +629,7 @@ std::vector<FloorSegment> read_segments(const Section& terrain) {
 
 TerrainConfig read_terrain(const Section& s, std::vector<Participant>& participants) {
   TerrainConfig t;
-  Participant who = read_identity(s, t.implementation, t.name, &t.replay_path);
+  Participant who = read_identity(s, t, {true, true});
   read_period(s, t.period_ns, who);
   participants.push_back(who);
   if (s.has("segments")) t.segments = read_segments(s);
@@ -620,7 +638,7 @@ TerrainConfig read_terrain(const Section& s, std::vector<Participant>& participa
 
 LoggerConfig read_logger(const Section& s, std::vector<Participant>& participants) {
   LoggerConfig l;
-  participants.push_back(read_identity(s, l.implementation, l.name));
+  participants.push_back(read_identity(s, l));
   l.enabled = s.flag("enabled", l.enabled);
   l.commit_interval_ns = s.seconds("commit_interval_s", l.commit_interval_ns, kPositive);
   return l;

@@ -6,12 +6,14 @@
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <wordexp.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -52,13 +54,14 @@ pid_t spawn(const fs::path& binary, const std::vector<std::string>& args) {
     // The child dies with the launcher, so a killed launcher leaves no process behind.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);
-    execv(binary.c_str(), argv.data());
+    execvp(binary.c_str(), argv.data());
     _exit(127);
   }
   return pid;
 }
 
 std::string describe(int status) {
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return "could not be started (exec failed)";
   if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
   return "ended";
@@ -112,12 +115,37 @@ std::string make_run_id(const Scenario& scenario) {
                         1000000000);
 }
 
+/// The words of an `exec:` command line with its {placeholders} filled in. The program, if
+/// given as a relative path, is found beside the scenario file.
+std::vector<std::string> exec_words(const std::string& command,
+                                    const std::map<std::string, std::string>& values,
+                                    const std::string& scenario_file) {
+  std::string text = command;
+  for (const auto& [key, value] : values) {
+    const std::string placeholder = "{" + key + "}";
+    for (auto at = text.find(placeholder); at != std::string::npos; at = text.find(placeholder, at)) {
+      text.replace(at, placeholder.size(), value);
+      at += value.size();
+    }
+  }
+  wordexp_t words{};
+  if (wordexp(text.c_str(), &words, WRDE_NOCMD | WRDE_UNDEF) != 0) {
+    throw std::invalid_argument(scenario_file + ": exec: cannot split command line: " + command);
+  }
+  std::vector<std::string> out(words.we_wordv, words.we_wordv + words.we_wordc);
+  wordfree(&words);
+  if (out.empty()) throw std::invalid_argument(scenario_file + ": exec: empty command line");
+  if (out[0].find('/') != std::string::npos && fs::path(out[0]).is_relative()) {
+    out[0] = (fs::path(scenario_file).parent_path() / out[0]).string();
+  }
+  return out;
+}
 
 }  // namespace
 
 int run_distributed(const Scenario& scenario, const std::string& db_path,
                     const RunOptions& options, int domain_id) {
-  const std::string run_id = make_run_id(scenario);
+  const std::string run_id = options.run_id.empty() ? make_run_id(scenario) : options.run_id;
   const std::vector<std::string> common{"--scenario", scenario.file,    "--domain",
                                         std::to_string(domain_id), "--run-id", run_id,
                                         "--log-level", options.service_log_level,
@@ -136,12 +164,42 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
     children.push_back(child);
     spdlog::debug("started {} ({}) as pid {}", name, role, children.back().pid);
   };
+  std::string vehicles;
+  for (const auto& id : scenario.vehicle_ids) vehicles += (vehicles.empty() ? "" : ",") + id;
+  // Starts a stepped role as the scenario says: our service, a command line, or nobody.
+  auto start_role = [&](const std::string& role, const ParticipantConfig& config,
+                        SimTimeNs period_ns) {
+    if (config.implementation == Implementation::external) {
+      spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}",
+                   config.name, role, domain_id, run_id);
+      return;
+    }
+    if (config.implementation != Implementation::exec) {
+      start(role, config.name);
+      return;
+    }
+    const std::vector<std::string> words = exec_words(
+        config.exec_command,
+        {{"domain", std::to_string(domain_id)}, {"run_id", run_id}, {"name", config.name},
+         {"role", role}, {"scenario", scenario.file}, {"period_ns", std::to_string(period_ns)},
+         {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
+         {"max_time_ns", std::to_string(scenario.end.max_time_ns)}, {"vehicles", vehicles},
+         {"bindir", service_binary(role).parent_path().string()}},
+        scenario.file);
+    Child child;
+    child.role = role;
+    child.name = config.name;
+    child.pid = spawn(words[0], std::vector<std::string>(words.begin() + 1, words.end()));
+    children.push_back(child);
+    spdlog::debug("started {} ({}) as `{}`, pid {}", config.name, role, config.exec_command,
+                  child.pid);
+  };
   try {
     start("orchestrator", "orchestrator");
     if (scenario.logger.enabled) start("logger", scenario.logger.name, {"--db", db_path});
-    start("motor", scenario.motor.name);
-    start("terrain", scenario.terrain.name);
-    start("vehicle", scenario.vehicle.name);
+    start_role("motor", scenario.motor, scenario.motor.period_ns);
+    start_role("terrain", scenario.terrain, scenario.terrain.period_ns);
+    start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
   } catch (const std::exception& e) {
     stop_all(children, std::chrono::milliseconds(2000));
     throw;
@@ -167,7 +225,18 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
       stop_all(children, std::chrono::milliseconds(1500));
       return kExitInterrupted;
     }
-    if (Child* failed = reap(children)) {
+    Child* failed = reap(children);
+    if (failed != nullptr && failed->role != "orchestrator" && failed->exit_code == kExitAborted) {
+      // Aborted by the orchestrator: its own exit code and log line say why.
+      failed = nullptr;
+    }
+    if (failed == nullptr) {
+      const auto orchestrator = std::find_if(children.begin(), children.end(), [](const Child& c) {
+        return c.role == "orchestrator" && !c.running && c.exit_code != 0;
+      });
+      if (orchestrator != children.end()) failed = &*orchestrator;
+    }
+    if (failed != nullptr) {
       progress.finish();
       spdlog::error("participant {} (role {}, pid {}) {}", failed->name, failed->role,
                     failed->pid, failed->how);

@@ -16,6 +16,7 @@ struct RunOptions {
   double realtime_factor = 0.0;
   std::string log_level = "info";
   std::string service_log_level = "warn";
+  std::string run_id;  ///< "" : generated; external participants must be told it
 };
 
 /// Runs every scenario in turn; returns the exit code (host.hpp's ExitCode).

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
                       "pace against the wall clock: 1 = real time (default: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--log-level", run.log_level, kLogLevels);
+  run_cmd->add_option("--run-id", run.run_id,
+                      "identifier of the run, for external participants (default: generated)");
   run_cmd->add_option("--service-log-level", run.service_log_level,
                       std::string("log level of the participant processes: ") + kLogLevels);
 

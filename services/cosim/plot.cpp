@@ -219,6 +219,16 @@ std::string num(double value, int digits = 10) {
   return out.str();
 }
 
+/// A value with `decimals` digits after the point, for titles and labels.
+std::string fixed(double value, int decimals) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::fixed;
+  out.precision(decimals);
+  out << (value == 0.0 ? 0.0 : value);  // no "-0.000"
+  return out.str();
+}
+
 /// A gnuplot single-quoted string: only the quote itself needs escaping (doubled).
 std::string quoted(const std::string& s) {
   std::string out = "'";
@@ -275,7 +285,8 @@ const std::vector<std::string> kRunColors{"#1f77b4", "#d62728", "#2ca02c", "#ff7
 
 std::string run_color(std::size_t index) { return kRunColors[index % kRunColors.size()]; }
 
-/// A dashed vertical line at the power cut-off, with its label in the current panel.
+/// A dashed vertical line at the power cut-off, with its label low in the current panel,
+/// left of the line: where the speed is high and the forces positive before the cut-off.
 std::string cutoff_marker(const std::optional<double>& cutoff_s, bool with_label) {
   if (!cutoff_s) return "unset arrow 1\nunset label 1\n";
   std::ostringstream gp;
@@ -283,7 +294,7 @@ std::string cutoff_marker(const std::optional<double>& cutoff_s, bool with_label
      << ", graph 1 nohead dt 2 lw 1.2 lc rgb '#555555' back\n";
   if (with_label) {
     gp << "set label 1 'power cut-off' at " << num(*cutoff_s)
-       << ", graph 0.5 right offset -0.6,0 textcolor rgb '#555555'\n";
+       << ", graph 0.07 right offset -0.6,0 textcolor rgb '#555555'\n";
   } else {
     gp << "unset label 1\n";
   }
@@ -310,20 +321,29 @@ std::string plot_command(const std::vector<Curve>& curves) {
   return gp.str() + "\n";
 }
 
+/// A panel of the motion chart. Position and speed are states at the sample instants (the
+/// Euler update is linear in between: lines); acceleration and forces hold over the step
+/// that follows their instant (steps).
 struct Panel {
   std::string ylabel;
   int column = 0;
+  const char* style;
+  const char* offsets;  ///< room above (and below) the curves
 };
 
 const std::vector<Panel> kMotionPanels{
-    {"distance [m]", 2}, {"velocity [m/s]", 3}, {"acceleration [m/s²]", 4}};
+    {"distance [m]", 2, "lines", "0, 0, graph 0.08, 0"},
+    {"velocity [m/s]", 3, "lines", "0, 0, graph 0.08, 0"},
+    {"acceleration [m/s²]", 4, "steps", "0, 0, graph 0.08, graph 0.05"}};
 
-double end_time_s(const std::vector<const PlotRun*>& runs) {
+/// The time axis: from 0 to a little past the last sample of any run.
+double axis_end_s(const std::vector<const PlotRun*>& runs) {
   double end = 0.0;
   for (const PlotRun* run : runs) {
     for (const VehicleSeries& v : run->vehicles) end = std::max(end, v.samples.back().time_s);
   }
-  return end > 0.0 ? end : 1.0;
+  // A little room past the end, so the last step's value shows beside the right border.
+  return end > 0.0 ? end * 1.025 : 1.0;
 }
 
 /// The power cut-off shared by every run, if they share one.
@@ -335,6 +355,13 @@ std::optional<double> common_cutoff_s(const std::vector<const PlotRun*>& runs) {
   return first;
 }
 
+/// A line's legend: the run (when several) and the vehicle (when several, or alone).
+std::string curve_title(const PlotRun& run, std::size_t vehicle, bool several_runs) {
+  const std::string& id = run.vehicles[vehicle].id;
+  if (!several_runs) return "vehicle " + id;
+  return run.vehicles.size() > 1 ? run.label + " " + id : run.label;
+}
+
 /// Three panels (distance, velocity, acceleration) sharing the time axis; one line per
 /// run and vehicle; the legend in the distance panel, which rises from zero at the left.
 std::string motion_script(const std::string& png, const std::string& title,
@@ -343,23 +370,23 @@ std::string motion_script(const std::string& png, const std::string& title,
   gp << preamble(png, kStackedHeightPx)
      << "set multiplot layout 3,1 title " << quoted(title) << " font ',14'\n"
      << "set lmargin 11\nset rmargin 4\n"
-     << "set xrange [0:" << num(end_time_s(runs)) << "]\n"
-     << "set offsets 0, 0, graph 0.08, graph 0.04\n";
+     << "set xrange [0:" << num(axis_end_s(runs)) << "]\n";
   const std::optional<double> cutoff = common_cutoff_s(runs);
   for (std::size_t p = 0; p < kMotionPanels.size(); ++p) {
     const bool last = p + 1 == kMotionPanels.size();
-    gp << cutoff_marker(cutoff, p == 0) << "set ylabel " << quoted(kMotionPanels[p].ylabel) << "\n"
+    gp << cutoff_marker(cutoff, p == 1) << "set ylabel " << quoted(kMotionPanels[p].ylabel) << "\n"
+       << "set offsets " << kMotionPanels[p].offsets << "\n"
        << (last ? "set xlabel 'time [s]'\n" : "unset xlabel\n")
        << (p == 0 ? "set key top left box opaque width 1\n" : "unset key\n");
     std::vector<Curve> curves;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       for (std::size_t v = 0; v < runs[r]->vehicles.size(); ++v) {
-        const std::string who = runs.size() > 1 ? runs[r]->label : "vehicle";
         curves.push_back({data_path(*runs[r]), v,
                           "1:" + std::to_string(kMotionPanels[p].column),
-                          "with lines lw 2 dt " + std::to_string(v + 1) + " lc rgb '" +
+                          std::string("with ") + kMotionPanels[p].style + " lw 2 dt " +
+                              std::to_string(v + 1) + " lc rgb '" +
                               run_color(runs.size() > 1 ? r : v) + "'",
-                          who + " " + runs[r]->vehicles[v].id});
+                          curve_title(*runs[r], v, runs.size() > 1)});
       }
     }
     gp << plot_command(curves);
@@ -379,7 +406,7 @@ const std::vector<ForceColumn> kForces{
     {"tractive force", 5, "#1f77b4", &Sample::tractive_n},
     {"rolling resistance", 6, "#d62728", &Sample::rolling_n},
     {"grade resistance", 7, "#2ca02c", &Sample::grade_n},
-    {"inertia force m·a", 8, "#ff7f0e", &Sample::inertia_n}};
+    {"inertia force", 8, "#ff7f0e", &Sample::inertia_n}};
 
 /// The last sample with the supply on (the steady state the paper quotes), if any.
 const Sample* last_powered(const VehicleSeries& vehicle) {
@@ -390,27 +417,35 @@ const Sample* last_powered(const VehicleSeries& vehicle) {
   return last;
 }
 
+/// "ev2 tractive force: 1.601 N": the value at the last powered step (the key's title says
+/// when that is).
 std::string force_title(const ForceColumn& force, const VehicleSeries& vehicle, bool with_id) {
-  std::string title = force.name + (with_id ? " (" + vehicle.id + ")" : "");
-  if (const Sample* s = last_powered(vehicle)) {
-    title += ": " + num(s->*force.field, 4) + " N at " + num(s->time_s, 4) + " s";
-  }
+  std::string title = (with_id ? vehicle.id + " " : "") + force.name;
+  if (const Sample* s = last_powered(vehicle)) title += ": " + fixed(s->*force.field, 3) + " N";
   return title;
+}
+
+/// The key's title: when its values are taken.
+std::string forces_key_title(const PlotRun& run) {
+  const Sample* s = last_powered(run.vehicles.front());
+  if (s == nullptr) return "";
+  return "values at t = " + num(s->time_s, 4) + " s, the last step before the power cut-off";
 }
 
 std::string forces_script(const std::string& png, const std::string& title, const PlotRun& run) {
   std::ostringstream gp;
   gp << preamble(png, kChartHeightPx) << "set title " << quoted(title) << " font ',14'\n"
      << "set xlabel 'time [s]'\nset ylabel 'force [N]'\n"
-     << "set xrange [0:" << num(end_time_s({&run})) << "]\n"
+     << "set xrange [0:" << num(axis_end_s({&run})) << "]\n"
      << "set offsets 0, 0, graph 0.05, graph 0.05\n"
      << "set xzeroaxis lt -1 lw 1\n"
-     << "set key below horizontal maxrows 2 width 2\n" << cutoff_marker(run.cutoff_s, true);
+     << "set key below horizontal maxcols 4 width 1 title " << quoted(forces_key_title(run))
+     << "\n" << cutoff_marker(run.cutoff_s, true);
   std::vector<Curve> curves;
   for (std::size_t v = 0; v < run.vehicles.size(); ++v) {
     for (const ForceColumn& force : kForces) {
       curves.push_back({data_path(run), v, "1:" + std::to_string(force.column),
-                        "with lines lw 2 dt " + std::to_string(v + 1) + " lc rgb '" + force.color + "'",
+                        "with steps lw 2 dt " + std::to_string(v + 1) + " lc rgb '" + force.color + "'",
                         force_title(force, run.vehicles[v], run.vehicles.size() > 1)});
     }
   }
@@ -439,8 +474,8 @@ std::string tractive_script(const std::string& png, const std::vector<PlotRun>& 
                             " ps 1.1 dt " + std::to_string(v + 1) + " lc rgb '" + run_color(r) + "'",
                         who});
       if (const Sample* s = last_powered(vehicle)) {
-        gp << "set label " << label++ << " " << quoted(num(s->velocity_mps, 3) + " m/s, " +
-                                                      num(s->tractive_n, 3) + " N")
+        gp << "set label " << label++ << " " << quoted(fixed(s->velocity_mps, 3) + " m/s, " +
+                                                      fixed(s->tractive_n, 3) + " N")
            << " at " << num(s->velocity_mps) << "," << num(s->tractive_n)
            << " right offset -1,-1.2 textcolor rgb '" << run_color(r) << "'\n";
       }
@@ -483,12 +518,17 @@ std::string describe_status(int status) {
   return "ended abnormally";
 }
 
-/// Runs `gnuplot script` in `dir`; its output goes to script.log, kept only on failure.
-void run_gnuplot(const fs::path& dir, const std::string& script) {
+/// The gnuplot executable on PATH. Throws PlotError if there is none.
+std::string gnuplot_program() {
   const std::string gnuplot = find_program("gnuplot");
   if (gnuplot.empty()) {
     throw PlotError("gnuplot not found on PATH: install it (Debian: apt-get install gnuplot-nox)");
   }
+  return gnuplot;
+}
+
+/// Runs `gnuplot script` in `dir`; its output goes to script.log, kept only on failure.
+void run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::string& script) {
   const std::string dir_text = dir.string();
   const fs::path log = dir / (script + ".log");
   const std::string log_text = log.string();
@@ -519,12 +559,18 @@ void run_gnuplot(const fs::path& dir, const std::string& script) {
   fs::remove(log, ignored);
 }
 
+/// Where figures go and what draws them.
+struct Canvas {
+  fs::path dir;
+  std::string gnuplot;
+};
+
 /// Writes `name`.gp, runs it and records `name`.png as a figure.
-void draw(const fs::path& dir, const std::string& name, const std::string& title, int run_index,
+void draw(const Canvas& canvas, const std::string& name, const std::string& title, int run_index,
           const std::string& script, PlotOutput& output) {
-  write_file(dir / (name + ".gp"), script, output);
-  run_gnuplot(dir, name + ".gp");
-  const fs::path png = dir / (name + ".png");
+  write_file(canvas.dir / (name + ".gp"), script, output);
+  run_gnuplot(canvas.gnuplot, canvas.dir, name + ".gp");
+  const fs::path png = canvas.dir / (name + ".png");
   if (!fs::is_regular_file(png)) throw PlotError(png.string() + ": gnuplot wrote no image");
   output.files.push_back(png.string());
   output.figures.push_back({png.string(), title, run_index});
@@ -538,17 +584,17 @@ std::string floor_suffix(const PlotRun& run) {
   return run.floor.description.empty() ? "" : ", " + run.floor.description;
 }
 
-void draw_run(const fs::path& dir, const PlotRun& run, int run_index, PlotOutput& output) {
-  write_file(dir / data_path(run), data_file_text(run), output);
+void draw_run(const Canvas& canvas, const PlotRun& run, int run_index, PlotOutput& output) {
+  write_file(canvas.dir / data_path(run), data_file_text(run), output);
   const std::string motion_title = run.scenario + ": distance, velocity and acceleration (" +
                                    figure_ref(run.floor.motion_figure, "as the paper's Figs. 2, 4, 6") +
                                    floor_suffix(run) + ")";
-  draw(dir, run.stem + "_motion", motion_title, run_index,
+  draw(canvas, run.stem + "_motion", motion_title, run_index,
        motion_script(run.stem + "_motion.png", motion_title, {&run}), output);
   const std::string forces_title = run.scenario + ": forces against time (" +
                                    figure_ref(run.floor.forces_figure, "as the paper's Figs. 3, 5, 7") +
                                    floor_suffix(run) + ")";
-  draw(dir, run.stem + "_forces", forces_title, run_index,
+  draw(canvas, run.stem + "_forces", forces_title, run_index,
        forces_script(run.stem + "_forces.png", forces_title, run), output);
 }
 
@@ -559,17 +605,17 @@ PlotOutput draw_figures(const std::vector<std::string>& db_paths, const std::str
   std::vector<PlotRun> runs;
   for (const std::string& path : db_paths) runs.push_back(load_run(path));
   name_runs(runs);
-  const fs::path dir(out_dir);
-  fs::create_directories(dir / "data");
+  const Canvas canvas{fs::path(out_dir), gnuplot_program()};
+  fs::create_directories(canvas.dir / "data");
   PlotOutput output;
-  for (std::size_t r = 0; r < runs.size(); ++r) draw_run(dir, runs[r], static_cast<int>(r), output);
-  draw(dir, "tractive_vs_velocity", "Tractive force against velocity while powered (cf. paper Fig. 8)",
+  for (std::size_t r = 0; r < runs.size(); ++r) draw_run(canvas, runs[r], static_cast<int>(r), output);
+  draw(canvas, "tractive_vs_velocity", "Tractive force against velocity while powered (cf. paper Fig. 8)",
        -1, tractive_script("tractive_vs_velocity.png", runs), output);
   if (runs.size() > 1) {
     std::vector<const PlotRun*> all;
     for (const PlotRun& run : runs) all.push_back(&run);
     const std::string title = "Distance, velocity and acceleration of every run (cf. paper Figs. 2, 4, 6)";
-    draw(dir, "motion_comparison", title, -1, motion_script("motion_comparison.png", title, all),
+    draw(canvas, "motion_comparison", title, -1, motion_script("motion_comparison.png", title, all),
          output);
   }
   return output;

@@ -292,7 +292,7 @@ std::string header(const std::vector<ReportRun>& runs, const fs::path& report_di
      << "| scenario | description | mode | run folder |\n|---|---|---|---|\n";
   for (const ReportRun& run : runs) {
     md << "| " << code(run.scenario.name) << " | " << cell(run.scenario.description) << " | "
-       << run.summary.mode << " | " << code(relative_link(run.dir, report_dir)) << " |\n";
+       << run.summary.mode << " | " << code(relative_link(run.dir, report_dir) + "/") << " |\n";
   }
   md << "\nResults are read from each run's summary.json, figures drawn from its run.db. "
         "\"paper\" is the scenario's reference value; the difference is relative to it, "

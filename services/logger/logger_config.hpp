@@ -3,13 +3,13 @@
 #include <string>
 #include <vector>
 
+#include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
 
 namespace cosim {
 
-struct LoggerConfig {
-  std::string implementation = "builtin";
-  std::string name = "logger";
+struct LoggerConfig : ParticipantConfig {
+  LoggerConfig() : ParticipantConfig("logger") {}
   bool enabled = true;
   /// The logger commits a transaction whenever its pending rows span this much sim time.
   SimTimeNs commit_interval_ns = kNanosPerSecond;

@@ -76,7 +76,8 @@ class LoggerService {
 
   int run() {
     control_.publish(ParticipantState::joining);
-    const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
+    const auto deadline = Clock::now() + 2 * std::chrono::nanoseconds(scenario_.join_timeout_ns) +
+                          std::chrono::seconds(1);  // the orchestrator names who is missing
     while (!all_matched()) {
       if (interrupt_requested()) return finish_interrupted();
       if (Clock::now() > deadline) {
@@ -117,6 +118,13 @@ class LoggerService {
     Completeness* done = &completeness_.back().second;
     drains_.push_back([this, raw, done, period_ns] {
       raw->take_all([&](const T& s, const SampleOrigin& origin) {
+        if (!control_.admits(origin)) {
+          if (refused_writers_.insert(origin.participant()).second) {
+            spdlog::warn("rejected samples on {} from writer {}: not an admitted participant",
+                         TopicTraits<T>::topic, origin.writer());
+          }
+          return;
+        }
         std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
         if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
         if (!problem.empty()) {
@@ -157,7 +165,11 @@ class LoggerService {
   int finish_interrupted() {
     const SimTimeNs through = complete_through_ns();
     recorder_.finish(through, "interrupted");
-    spdlog::warn("interrupted; recording complete up to t = {} s", to_seconds(through));
+    if (through < 0) {
+      spdlog::warn("interrupted before any complete step; the recording holds no steps");
+    } else {
+      spdlog::warn("interrupted; recording complete up to t = {} s", to_seconds(through));
+    }
     return kExitInterrupted;
   }
 
@@ -171,6 +183,7 @@ class LoggerService {
   std::vector<std::function<void()>> drains_;
   std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
   std::size_t rejected_ = 0;
+  std::set<std::string> refused_writers_;
 };
 
 }  // namespace

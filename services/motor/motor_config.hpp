@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
 
 namespace cosim {
@@ -25,10 +26,8 @@ struct DrivetrainConfig {
 /// Its electrical parameters, when not given, are derived from the quasi-static ones and
 /// the supply voltage so that both models have the same steady state:
 ///   k_t = k_e = K * V / T_stall,  R = k_t * V / T_stall.
-struct MotorConfig {
-  std::string implementation = "builtin";
-  std::string name = "motor";
-  std::string replay_path;  ///< implementation "replay": the recording that stands in
+struct MotorConfig : ParticipantConfig {
+  MotorConfig() : ParticipantConfig("motor") {}
   MotorModelKind model = MotorModelKind::quasi_static;
   SimTimeNs period_ns = 200'000'000;
   double stall_torque_nm = 0.0;             ///< T_stall at the rated supply voltage

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <map>
+#include <set>
 
 #include "cosim/host.hpp"
 #include "cosim/service_main.hpp"
@@ -22,6 +23,7 @@ struct Expected {
   bool seen = false;
   SimTimeNs last_time_ns = -1;
   std::string message;
+  std::string guid_prefix;  ///< of the participant admitted under this name
 };
 
 class Orchestrator {
@@ -39,7 +41,9 @@ class Orchestrator {
 
   int run() {
     if (!admit()) return interrupt_requested() ? abort("interrupted", kExitInterrupted) : kExitTimeout;
-    command(RunCommand::start, -1, "");
+    std::string admitted;
+    for (const auto& entry : expected_) admitted += (admitted.empty() ? "" : ",") + entry.second.guid_prefix;
+    command(RunCommand::start, -1, "", admitted);
     spdlog::info("all {} participants ready; run started", expected_.size());
     const SimTimeNs final_time_ns = await_end();
     if (final_time_ns < 0) return exit_code_;
@@ -52,12 +56,24 @@ class Orchestrator {
 
  private:
   void poll() {
-    status_->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
+    status_->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
       if (s.run_id() != args_.host.run_id) return;
       auto it = expected_.find(s.name().c_str());
       if (it == expected_.end() || it->second.role != s.role().c_str()) {
-        spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
-                     s.name().c_str(), s.role().c_str());
+        if (strangers_.insert(origin.participant()).second) {
+          spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
+                       s.name().c_str(), s.role().c_str());
+        }
+        return;
+      }
+      // The first participant to claim a name holds it; a second claimant is refused and
+      // everything it writes is ignored by everyone (START lists who was admitted).
+      if (it->second.guid_prefix.empty()) it->second.guid_prefix = origin.participant();
+      if (it->second.guid_prefix != origin.participant()) {
+        if (strangers_.insert(origin.participant()).second) {
+          spdlog::warn("participant {} (role {}) from {} refused: that role is already taken by {}",
+                       it->first, it->second.role, origin.participant(), it->second.guid_prefix);
+        }
         return;
       }
       it->second.seen = true;
@@ -105,9 +121,11 @@ class Orchestrator {
     while (true) {
       poll();
       if (check_failures()) return false;
-      const auto* missing = first_not([](const Expected& e) {
-        return e.seen && e.state != ParticipantState::joining;
-      });
+      // Whoever never joined is the cause; those who joined may only lack that peer.
+      const auto* missing = first_not([](const Expected& e) { return e.seen; });
+      if (missing == nullptr) {
+        missing = first_not([](const Expected& e) { return e.state != ParticipantState::joining; });
+      }
       if (missing == nullptr) return true;
       if (Clock::now() > deadline) {
         const std::string why = missing->second.seen ? "joined but never matched its peers"
@@ -158,12 +176,14 @@ class Orchestrator {
     return true;
   }
 
-  void command(RunCommand c, SimTimeNs final_time_ns, const std::string& reason) {
+  void command(RunCommand c, SimTimeNs final_time_ns, const std::string& reason,
+               const std::string& admitted = "") {
     RunControl sample;
     sample.run_id(args_.host.run_id);
     sample.command(static_cast<int32_t>(c));
     sample.final_time_ns(final_time_ns);
     sample.reason(reason.substr(0, 255));
+    sample.admitted(admitted);
     control_->write(sample);
   }
 
@@ -174,6 +194,7 @@ class Orchestrator {
   std::unique_ptr<DdsWriter<RunControl>> control_;
   std::unique_ptr<DdsReader<ParticipantStatus>> status_;
   std::map<std::string, Expected> expected_;
+  std::set<std::string> strangers_;  ///< participants already reported as refused or unknown
   int exit_code_ = kExitFailed;
 };
 

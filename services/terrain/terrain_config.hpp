@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
 
 namespace cosim {
@@ -14,10 +15,8 @@ struct FloorSegment {
   double rolling_coefficient = 0.136;
 };
 
-struct TerrainConfig {
-  std::string implementation = "builtin";
-  std::string name = "terrain";
-  std::string replay_path;  ///< implementation "replay": the recording that stands in
+struct TerrainConfig : ParticipantConfig {
+  TerrainConfig() : ParticipantConfig("terrain") {}
   SimTimeNs period_ns = 200'000'000;
   std::vector<FloorSegment> segments{FloorSegment{}};  ///< sorted, first starts at 0
 };

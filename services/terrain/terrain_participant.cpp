@@ -34,7 +34,7 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
 std::unique_ptr<SteppedParticipant> make_terrain_participant(
     const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
   const auto& config = scenario.terrain;
-  if (config.implementation == "replay") {
+  if (config.implementation == Implementation::replay) {
     auto replay = std::make_unique<ReplayParticipant<TerrainState, VehicleKinematics>>(
         "terrain", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
         scenario.vehicle_ids, out);

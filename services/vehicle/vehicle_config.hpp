@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
 
 namespace cosim {
@@ -10,9 +11,8 @@ namespace cosim {
 enum class Integrator { euler, rk4 };
 
 /// Longitudinal vehicle dynamics (eq. 7-23).
-struct VehicleConfig {
-  std::string implementation = "builtin";
-  std::string name = "vehicle";
+struct VehicleConfig : ParticipantConfig {
+  VehicleConfig() : ParticipantConfig("vehicle") {}
   SimTimeNs period_ns = 200'000'000;
   double mass_kg = 1.2;
   double gravity_mps2 = 9.81;

@@ -4,6 +4,7 @@ add_executable(cosim_integration_tests
   run_test.cpp
   replay_test.cpp
   inspect_test.cpp
+  external_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)

@@ -37,6 +37,37 @@ std::string fresh_dir(const std::string& name) {
   return dir.string();
 }
 
+std::string service_binary(const std::string& name) {
+  return (fs::path(COSIM_BINARY).parent_path() / name).string();
+}
+
+BackgroundProcess start_process(const std::string& binary, const std::vector<std::string>& args) {
+  BackgroundProcess p;
+  p.err_path = fresh_dir("background-" + std::to_string(std::rand())) + "/stderr";
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(binary.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  p.pid = fork();
+  if (p.pid < 0) throw std::runtime_error("fork failed");
+  if (p.pid == 0) {
+    const int err_fd = open(p.err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(err_fd, 2);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return p;
+}
+
+ProcessResult BackgroundProcess::wait() {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ProcessResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.err = slurp(err_path);
+  return result;
+}
+
 ProcessResult run_cosim(const std::vector<std::string>& args) {
   const fs::path capture = fs::path(fresh_dir("capture-" + std::to_string(std::rand())));
   const std::string out_path = (capture / "stdout").string();

@@ -15,6 +15,20 @@ struct ProcessResult {
 /// Runs COSIM_BINARY with `args` to completion (no shell), capturing both streams.
 ProcessResult run_cosim(const std::vector<std::string>& args);
 
+/// A process started in the background, its stderr captured.
+struct BackgroundProcess {
+  int pid = -1;
+  std::string err_path;
+  /// Waits for it to end; returns its exit code and stderr.
+  ProcessResult wait();
+};
+
+/// Starts `binary args...` without waiting (no shell).
+BackgroundProcess start_process(const std::string& binary, const std::vector<std::string>& args);
+
+/// Path of a service binary beside COSIM_BINARY (e.g. "cosim-terrain").
+std::string service_binary(const std::string& name);
+
 /// Every row of `table`, ordered by (step, vehicle_id), as exact bit patterns: two tables
 /// compare equal only if every double is bit-identical.
 std::vector<std::vector<std::string>> table_bits(const std::string& db_path,

@@ -44,7 +44,8 @@ class DdsError : public std::runtime_error {
 /// Who wrote a sample: a printable GUID prefix, for diagnostics.
 struct SampleOrigin {
   std::array<std::uint8_t, 16> writer_guid{};
-  std::string writer() const;  ///< the GUID as text
+  std::string writer() const;       ///< the GUID as text
+  std::string participant() const;  ///< the writer's participant (GUID prefix) as 24 hex digits
 };
 
 class DdsParticipant;
@@ -142,6 +143,9 @@ class DdsParticipant {
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
+
+  /// This participant's GUID prefix as 24 hex digits (what SampleOrigin::participant gives).
+  std::string guid_prefix() const;
 
   template <class T>
   std::unique_ptr<DdsWriter<T>> writer(QosKind kind, const std::string& topic = TopicTraits<T>::topic) {

@@ -4,10 +4,12 @@
 // LockstepRunner as inputs arrive, reports progress, and leaves on STOP with every sample
 // it wrote acknowledged.
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,7 @@ enum ExitCode : int {
   kExitUsage = 2,        ///< bad command line or scenario
   kExitTimeout = 3,      ///< a step or the admission timed out
   kExitAborted = 4,      ///< the orchestrator aborted the run
+  kExitRefused = 5,      ///< the orchestrator did not admit this participant (role taken)
   kExitInterrupted = 130,
 };
 
@@ -53,6 +56,10 @@ class ControlChannel {
   void flush() { status_->wait_for_acknowledgments(std::chrono::seconds(5)); }
 
   bool started() const { return started_; }
+  /// Whether a sample's writer belongs to an admitted participant (all do before START).
+  bool admits(const SampleOrigin& origin) const;
+  /// Whether this participant itself was admitted by START.
+  bool admitted_self(const std::string& own_guid_prefix) const;
   bool stop_requested() const { return stop_; }
   bool aborted() const { return abort_; }
   SimTimeNs final_time_ns() const { return final_time_ns_; }
@@ -67,6 +74,7 @@ class ControlChannel {
   bool abort_ = false;
   SimTimeNs final_time_ns_ = -1;
   std::string abort_reason_;
+  std::vector<std::string> admitted_;  ///< GUID prefixes from START
 };
 
 class ParticipantHost {
@@ -135,6 +143,7 @@ class ParticipantHost {
   std::vector<std::function<void()>> drains_;
   std::vector<Expectation> expected_;
   ControlChannel control_;
+  std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
 };
 
 /// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.

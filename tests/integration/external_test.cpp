@@ -1,0 +1,115 @@
+// Roles played by other processes: `exec:` command lines the launcher starts, and
+// `external` participants that join by themselves.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+/// configs/paper/flat.yaml with `terrain_keys` added to the terrain section and
+/// `extra` appended.
+std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
+                              const std::string& extra = "") {
+  std::ifstream in(source_path("configs/paper/flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  const std::string section = "terrain:\n";
+  scenario.replace(scenario.find(section), section.size(), section + terrain_keys);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream(path) << scenario << extra;
+  return path;
+}
+
+const std::string& builtin_reference() {
+  static const std::string db = [] {
+    const std::string dir = fresh_dir("external-reference");
+    EXPECT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", dir, "--mode",
+                         "in-process"})
+                  .exit_code,
+              0);
+    return dir + "/run.db";
+  }();
+  return db;
+}
+
+std::vector<std::string> terrain_args(int domain, const std::string& run_id,
+                                      const std::string& scenario) {
+  return {"--scenario", scenario, "--domain", std::to_string(domain), "--run-id", run_id};
+}
+
+TEST(ExecParticipant, ACommandLineStartedBySupervisedLauncherPlaysTheRole) {
+  const std::string dir = fresh_dir("exec-terrain");
+  const std::string scenario = flat_with_terrain(
+      dir, "  exec: \"{bindir}/cosim-terrain --scenario {scenario} --domain {domain} --run-id "
+           "{run_id}\"\n");
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "124"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+}
+
+TEST(ExecParticipant, ACommandThatCannotStartFailsTheRunNamingIt) {
+  const std::string dir = fresh_dir("exec-missing");
+  const std::string scenario = flat_with_terrain(dir, "  exec: \"./no-such-program {domain}\"\n");
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "125"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("terrain"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("could not be started"), std::string::npos) << r.err;
+}
+
+TEST(ExternalParticipant, ThatNeverJoinsFailsTheRunAfterTheTimeoutNamingTheRole) {
+  const std::string dir = fresh_dir("external-missing");
+  const std::string scenario =
+      flat_with_terrain(dir, "  implementation: external\n", "timeouts: { join_s: 1 }\n");
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "126"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("participant terrain (role terrain) never joined"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+TEST(ExternalParticipant, ThatJoinsIsAdmittedAndGivesTheBuiltInResult) {
+  const std::string dir = fresh_dir("external-joins");
+  const std::string scenario = flat_with_terrain(dir, "  implementation: external\n");
+  BackgroundProcess terrain =
+      start_process(service_binary("cosim-terrain"), terrain_args(127, "joins", scenario));
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir, "--domain", "127", "--run-id", "joins"});
+  const ProcessResult t = terrain.wait();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+}
+
+TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {
+  const std::string dir = fresh_dir("external-twice");
+  const std::string scenario = flat_with_terrain(dir, "  implementation: external\n");
+  BackgroundProcess first =
+      start_process(service_binary("cosim-terrain"), terrain_args(128, "twice", scenario));
+  BackgroundProcess second =
+      start_process(service_binary("cosim-terrain"), terrain_args(128, "twice", scenario));
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir, "--domain", "128", "--run-id", "twice"});
+  const ProcessResult a = first.wait();
+  const ProcessResult b = second.wait();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Either may have claimed the role first; the other is told it was refused.
+  const ProcessResult& refused = a.exit_code == 5 ? a : b;
+  const ProcessResult& admitted = a.exit_code == 5 ? b : a;
+  EXPECT_EQ(refused.exit_code, 5) << a.err << b.err;
+  EXPECT_EQ(admitted.exit_code, 0) << admitted.err;
+  // The refused one says so itself. (The orchestrator also logs the refusal when it sees the
+  // second claim before the run ends; a late claimant may only learn it from START.)
+  EXPECT_NE(refused.err.find("refused by the orchestrator: role terrain is already taken"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+}
+
+}  // namespace
+}  // namespace cosim::testing
