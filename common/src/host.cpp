@@ -47,7 +47,7 @@ ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::str
       commands_(dds.reader<RunControl>(QosKind::status, kRunControlTopic)) {}
 
 void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs last_time_ns,
-                             const std::string& message) {
+                             const std::string& message, const Wait& waiting) {
   ParticipantStatus status;
   status.run_id(run_id_);
   status.name(name_);
@@ -56,6 +56,8 @@ void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs l
   status.last_step(last_step);
   status.last_sim_time_ns(last_time_ns);
   status.message(message.substr(0, 255));
+  status.waiting_topic(waiting.topic.substr(0, 31));
+  status.waiting_step(waiting.step);
   status_->write(status);
 }
 
@@ -202,7 +204,10 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   auto last_progress = wall_start;
   auto last_report = wall_start;
   bool reported_done = false;
-  const auto step_timeout = std::chrono::nanoseconds(scenario_.step_timeout_ns);
+  // Longer than the orchestrator's watch, so that the orchestrator, which sees everyone,
+  // names who is blocking; this is the fallback when it cannot.
+  const auto step_timeout =
+      2 * std::chrono::nanoseconds(scenario_.step_timeout_ns) + std::chrono::seconds(1);
   while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
     drain_inputs();
     Step limit = std::numeric_limits<Step>::max();
@@ -222,7 +227,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       reported_done = true;
     } else if (now - last_report > kProgressReportInterval) {
       const Step last = runner.last_completed_step();
-      control_.publish(ParticipantState::running, last, last >= 0 ? runner.time_of(last) : -1);
+      control_.publish(ParticipantState::running, last, last >= 0 ? runner.time_of(last) : -1, {},
+                       parse_wait(runner.waiting_for()));
       last_report = now;
     }
     if (progress == LockstepRunner::Progress::advanced) {
@@ -233,8 +239,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     if (!runner.done() && !paced && now - last_progress > step_timeout) {
       const std::string waiting = runner.waiting_for();
       spdlog::error("step {} (t = {} s) timed out after {} s waiting for {}", runner.next_step(),
-                    to_seconds(runner.time_of(runner.next_step())), to_seconds(scenario_.step_timeout_ns),
-                    waiting);
+                    to_seconds(runner.time_of(runner.next_step())),
+                    std::chrono::duration<double>(step_timeout).count(), waiting);
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
                      runner.time_of(runner.last_completed_step()),
                      "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);

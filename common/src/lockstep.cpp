@@ -35,4 +35,13 @@ std::string LockstepRunner::waiting_for() const {
   return participant_.missing_inputs(time_of(next_step_));
 }
 
+Wait parse_wait(const std::string& missing) {
+  Wait wait;
+  const auto step_at = missing.find(" step ");
+  if (step_at == std::string::npos) return wait;
+  wait.topic = missing.substr(0, step_at);
+  wait.step = std::stoll(missing.substr(step_at + 6));
+  return wait;
+}
+
 }  // namespace cosim

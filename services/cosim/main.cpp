@@ -6,6 +6,8 @@
 
 #include "cosim/host.hpp"
 #include "cosim/inspect.hpp"
+#include "cosim/plot.hpp"
+#include "cosim/report.hpp"
 #include "cosim/launcher.hpp"
 #include "cosim/logging.hpp"
 #include "cosim/service_main.hpp"
@@ -61,6 +63,24 @@ int main(int argc, char** argv) {
                          "seconds to wait for a reader of each topic")
       ->check(CLI::NonNegativeNumber);
 
+  std::vector<std::string> plot_dbs;
+  std::string plot_out_dir;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "draw the paper's Figures 2-8 from recordings (PNG, with gnuplot)");
+  plot_cmd->add_option("recordings", plot_dbs, "recordings (run.db)")->required();
+  plot_cmd->add_option("--out", plot_out_dir, "output folder (PNG, gnuplot scripts, data/)")
+      ->required();
+
+  std::vector<std::string> report_dirs;
+  std::string report_out_file;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "one Markdown page: results against the paper, figures, how each run ran");
+  report_cmd->add_option("runs", report_dirs, "run folders (each holds run.db, summary.json)")
+      ->required();
+  report_cmd->add_option("--out", report_out_file,
+                         "the page (default: report.md in the folder common to the runs; "
+                         "figures go to figures/ beside it)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,6 +92,8 @@ int main(int argc, char** argv) {
     if (*info_cmd) return print_recording_info(info_db);
     if (*export_cmd) return export_topic(export_options);
     if (*replay_cmd) return replay_to_domain(replay_options);
+    if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
+    if (*report_cmd) return write_report(report_dirs, report_out_file);
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });
 }

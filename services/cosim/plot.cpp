@@ -60,7 +60,7 @@ struct VehicleSeries {
 
 /// The paper figures a run corresponds to, from its floor.
 struct FloorInfo {
-  std::string description;  ///< "flat floor", "3.0° upslope", ...; empty if unknown
+  std::string description;  ///< "flat floor", "3° upslope", ...; empty if unknown
   int motion_figure = 0;    ///< the paper's Fig. 2, 4 or 6; 0 if none
   int forces_figure = 0;    ///< Fig. 3, 5 or 7
 };

@@ -3,10 +3,13 @@
 // It is not in any step's path: participants advance on their inputs alone.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 
 #include "cosim/host.hpp"
+#include "cosim/recorder.hpp"
 #include "cosim/service_main.hpp"
 
 namespace cosim {
@@ -24,6 +27,10 @@ struct Expected {
   SimTimeNs last_time_ns = -1;
   std::string message;
   std::string guid_prefix;  ///< of the participant admitted under this name
+  Step last_step = -1;
+  Wait waiting;
+  Clock::time_point last_report{};
+  Clock::time_point last_progress{};
 };
 
 class Orchestrator {
@@ -76,10 +83,16 @@ class Orchestrator {
         }
         return;
       }
-      it->second.seen = true;
-      it->second.state = static_cast<ParticipantState>(s.state());
-      it->second.last_time_ns = s.last_sim_time_ns();
-      it->second.message = s.message().c_str();
+      Expected& e = it->second;
+      const auto now = Clock::now();
+      if (!e.seen || s.last_step() != e.last_step) e.last_progress = now;
+      e.seen = true;
+      e.state = static_cast<ParticipantState>(s.state());
+      e.last_time_ns = s.last_sim_time_ns();
+      e.last_step = s.last_step();
+      e.waiting = Wait{s.waiting_topic().c_str(), s.waiting_step()};
+      e.message = s.message().c_str();
+      e.last_report = now;
     });
   }
 
@@ -151,6 +164,11 @@ class Orchestrator {
           return e.last_time_ns;
         }
       }
+      if (const std::string stuck = diagnose_hang(); !stuck.empty()) {
+        spdlog::error("{}", stuck);
+        abort(stuck, kExitTimeout);
+        return -1;
+      }
       const auto* running = first_not([](const Expected& e) {
         return !e.steps || e.state == ParticipantState::finished;
       });
@@ -163,6 +181,53 @@ class Orchestrator {
       }
       waitset_.wait(std::chrono::milliseconds(50));
     }
+  }
+
+  /// "" while the run moves; once no stepped participant has completed a step for the
+  /// scenario's step timeout, who waits for what and who has not delivered it.
+  std::string diagnose_hang() const {
+    const auto now = Clock::now();
+    // A paced run takes period / factor of wall time per step by design.
+    const SimTimeNs largest_period_ns = std::max(
+        {scenario_.motor.period_ns, scenario_.vehicle.period_ns, scenario_.terrain.period_ns});
+    const double paced_s = args_.host.realtime_factor > 0.0
+                               ? to_seconds(largest_period_ns) / args_.host.realtime_factor
+                               : 0.0;
+    const auto timeout = std::chrono::nanoseconds(scenario_.step_timeout_ns) +
+                         std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::duration<double>(paced_s));
+    for (const auto& [name, e] : expected_) {
+      if (e.steps && e.state != ParticipantState::finished && now - e.last_progress < timeout) {
+        return {};
+      }
+    }
+    std::map<std::string, std::string> producer;  // topic -> participant name
+    for (const TopicInfo& t : Recorder::topics_of(scenario_)) producer[t.topic] = t.writer;
+    std::string blocking, waits;
+    std::set<std::string> named;
+    for (const auto& [name, e] : expected_) {
+      if (!e.steps || e.waiting.topic.empty()) continue;
+      waits += "; " + name + " waits for " + e.waiting.topic + " step " +
+               std::to_string(e.waiting.step);
+      const std::string& culprit = producer[e.waiting.topic];
+      if (!named.insert(culprit).second) continue;
+      const Expected& c = expected_.at(culprit);
+      const double silent_s = std::chrono::duration<double>(now - c.last_report).count();
+      blocking += (blocking.empty() ? "" : ", ") + culprit + " (role " + c.role +
+                  ") has not delivered " + e.waiting.topic + " step " +
+                  std::to_string(e.waiting.step) + " (last completed step " +
+                  std::to_string(c.last_step) +
+                  (silent_s > 1.0 ? ", silent for " + fixed_seconds(silent_s) + ")" : ")");
+    }
+    return "run stuck for " + fixed_seconds(std::chrono::duration<double>(timeout).count()) +
+           ": " + (blocking.empty() ? "no participant reports what it waits for" : blocking) +
+           waits;
+  }
+
+  static std::string fixed_seconds(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f s", s);
+    return text;
   }
 
   bool await_committed() {

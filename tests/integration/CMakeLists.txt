@@ -5,6 +5,8 @@ add_executable(cosim_integration_tests
   replay_test.cpp
   inspect_test.cpp
   external_test.cpp
+  hang_test.cpp
+  plot_report_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)

@@ -120,6 +120,7 @@ std::vector<BadRecording> bad_recordings(const std::string& valid_dir, const std
 void expect_one_line_error(const ProcessResult& r, const std::string& file,
                            const std::string& problem) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.back(), '\n') << r.err;
   EXPECT_NE(r.err.find(file), std::string::npos) << r.err;

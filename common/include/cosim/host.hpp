@@ -49,7 +49,7 @@ class ControlChannel {
   ControlChannel(DdsParticipant& dds, std::string run_id, std::string role, std::string name);
 
   void publish(ParticipantState state, Step last_step = -1, SimTimeNs last_time_ns = -1,
-               const std::string& message = {});
+               const std::string& message = {}, const Wait& waiting = {});
   /// Takes the commands that arrived (of this run only).
   void poll();
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }

@@ -66,7 +66,8 @@ class InputPort {
     for (auto& by_step : samples_) by_step.erase(by_step.begin(), by_step.lower_bound(keep_from));
   }
 
-  /// Names the first vehicle whose sample for `time_ns` is missing ("" when none is).
+  /// Names the first vehicle whose sample for `time_ns` is missing ("" when none is), as
+  /// "TOPIC step N for VEHICLE".
   std::string missing_at(SimTimeNs time_ns, const std::vector<std::string>& vehicle_ids) const {
     for (std::size_t i = 0; i < samples_.size(); ++i) {
       if (at(i, time_ns) == nullptr) {
@@ -130,6 +131,13 @@ class LockstepRunner {
   bool done_ = false;
   bool finished_early_ = false;
 };
+
+/// What a participant waits for, parsed from InputPort::missing_at's text.
+struct Wait {
+  std::string topic;  ///< "" when not waiting
+  Step step = -1;
+};
+Wait parse_wait(const std::string& missing);
 
 /// The last step of a participant with `period_ns` in a run that may last `max_time_ns`.
 constexpr Step last_step_for(SimTimeNs max_time_ns, SimTimeNs period_ns) {

@@ -1,7 +1,7 @@
 /* cosim-cyclone-terrain: the terrain role of a cosim run, as an EXTERNAL participant in C
  * on Eclipse Cyclone DDS. It shares nothing with the project's runtime but the wire
- * contract (the IDL files in idl/, generated here by idlc) and follows the protocol of the built-in
- * hosts (common/src/host.cpp):
+ * contract (the IDL files in idl/, generated here by idlc) and follows the protocol of
+ * the built-in hosts (common/src/host.cpp):
  *
  *   status JOINING -> (terrain_state matched --readers readers, vehicle_kinematics matched
  *   a writer) READY -> START for --run-id -> for n = 0 .. floor(T/P): wait for every
@@ -40,8 +40,6 @@ enum { CMD_START = 1, CMD_STOP = 2, CMD_ABORT = 3 };
 
 static const dds_duration_t kWaitSlice = DDS_MSECS(50);
 static const dds_duration_t kProgressInterval = DDS_MSECS(250);
-static const dds_duration_t kJoinTimeout = DDS_SECS(30);
-static const dds_duration_t kStepTimeout = DDS_SECS(30);
 static const dds_duration_t kAckTimeout = DDS_SECS(5);
 static const dds_duration_t kMaxBlocking = DDS_SECS(30);
 
@@ -59,6 +57,8 @@ typedef struct options {
   int readers;
   floor_segment *segments;
   size_t segment_count;
+  int64_t join_timeout_ns; /* no START (or no peers) within this: exit 3 */
+  int64_t step_timeout_ns; /* a step's input missing for this long: exit 3 */
   bool verbose;
 } options;
 
@@ -103,7 +103,7 @@ static void parse_vehicles(const char *text, options *o) {
 
 static void parse_options(int argc, char **argv, options *o) {
   enum { O_DOMAIN = 1, O_RUN_ID, O_NAME, O_PERIOD, O_VPERIOD, O_MAXTIME, O_VEHICLES, O_READERS,
-         O_SEGMENT, O_VERBOSE, O_HELP };
+         O_SEGMENT, O_JOIN_TIMEOUT, O_STEP_TIMEOUT, O_VERBOSE, O_HELP };
   static const struct option longopts[] = {
       {"domain", required_argument, NULL, O_DOMAIN},
       {"run-id", required_argument, NULL, O_RUN_ID},
@@ -114,6 +114,8 @@ static void parse_options(int argc, char **argv, options *o) {
       {"vehicles", required_argument, NULL, O_VEHICLES},
       {"readers", required_argument, NULL, O_READERS},
       {"segment", required_argument, NULL, O_SEGMENT},
+      {"join-timeout-ns", required_argument, NULL, O_JOIN_TIMEOUT},
+      {"step-timeout-ns", required_argument, NULL, O_STEP_TIMEOUT},
       {"verbose", no_argument, NULL, O_VERBOSE},
       {"help", no_argument, NULL, O_HELP},
       {NULL, 0, NULL, 0}};
@@ -121,6 +123,7 @@ static void parse_options(int argc, char **argv, options *o) {
   o->domain = 0;
   o->readers = 2;
   o->period_ns = o->vehicle_period_ns = o->max_time_ns = -1;
+  o->join_timeout_ns = o->step_timeout_ns = DDS_SECS(30);
   o->segments = calloc((size_t)argc, sizeof *o->segments); /* at most one per argument */
   opterr = 0;
   int c;
@@ -128,11 +131,13 @@ static void parse_options(int argc, char **argv, options *o) {
     switch (c) {
       case O_DOMAIN: o->domain = (int)parse_int("domain", optarg, 0, 232); break;
       case O_RUN_ID:
-        if (*optarg == '\0' || strlen(optarg) > 64) usage_error("--run-id: give 1 to 64 characters");
+        if (*optarg == '\0' || strlen(optarg) > 64)
+          usage_error("--run-id: give 1 to 64 characters");
         o->run_id = optarg;
         break;
       case O_NAME:
-        if (*optarg == '\0' || strlen(optarg) > 64) usage_error("--name: give 1 to 64 characters");
+        if (*optarg == '\0' || strlen(optarg) > 64)
+          usage_error("--name: give 1 to 64 characters");
         o->name = optarg;
         break;
       case O_PERIOD: o->period_ns = parse_int("period-ns", optarg, 1, INT64_MAX); break;
@@ -145,7 +150,8 @@ static void parse_options(int argc, char **argv, options *o) {
       case O_SEGMENT: {
         floor_segment s;
         const char *problem = floor_parse_segment(optarg, &s);
-        if (problem) usage_error("--segment '%s': %s (expected START_M:SLOPE_RAD:MU)", optarg, problem);
+        if (problem)
+          usage_error("--segment '%s': %s (expected START_M:SLOPE_RAD:MU)", optarg, problem);
         if (o->segment_count == 0 && s.start_m != 0.0)
           usage_error("--segment '%s': the first segment must start at 0", optarg);
         if (o->segment_count > 0 && !(s.start_m > o->segments[o->segment_count - 1].start_m))
@@ -153,12 +159,18 @@ static void parse_options(int argc, char **argv, options *o) {
         o->segments[o->segment_count++] = s;
         break;
       }
+      case O_JOIN_TIMEOUT:
+        o->join_timeout_ns = parse_int("join-timeout-ns", optarg, 1, INT64_MAX / 2);
+        break;
+      case O_STEP_TIMEOUT:
+        o->step_timeout_ns = parse_int("step-timeout-ns", optarg, 1, INT64_MAX / 2);
+        break;
       case O_VERBOSE: o->verbose = true; break;
       case O_HELP:
         printf("usage: " PROGRAM " --domain D --run-id ID --name NAME --period-ns P\n"
                "         --vehicle-period-ns PV --max-time-ns T --vehicles ev1[,ev2...]\n"
                "         [--readers K (2)] --segment START_M:SLOPE_RAD:MU [--segment ...]\n"
-               "         [--verbose]\n");
+               "         [--join-timeout-ns N (30 s)] [--step-timeout-ns N (30 s)] [--verbose]\n");
         exit(EXIT_OK);
       case ':': usage_error("%s needs a value", argv[optind - 1]);
       default: usage_error("unknown option '%s'", argv[optind - 1]);
@@ -318,8 +330,8 @@ static void create_entities(terrain *t) {
   dds_check(t->control_condition, "create read condition");
   dds_check(dds_waitset_attach(t->waitset, t->kinematics_condition, 0), "attach");
   dds_check(dds_waitset_attach(t->waitset, t->control_condition, 0), "attach");
-  dds_check(dds_set_status_mask(t->terrain_writer, DDS_PUBLICATION_MATCHED_STATUS), "status mask");
-  dds_check(dds_set_status_mask(t->kinematics_reader, DDS_SUBSCRIPTION_MATCHED_STATUS), "status mask");
+  dds_check(dds_set_status_mask(t->terrain_writer, DDS_PUBLICATION_MATCHED_STATUS), "mask");
+  dds_check(dds_set_status_mask(t->kinematics_reader, DDS_SUBSCRIPTION_MATCHED_STATUS), "mask");
   dds_check(dds_waitset_attach(t->waitset, t->terrain_writer, 0), "attach");
   dds_check(dds_waitset_attach(t->waitset, t->kinematics_reader, 0), "attach");
 }
@@ -395,8 +407,10 @@ static void drain_kinematics(terrain *t) {
       const int v = problem ? -1 : vehicle_index(t, k->vehicle_id);
       if (!problem && v < 0) problem = "unknown vehicle id";
       if (problem) {
-        fprintf(stderr, PROGRAM ": rejected sample on vehicle_kinematics (vehicle '%s', step %" PRIu64
-                "): %s\n", k->vehicle_id, k->step, problem);
+        fprintf(stderr,
+                PROGRAM ": rejected sample on vehicle_kinematics (vehicle '%s', step %" PRIu64
+                        "): %s\n",
+                k->vehicle_id, k->step, problem);
         continue;
       }
       kin_store(&t->kinematics[v], k->step, k->position_m);
@@ -457,7 +471,7 @@ static int run(terrain *t) {
   publish_status(t, ST_JOINING, -1, -1, "");
 
   /* Admission: matched, READY, then START of this run. */
-  const dds_time_t join_deadline = now_mono() + kJoinTimeout;
+  const dds_time_t join_deadline = now_mono() + o->join_timeout_ns;
   bool ready_sent = false;
   while (!t->started) {
     poll_control(t);
@@ -479,7 +493,8 @@ static int run(terrain *t) {
     }
     if (now_mono() > join_deadline) {
       char message[600];
-      snprintf(message, sizeof message, "not admitted within 30 s: %s",
+      snprintf(message, sizeof message, "not admitted within %g s: %s",
+               (double)o->join_timeout_ns / 1e9,
                ready_sent ? "no START from the orchestrator" : missing);
       fprintf(stderr, PROGRAM ": %s\n", message);
       return leave(t, EXIT_TIMEOUT, ST_FAILED, -1, message);
@@ -514,10 +529,11 @@ static int run(terrain *t) {
       publish_status(t, ST_RUNNING, next - 1, next > 0 ? (next - 1) * o->period_ns : -1, "");
       last_report = now;
     }
-    if (!done && !advanced && now - last_progress > kStepTimeout) {
+    if (!done && !advanced && now - last_progress > o->step_timeout_ns) {
       char message[600];
       snprintf(message, sizeof message, "step %" PRId64 " waiting for %s", next, why);
-      fprintf(stderr, PROGRAM ": step %" PRId64 " timed out after 30 s waiting for %s\n", next, why);
+      fprintf(stderr, PROGRAM ": step %" PRId64 " timed out after %g s waiting for %s\n", next,
+              (double)o->step_timeout_ns / 1e9, why);
       return leave(t, EXIT_TIMEOUT, ST_FAILED, next - 1, message);
     }
     if (!advanced) wait_slice(t, kWaitSlice);
