@@ -234,6 +234,56 @@ std::string hex(const std::uint8_t* bytes, std::size_t count) {
 }
 }  // namespace
 
+namespace {
+
+template <class Qos>
+std::string compare_qos(const std::string& profile, const Qos& ours, const Qos& xml) {
+  auto differs = [&](const char* what) { return profile + ": " + what + " differs"; };
+  if (ours.reliability().kind != xml.reliability().kind) return differs("reliability");
+  if (ours.durability().kind != xml.durability().kind) return differs("durability");
+  if (ours.history().kind != xml.history().kind) return differs("history kind");
+  if (ours.history().kind == fdds::KEEP_LAST_HISTORY_QOS && ours.history().depth != xml.history().depth)
+    return differs("history depth");
+  if (ours.history().kind == fdds::KEEP_ALL_HISTORY_QOS &&
+      !(ours.resource_limits() == xml.resource_limits()))
+    return differs("resource limits");
+  return {};
+}
+
+}  // namespace
+
+std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_path) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(xml_path) != ReturnCode_t::RETCODE_OK) {
+    return xml_path + ": cannot be loaded";
+  }
+  for (QosKind kind : {QosKind::step_data, QosKind::status}) {
+    const std::string stem = kind == QosKind::step_data ? "cosim_step_data" : "cosim_status";
+    fdds::DataWriterQos xml_writer;
+    fdds::DataReaderQos xml_reader;
+    if (publisher_->get_datawriter_qos_from_profile(stem + "_writer", xml_writer) !=
+            ReturnCode_t::RETCODE_OK ||
+        subscriber_->get_datareader_qos_from_profile(stem + "_reader", xml_reader) !=
+            ReturnCode_t::RETCODE_OK) {
+      return xml_path + ": no profile " + stem + "_writer/_reader";
+    }
+    const fdds::DataWriterQos ours_writer = writer_qos(publisher_, kind);
+    const fdds::DataReaderQos ours_reader = reader_qos(subscriber_, kind);
+    std::string difference = compare_qos(stem + "_writer", ours_writer, xml_writer);
+    if (difference.empty()) difference = compare_qos(stem + "_reader", ours_reader, xml_reader);
+    if (difference.empty() &&
+        !(ours_writer.reliable_writer_qos().times == xml_writer.reliable_writer_qos().times)) {
+      difference = stem + "_writer: heartbeat/NACK times differ";
+    }
+    if (difference.empty() && ours_writer.reliability().max_blocking_time !=
+                                  xml_writer.reliability().max_blocking_time) {
+      difference = stem + "_writer: max_blocking_time differs";
+    }
+    if (!difference.empty()) return difference;
+  }
+  return {};
+}
+
 std::string SampleOrigin::participant() const { return hex(writer_guid.data(), 12); }
 
 std::string DdsParticipant::guid_prefix() const {

@@ -7,6 +7,7 @@ add_executable(cosim_integration_tests
   external_test.cpp
   hang_test.cpp
   plot_report_test.cpp
+  qos_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)

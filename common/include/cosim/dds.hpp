@@ -147,6 +147,10 @@ class DdsParticipant {
   /// This participant's GUID prefix as 24 hex digits (what SampleOrigin::participant gives).
   std::string guid_prefix() const;
 
+  /// Compares the project's QoS with the profiles of configs/qos/cosim.xml (loaded from
+  /// `xml_path`): "" when they agree, else the first difference.
+  std::string compare_with_qos_profiles(const std::string& xml_path);
+
   template <class T>
   std::unique_ptr<DdsWriter<T>> writer(QosKind kind, const std::string& topic = TopicTraits<T>::topic) {
     return std::make_unique<DdsWriter<T>>(*this, topic, kind);

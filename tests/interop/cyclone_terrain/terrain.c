@@ -32,7 +32,7 @@
 #define PROGRAM "cosim-cyclone-terrain"
 
 enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_ABORTED = 4,
-       EXIT_INTERRUPTED = 130 };
+       EXIT_REFUSED = 5, EXIT_INTERRUPTED = 130 };
 /* cosim::ParticipantState and cosim::RunCommand (common/include/cosim/topics.hpp) */
 enum { ST_JOINING = 0, ST_READY = 1, ST_RUNNING = 2, ST_FINISHED = 3, ST_FAILED = 6,
        ST_EXITED = 7 };
@@ -252,6 +252,12 @@ typedef struct terrain {
   bool started, stop, abort;
   int64_t final_time_ns;
   char abort_reason[257];
+  /* START names the admitted participants (24-hex-digit GUID prefixes, comma-separated;
+   * empty: everyone). Samples from any other participant are ignored. */
+  char admitted[sizeof ((cosim_RunControl *)0)->admitted];
+  char own_prefix[25];
+  struct writer_verdict { dds_instance_handle_t handle; bool admitted; } *verdicts;
+  size_t verdict_count;
 } terrain;
 
 static void dds_check(dds_return_t rc, const char *what) {
@@ -277,8 +283,19 @@ static dds_qos_t *control_qos(void) {
   return q;
 }
 
+static void guid_prefix_hex(const dds_guid_t *guid, char out[25]) {
+  static const char digits[] = "0123456789abcdef";
+  for (int i = 0; i < 12; ++i) {
+    out[2 * i] = digits[guid->v[i] >> 4];
+    out[2 * i + 1] = digits[guid->v[i] & 0xf];
+  }
+  out[24] = '\0';
+}
+
+/* waiting_topic / waiting_step: the input a running participant waits for ("" / -1 when
+ * none); sent only when the IDL has those fields (CMake defines COSIM_STATUS_HAS_WAITING). */
 static void publish_status(terrain *t, int32_t state, int64_t last_step, int64_t last_time_ns,
-                           const char *message) {
+                           const char *message, const char *waiting_topic, int64_t waiting_step) {
   cosim_ParticipantStatus s;
   memset(&s, 0, sizeof s);
   snprintf(s.run_id, sizeof s.run_id, "%s", t->opt->run_id);
@@ -289,6 +306,13 @@ static void publish_status(terrain *t, int32_t state, int64_t last_step, int64_t
   s.last_step = last_step;
   s.last_sim_time_ns = last_time_ns;
   snprintf(s.message, sizeof s.message, "%s", message ? message : "");
+#if COSIM_STATUS_HAS_WAITING
+  snprintf(s.waiting_topic, sizeof s.waiting_topic, "%s", waiting_topic);
+  s.waiting_step = waiting_step;
+#else
+  (void)waiting_topic;
+  (void)waiting_step;
+#endif
   dds_check(dds_write(t->status_writer, &s), "write participant_status");
 }
 
@@ -296,6 +320,9 @@ static void create_entities(terrain *t) {
   const options *o = t->opt;
   t->participant = dds_create_participant((dds_domainid_t)o->domain, NULL, NULL);
   dds_check(t->participant, "create participant");
+  dds_guid_t guid;
+  dds_check(dds_get_guid(t->participant, &guid), "participant GUID");
+  guid_prefix_hex(&guid, t->own_prefix);
   dds_entity_t kin_topic = dds_create_topic(t->participant, &cosim_VehicleKinematics_desc,
                                             "vehicle_kinematics", NULL, NULL);
   dds_check(kin_topic, "create topic vehicle_kinematics");
@@ -314,7 +341,13 @@ static void create_entities(terrain *t) {
   dds_check(t->kinematics_reader, "create reader vehicle_kinematics");
   t->terrain_writer = dds_create_writer(t->participant, terrain_topic, step, NULL);
   dds_check(t->terrain_writer, "create writer terrain_state");
-  t->status_writer = dds_create_writer(t->participant, status_topic, control, NULL);
+  /* Leaving unregisters our status instance but does not dispose it: the key is the name,
+   * which a refused second claimant shares with the admitted one. */
+  dds_qos_t *status = dds_create_qos();
+  dds_copy_qos(status, control);
+  dds_qset_writer_data_lifecycle(status, false);
+  t->status_writer = dds_create_writer(t->participant, status_topic, status, NULL);
+  dds_delete_qos(status);
   dds_check(t->status_writer, "create writer participant_status");
   t->control_reader = dds_create_reader(t->participant, control_topic, control, NULL);
   dds_check(t->control_reader, "create reader run_control");
@@ -367,7 +400,10 @@ static void poll_control(terrain *t) {
       const cosim_RunControl *c = &samples[i];
       if (!infos[i].valid_data || strcmp(c->run_id, t->opt->run_id) != 0) continue;
       switch (c->command) {
-        case CMD_START: t->started = true; break;
+        case CMD_START:
+          t->started = true;
+          snprintf(t->admitted, sizeof t->admitted, "%s", c->admitted);
+          break;
         case CMD_STOP: t->stop = true; t->final_time_ns = c->final_time_ns; break;
         case CMD_ABORT:
           t->abort = true;
@@ -386,6 +422,42 @@ static int vehicle_index(const terrain *t, const char *id) {
   return -1;
 }
 
+static bool in_admitted(const char *list, const char *prefix) {
+  if (list[0] == '\0') return true; /* no list: everyone (as the built-in hosts) */
+  const size_t n = strlen(prefix);
+  for (const char *at = list; *at;) {
+    const char *comma = strchr(at, ',');
+    const size_t len = comma ? (size_t)(comma - at) : strlen(at);
+    if (len == n && strncmp(at, prefix, n) == 0) return true;
+    if (!comma) break;
+    at = comma + 1;
+  }
+  return false;
+}
+
+/* Whether the writer of a kinematics sample belongs to an admitted participant (decided
+ * once per writer, from its GUID as discovered). */
+static bool writer_admitted(terrain *t, dds_instance_handle_t publication) {
+  for (size_t i = 0; i < t->verdict_count; ++i)
+    if (t->verdicts[i].handle == publication) return t->verdicts[i].admitted;
+  char prefix[25] = "(unknown)";
+  bool ok = t->admitted[0] == '\0';
+  dds_builtintopic_endpoint_t *w = dds_get_matched_publication_data(t->kinematics_reader,
+                                                                    publication);
+  if (w) {
+    guid_prefix_hex(&w->key, prefix);
+    ok = in_admitted(t->admitted, prefix);
+    dds_builtintopic_free_endpoint(w);
+  }
+  if (!ok)
+    fprintf(stderr, PROGRAM ": rejected samples on vehicle_kinematics from participant %s: "
+            "not an admitted participant\n", prefix);
+  t->verdicts = realloc(t->verdicts, (t->verdict_count + 1) * sizeof *t->verdicts);
+  if (!t->verdicts) { fputs(PROGRAM ": out of memory\n", stderr); exit(EXIT_FAILED); }
+  t->verdicts[t->verdict_count++] = (struct writer_verdict){publication, ok};
+  return ok;
+}
+
 /* Takes every kinematics sample that arrived into the per-vehicle buffers; rejects what
  * the built-in host rejects (stamp not step x period, non-finite values, unknown id). */
 static void drain_kinematics(terrain *t) {
@@ -398,6 +470,7 @@ static void drain_kinematics(terrain *t) {
     for (dds_return_t i = 0; i < n; ++i) {
       const cosim_VehicleKinematics *k = &samples[i];
       if (!infos[i].valid_data) continue; /* instance state change, no sample */
+      if (!writer_admitted(t, infos[i].publication_handle)) continue;
       const char *problem = NULL;
       if (k->sim_time_ns != (int64_t)k->step * t->opt->vehicle_period_ns)
         problem = "stamp sim_time_ns is not step x period";
@@ -459,7 +532,8 @@ static int leave(terrain *t, int code, int32_t state, int64_t last_step, const c
   if (rc != DDS_RETCODE_OK)
     fprintf(stderr, PROGRAM ": terrain_state: not every sample was acknowledged (%s)\n",
             dds_strretcode(rc));
-  publish_status(t, state, last_step, last_step >= 0 ? last_step * o->period_ns : -1, message);
+  publish_status(t, state, last_step, last_step >= 0 ? last_step * o->period_ns : -1, message,
+                 "", -1);
   (void)dds_wait_for_acks(t->status_writer, DDS_SECS(2));
   dds_delete(t->participant);
   return code;
@@ -468,7 +542,7 @@ static int leave(terrain *t, int code, int32_t state, int64_t last_step, const c
 static int run(terrain *t) {
   const options *o = t->opt;
   char why[512];
-  publish_status(t, ST_JOINING, -1, -1, "");
+  publish_status(t, ST_JOINING, -1, -1, "", "", -1);
 
   /* Admission: matched, READY, then START of this run. */
   const dds_time_t join_deadline = now_mono() + o->join_timeout_ns;
@@ -484,7 +558,7 @@ static int run(terrain *t) {
     if (t->started) break;
     const char *missing = ready_sent ? "" : unmatched(t, why, sizeof why);
     if (!ready_sent && missing[0] == '\0') {
-      publish_status(t, ST_READY, -1, -1, "");
+      publish_status(t, ST_READY, -1, -1, "", "", -1);
       ready_sent = true;
       /* matches no longer matter: stop waking up for them */
       dds_waitset_detach(t->waitset, t->terrain_writer);
@@ -502,14 +576,23 @@ static int run(terrain *t) {
     wait_slice(t, kWaitSlice);
   }
 
+  if (!in_admitted(t->admitted, t->own_prefix)) {
+    fprintf(stderr, PROGRAM ": refused by the orchestrator: role terrain is already taken in run %s\n",
+            o->run_id);
+    dds_delete(t->participant);
+    return EXIT_REFUSED;
+  }
+
   /* The run. */
   const int64_t last_step = o->max_time_ns / o->period_ns;
   int64_t next = 0;
-  publish_status(t, ST_RUNNING, -1, -1, "");
+  publish_status(t, ST_RUNNING, -1, -1, "", "", -1);
   const dds_time_t wall_start = now_mono();
   dds_time_t last_progress = wall_start, last_report = wall_start;
   bool done = false;
-  if (o->verbose) fprintf(stderr, PROGRAM ": started; last step %" PRId64 "\n", last_step);
+  if (o->verbose)
+    fprintf(stderr, PROGRAM ": started as %s (admitted: %s); last step %" PRId64 "\n",
+            t->own_prefix, t->admitted[0] ? t->admitted : "everyone", last_step);
   while (!t->stop && !t->abort && !interrupted) {
     drain_kinematics(t);
     bool advanced = false;
@@ -521,12 +604,14 @@ static int run(terrain *t) {
     const dds_time_t now = now_mono();
     if (advanced) last_progress = now;
     if (done && advanced) {
-      publish_status(t, ST_FINISHED, next - 1, (next - 1) * o->period_ns, "");
+      publish_status(t, ST_FINISHED, next - 1, (next - 1) * o->period_ns, "", "", -1);
       if (o->verbose)
         fprintf(stderr, PROGRAM ": finished step %" PRId64 " after %.3f s\n", next - 1,
                 (double)(now - wall_start) / 1e9);
     } else if (!done && now - last_report > kProgressInterval) {
-      publish_status(t, ST_RUNNING, next - 1, next > 0 ? (next - 1) * o->period_ns : -1, "");
+      /* not done and not advancing further: blocked on the kinematics of step `next` */
+      publish_status(t, ST_RUNNING, next - 1, next > 0 ? (next - 1) * o->period_ns : -1, "",
+                     "vehicle_kinematics", next * o->period_ns / o->vehicle_period_ns);
       last_report = now;
     }
     if (!done && !advanced && now - last_progress > o->step_timeout_ns) {

@@ -1,0 +1,55 @@
+#pragma once
+// Watching a DDS domain from the outside: a passive participant (no readers, no writers)
+// that records what Fast DDS's built-in discovery announces — the participants, under the
+// names they gave themselves, and every user reader and writer with its topic and type.
+// Part of the DDS wrapper: no Fast DDS type appears here.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cosim {
+
+/// A remote participant, as announced by participant discovery.
+struct ParticipantSeen {
+  std::string guid_prefix;  ///< 24 hex digits (what SampleOrigin::participant gives)
+  std::string name;         ///< the name in its DomainParticipantQos ("" if it set none)
+};
+
+/// A remote user endpoint (DataWriter or DataReader), as announced by endpoint discovery.
+struct EndpointSeen {
+  enum class Kind { writer, reader };
+  Kind kind = Kind::writer;
+  std::string topic;
+  std::string type_name;
+  std::string guid;                   ///< the endpoint's GUID as 32 hex digits
+  std::string participant_guid_prefix;
+  std::string participant_name;       ///< "" while its participant has not been seen
+};
+
+/// Joins `domain` as a passive participant and keeps what discovery reports, until it is
+/// destroyed. Endpoints and participants that leave are forgotten. The observer's own
+/// participant is never reported. Every member is safe to call from any thread.
+class DomainObserver {
+ public:
+  /// Throws DdsError if the participant cannot be created.
+  explicit DomainObserver(int domain, const std::string& name = "cosim-observer");
+  ~DomainObserver();
+  DomainObserver(const DomainObserver&) = delete;
+  DomainObserver& operator=(const DomainObserver&) = delete;
+
+  /// The participants present now, sorted by name, then GUID prefix.
+  std::vector<ParticipantSeen> participants() const;
+  /// The endpoints present now, sorted by topic, kind (writers first), participant name, GUID.
+  std::vector<EndpointSeen> endpoints() const;
+  /// Blocks until discovery reports a change or `timeout` passes; true on a change.
+  bool wait_for_change(std::chrono::milliseconds timeout) const;
+  /// This observer's own GUID prefix (24 hex digits).
+  std::string own_guid_prefix() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cosim

@@ -1,0 +1,81 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  The QoS of a cosim run, for participants written with Fast DDS (load this file with
+  FASTRTPS_DEFAULT_PROFILES_FILE or DomainParticipantFactory::load_XML_profiles_file, then
+  create endpoints with create_datawriter_with_profile / create_datareader_with_profile).
+  It mirrors common/src/dds.cpp; the test DdsQos.XmlProfileMatchesTheBuiltInQos keeps the two
+  equal. Other vendors: see docs/participants.md, "QoS".
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <!-- Step topics (vehicle_kinematics, motor_state, terrain_state, vehicle_state). -->
+    <data_writer profile_name="cosim_step_data_writer">
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>30</sec><nanosec>0</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="cosim_step_data_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- Control topics (participant_status, run_control). -->
+    <data_writer profile_name="cosim_status_writer">
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>30</sec><nanosec>0</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="cosim_status_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+  </profiles>
+</dds>
