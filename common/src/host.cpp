@@ -53,6 +53,7 @@ void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs l
   status.name(name_);
   status.role(role_);
   status.state(static_cast<int32_t>(state));
+  status.period_ns(period_ns_);
   status.last_step(last_step);
   status.last_sim_time_ns(last_time_ns);
   status.message(message.substr(0, 255));
@@ -185,6 +186,7 @@ void ParticipantHost::flush_writers() {
 }
 
 int ParticipantHost::run(SteppedParticipant& participant) {
+  control_.set_period(participant.period_ns());
   if (!wait_admitted()) {
     if (control_.aborted()) return kExitAborted;
     return interrupt_requested() ? kExitInterrupted : kExitTimeout;

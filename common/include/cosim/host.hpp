@@ -53,6 +53,8 @@ class ControlChannel {
   /// Takes the commands that arrived (of this run only).
   void poll();
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }
+  /// The step period reported in every status from now on.
+  void set_period(SimTimeNs period_ns) { period_ns_ = period_ns; }
   void flush() { status_->wait_for_acknowledgments(std::chrono::seconds(5)); }
 
   bool started() const { return started_; }
@@ -75,6 +77,7 @@ class ControlChannel {
   SimTimeNs final_time_ns_ = -1;
   std::string abort_reason_;
   std::vector<std::string> admitted_;  ///< GUID prefixes from START
+  SimTimeNs period_ns_ = 0;
 };
 
 class ParticipantHost {

@@ -275,10 +275,11 @@ static dds_qos_t *step_qos(void) {
   return q;
 }
 
-static dds_qos_t *control_qos(void) {
+/* Control topics: writers KEEP_LAST 1, readers KEEP_LAST 32 (as configs/qos/cosim.xml). */
+static dds_qos_t *control_qos(int32_t depth) {
   dds_qos_t *q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, kMaxBlocking);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
   return q;
 }
@@ -318,7 +319,10 @@ static void publish_status(terrain *t, int32_t state, int64_t last_step, int64_t
 
 static void create_entities(terrain *t) {
   const options *o = t->opt;
-  t->participant = dds_create_participant((dds_domainid_t)o->domain, NULL, NULL);
+  dds_qos_t *pqos = dds_create_qos();
+  dds_qset_entity_name(pqos, o->name); /* what discovery tools show */
+  t->participant = dds_create_participant((dds_domainid_t)o->domain, pqos, NULL);
+  dds_delete_qos(pqos);
   dds_check(t->participant, "create participant");
   dds_guid_t guid;
   dds_check(dds_get_guid(t->participant, &guid), "participant GUID");
@@ -336,23 +340,21 @@ static void create_entities(terrain *t) {
                                                 "run_control", NULL, NULL);
   dds_check(control_topic, "create topic run_control");
 
-  dds_qos_t *step = step_qos(), *control = control_qos();
+  dds_qos_t *step = step_qos(), *control_w = control_qos(1), *control_r = control_qos(32);
   t->kinematics_reader = dds_create_reader(t->participant, kin_topic, step, NULL);
   dds_check(t->kinematics_reader, "create reader vehicle_kinematics");
   t->terrain_writer = dds_create_writer(t->participant, terrain_topic, step, NULL);
   dds_check(t->terrain_writer, "create writer terrain_state");
   /* Leaving unregisters our status instance but does not dispose it: the key is the name,
    * which a refused second claimant shares with the admitted one. */
-  dds_qos_t *status = dds_create_qos();
-  dds_copy_qos(status, control);
-  dds_qset_writer_data_lifecycle(status, false);
-  t->status_writer = dds_create_writer(t->participant, status_topic, status, NULL);
-  dds_delete_qos(status);
+  dds_qset_writer_data_lifecycle(control_w, false);
+  t->status_writer = dds_create_writer(t->participant, status_topic, control_w, NULL);
   dds_check(t->status_writer, "create writer participant_status");
-  t->control_reader = dds_create_reader(t->participant, control_topic, control, NULL);
+  t->control_reader = dds_create_reader(t->participant, control_topic, control_r, NULL);
   dds_check(t->control_reader, "create reader run_control");
   dds_delete_qos(step);
-  dds_delete_qos(control);
+  dds_delete_qos(control_w);
+  dds_delete_qos(control_r);
 
   /* One wait set: data on either reader, and (while joining) the match statuses. */
   t->waitset = dds_create_waitset(t->participant);
@@ -577,7 +579,8 @@ static int run(terrain *t) {
   }
 
   if (!in_admitted(t->admitted, t->own_prefix)) {
-    fprintf(stderr, PROGRAM ": refused by the orchestrator: role terrain is already taken in run %s\n",
+    fprintf(stderr,
+            PROGRAM ": refused by the orchestrator: role terrain is already taken in run %s\n",
             o->run_id);
     dds_delete(t->participant);
     return EXIT_REFUSED;

@@ -1,0 +1,355 @@
+#include "cosim/live.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "cosim/dds.hpp"
+#include "cosim/discovery.hpp"
+#include "cosim/host.hpp"
+
+namespace cosim {
+
+std::string_view to_string(ParticipantState state) {
+  switch (state) {
+    case ParticipantState::joining: return "joining";
+    case ParticipantState::ready: return "ready";
+    case ParticipantState::running: return "running";
+    case ParticipantState::finished: return "finished";
+    case ParticipantState::finished_early: return "finished_early";
+    case ParticipantState::committed: return "committed";
+    case ParticipantState::failed: return "failed";
+    case ParticipantState::exited: return "exited";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using ordered_json = nlohmann::ordered_json;
+constexpr auto kWaitSlice = std::chrono::milliseconds(50);
+
+/// Runs `body`; bad input is one line and exit code 2, a DDS failure one line and 1.
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitFailed;
+  }
+}
+
+/// The end of a watch: `seconds` from now, or never for 0; also ends on SIGINT/SIGTERM.
+class Deadline {
+ public:
+  Deadline(const char* command, double seconds) : unlimited_(seconds == 0.0) {
+    if (!(seconds >= 0.0) || seconds > 1e9) {
+      throw std::invalid_argument(std::string(command) + ": --seconds must be >= 0");
+    }
+    end_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(seconds));
+  }
+  bool over() const { return interrupt_requested() || (!unlimited_ && Clock::now() >= end_); }
+  /// How long the next wait may block: one slice, or less near the end.
+  std::chrono::milliseconds slice() const {
+    if (unlimited_) return kWaitSlice;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end_ - Clock::now());
+    return std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(kWaitSlice));
+  }
+
+ private:
+  bool unlimited_;
+  Clock::time_point end_;
+};
+
+/// `value / unit` written exactly, without trailing zeros: decimal(1'250'000'000, 1e9) = "1.25".
+std::string decimal(long long value, long long unit) {
+  std::ostringstream out;
+  if (value < 0) out << '-';
+  const unsigned long long magnitude = value < 0 ? 0ULL - static_cast<unsigned long long>(value)
+                                                 : static_cast<unsigned long long>(value);
+  const auto whole = magnitude / static_cast<unsigned long long>(unit);
+  auto fraction = magnitude % static_cast<unsigned long long>(unit);
+  out << whole;
+  if (fraction == 0) return out.str();
+  std::string digits;
+  for (long long u = unit / 10; u > 0; u /= 10) {
+    digits += static_cast<char>('0' + fraction / static_cast<unsigned long long>(u));
+    fraction %= static_cast<unsigned long long>(u);
+  }
+  digits.erase(digits.find_last_not_of('0') + 1);
+  out << '.' << digits;
+  return out.str();
+}
+
+/// Prints rows as left-aligned columns two spaces apart (the last column unpadded).
+void print_columns(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> widths;
+  for (const auto& row : rows) {
+    widths.resize(std::max(widths.size(), row.size()));
+    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size()) line += std::string(widths[c] - row[c].size() + 2, ' ');
+    }
+    out << line.substr(0, line.find_last_not_of(' ') + 1) << "\n";
+  }
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+// ---- cosim topics -------------------------------------------------------------------------
+
+/// A participant as printed: its name, or its GUID prefix when it gave none.
+std::string display_name(const std::string& name, const std::string& guid_prefix) {
+  return name.empty() ? "<" + guid_prefix + ">" : name;
+}
+
+struct TopicRow {
+  std::set<std::string> types;
+  int writers = 0, readers = 0;
+  std::set<std::string> writer_names, reader_names;
+};
+
+std::map<std::string, TopicRow> topic_rows(const std::vector<EndpointSeen>& endpoints) {
+  std::map<std::string, TopicRow> rows;
+  for (const EndpointSeen& e : endpoints) {
+    TopicRow& row = rows[e.topic];
+    row.types.insert(e.type_name);
+    const std::string who = display_name(e.participant_name, e.participant_guid_prefix);
+    const bool writer = e.kind == EndpointSeen::Kind::writer;
+    ++(writer ? row.writers : row.readers);
+    (writer ? row.writer_names : row.reader_names).insert(who);
+  }
+  return rows;
+}
+
+/// "2 (logger, vehicle)", or "0".
+std::string endpoint_cell(int count, const std::set<std::string>& names) {
+  if (count == 0) return "0";
+  return std::to_string(count) + " (" + join({names.begin(), names.end()}, ", ") + ")";
+}
+
+void print_topics(std::ostream& out, int domain, const std::vector<ParticipantSeen>& participants,
+                  const std::vector<EndpointSeen>& endpoints) {
+  std::vector<std::string> names;
+  for (const auto& p : participants) names.push_back(display_name(p.name, p.guid_prefix));
+  const auto rows = topic_rows(endpoints);
+  out << "domain " << domain << ": " << participants.size() << " participant(s)"
+      << (names.empty() ? "" : " (" + join(names, ", ") + ")") << ", " << rows.size()
+      << " topic(s)\n";
+  if (rows.empty()) return;
+  std::vector<std::vector<std::string>> table{{"topic", "type", "writers", "readers"}};
+  for (const auto& [topic, row] : rows) {
+    table.push_back({topic, join({row.types.begin(), row.types.end()}, " | "),
+                     endpoint_cell(row.writers, row.writer_names),
+                     endpoint_cell(row.readers, row.reader_names)});
+  }
+  out << "\n";
+  print_columns(out, table);
+}
+
+// ---- cosim participants -------------------------------------------------------------------
+
+/// The latest status of each (run, name, writing participant).
+using StatusKey = std::tuple<std::string, std::string, std::string>;
+using StatusTable = std::map<StatusKey, ParticipantStatus>;
+
+std::string state_text(std::int32_t state) {
+  const std::string_view text = to_string(static_cast<ParticipantState>(state));
+  return text == "unknown" ? "state " + std::to_string(state) : std::string(text);
+}
+
+std::vector<std::string> status_cells(const ParticipantStatus& s) {
+  const std::string waiting = s.waiting_topic().empty()
+                                  ? "-"
+                                  : s.waiting_topic() + "@" + std::to_string(s.waiting_step());
+  return {s.run_id(),
+          s.name(),
+          s.role(),
+          state_text(s.state()),
+          s.period_ns() > 0 ? decimal(s.period_ns(), 1'000'000) : "-",
+          s.last_step() >= 0 ? std::to_string(s.last_step()) : "-",
+          s.last_sim_time_ns() >= 0 ? decimal(s.last_sim_time_ns(), kNanosPerSecond) : "-",
+          waiting,
+          s.message()};
+}
+
+void print_participants(std::ostream& out, int domain, const StatusTable& statuses) {
+  if (statuses.empty()) {
+    out << "domain " << domain << ": no participant status\n";
+    return;
+  }
+  std::vector<std::vector<std::string>> table{{"run", "name", "role", "state", "period_ms",
+                                               "last_step", "sim_time_s", "waiting_for",
+                                               "message"}};
+  for (const auto& entry : statuses) table.push_back(status_cells(entry.second));
+  print_columns(out, table);
+}
+
+// ---- cosim echo ---------------------------------------------------------------------------
+
+/// A step sample as one JSON object: the recording's columns, header first, in IDL order.
+template <class T>
+ordered_json sample_json(const T& sample) {
+  struct Put {
+    ordered_json& j;
+    void operator()(const char* column, std::int64_t v) { j[column] = v; }
+    void operator()(const char* column, std::string_view v) { j[column] = std::string(v); }
+    void operator()(const char* column, double v) { j[column] = v; }
+  };
+  ordered_json j = ordered_json::object();
+  visit_sample(sample, Put{j});
+  return j;
+}
+
+/// Every IDL field in order; the state as text (its number when it has no name).
+template <>
+ordered_json sample_json(const ParticipantStatus& s) {
+  const std::string_view state = to_string(static_cast<ParticipantState>(s.state()));
+  ordered_json j = ordered_json::object();
+  j["run_id"] = s.run_id();
+  j["name"] = s.name();
+  j["role"] = s.role();
+  j["state"] = state == "unknown" ? ordered_json(s.state()) : ordered_json(std::string(state));
+  j["period_ns"] = s.period_ns();
+  j["last_step"] = s.last_step();
+  j["last_sim_time_ns"] = s.last_sim_time_ns();
+  j["waiting_topic"] = s.waiting_topic();
+  j["waiting_step"] = s.waiting_step();
+  j["message"] = s.message();
+  return j;
+}
+
+/// Every IDL field in order; the command as text (its number when it has no name).
+template <>
+ordered_json sample_json(const RunControl& c) {
+  static const std::map<std::int32_t, std::string> names{
+      {static_cast<std::int32_t>(RunCommand::start), "start"},
+      {static_cast<std::int32_t>(RunCommand::stop), "stop"},
+      {static_cast<std::int32_t>(RunCommand::abort), "abort"}};
+  const auto name = names.find(c.command());
+  ordered_json j = ordered_json::object();
+  j["run_id"] = c.run_id();
+  j["command"] = name == names.end() ? ordered_json(c.command()) : ordered_json(name->second);
+  j["final_time_ns"] = c.final_time_ns();
+  j["reason"] = c.reason();
+  j["admitted"] = c.admitted();
+  return j;
+}
+
+/// Prints samples of T from `topic` until `count` are printed or the deadline passes.
+template <class T>
+int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, long long count,
+                 const Deadline& deadline) {
+  auto reader = dds.reader<T>(kind, topic);
+  WaitSet waitset;
+  waitset.attach(*reader);
+  long long printed = 0;
+  const auto enough = [&] { return count > 0 && printed >= count; };
+  while (!enough() && !deadline.over()) {
+    waitset.wait(deadline.slice());
+    reader->take_all([&](const T& sample, const SampleOrigin&) {
+      if (enough()) return;
+      std::cout << sample_json(sample).dump() << "\n" << std::flush;
+      ++printed;
+    });
+  }
+  return kExitOk;
+}
+
+int echo_known_topic(const std::string& topic, DdsParticipant& dds, long long count,
+                     const Deadline& deadline) {
+  const QosKind step = QosKind::step_data;
+  if (topic == TopicTraits<VehicleKinematics>::topic) {
+    return echo_samples<VehicleKinematics>(dds, step, topic, count, deadline);
+  }
+  if (topic == TopicTraits<MotorState>::topic) {
+    return echo_samples<MotorState>(dds, step, topic, count, deadline);
+  }
+  if (topic == TopicTraits<TerrainState>::topic) {
+    return echo_samples<TerrainState>(dds, step, topic, count, deadline);
+  }
+  if (topic == TopicTraits<VehicleState>::topic) {
+    return echo_samples<VehicleState>(dds, step, topic, count, deadline);
+  }
+  if (topic == kParticipantStatusTopic) {
+    return echo_samples<ParticipantStatus>(dds, QosKind::status, topic, count, deadline);
+  }
+  return echo_samples<RunControl>(dds, QosKind::status, topic, count, deadline);
+}
+
+}  // namespace
+
+const std::vector<std::string>& echo_topics() {
+  static const std::vector<std::string> topics{
+      TopicTraits<VehicleKinematics>::topic, TopicTraits<MotorState>::topic,
+      TopicTraits<TerrainState>::topic,      TopicTraits<VehicleState>::topic,
+      kParticipantStatusTopic,               kRunControlTopic};
+  return topics;
+}
+
+int list_topics(int domain, double seconds) {
+  return guarded([&] {
+    const Deadline deadline("topics", seconds);
+    const DomainObserver observer(domain, "cosim-topics");
+    while (!deadline.over()) observer.wait_for_change(deadline.slice());
+    print_topics(std::cout, domain, observer.participants(), observer.endpoints());
+    return kExitOk;
+  });
+}
+
+int list_participants(int domain, double seconds, const std::string& run_id) {
+  return guarded([&] {
+    const Deadline deadline("participants", seconds);
+    DdsParticipant dds(domain, "cosim-participants");
+    auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+    WaitSet waitset;
+    waitset.attach(*reader);
+    StatusTable statuses;
+    while (!deadline.over()) {
+      waitset.wait(deadline.slice());
+      reader->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
+        if (!run_id.empty() && s.run_id() != run_id) return;
+        statuses[StatusKey{s.run_id(), s.name(), origin.participant()}] = s;
+      });
+    }
+    print_participants(std::cout, domain, statuses);
+    return kExitOk;
+  });
+}
+
+int echo_topic(const std::string& topic, int domain, long long count, double seconds) {
+  return guarded([&] {
+    const auto& known = echo_topics();
+    if (std::find(known.begin(), known.end(), topic) == known.end()) {
+      throw std::invalid_argument("echo: unknown topic '" + topic + "' (known: " +
+                                  join(known, ", ") + ")");
+    }
+    if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
+    const Deadline deadline("echo", seconds);
+    DdsParticipant dds(domain, "cosim-echo");
+    return echo_known_topic(topic, dds, count, deadline);
+  });
+}
+
+}  // namespace cosim
