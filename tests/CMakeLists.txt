@@ -10,4 +10,6 @@ target_compile_definitions(cosim_unit_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 
+# interop first: the integration tests include the Cyclone DDS test when it is built.
+add_subdirectory(interop)
 add_subdirectory(integration)

@@ -227,7 +227,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
                                              : ParticipantState::finished,
                      last, runner.time_of(last));
       reported_done = true;
-    } else if (now - last_report > kProgressReportInterval) {
+    } else if (!runner.done() && now - last_report > kProgressReportInterval) {
       const Step last = runner.last_completed_step();
       control_.publish(ParticipantState::running, last, last >= 0 ? runner.time_of(last) : -1, {},
                        parse_wait(runner.waiting_for()));

@@ -98,13 +98,11 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
     }
   }
 
+  // The run ends where a model ended it, else at the end time (each participant has then
+  // computed every one of its steps up to it).
   SimTimeNs final_time_ns = scenario.end.max_time_ns;
   for (const LockstepRunner& r : runners) {
-    if (r.finished_early()) {
-      final_time_ns = r.time_of(r.last_completed_step());
-      break;
-    }
-    final_time_ns = std::min(final_time_ns, r.time_of(r.last_completed_step()));
+    if (r.finished_early()) final_time_ns = r.time_of(r.last_completed_step());
   }
   if (recorder) {
     recorder->finish(final_time_ns, interrupt_requested() ? "interrupted" : "completed");

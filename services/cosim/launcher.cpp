@@ -276,9 +276,15 @@ int run_scenarios(const RunOptions& options) {
                     scenario.name, exit_code, db_path);
       break;
     }
+    const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    if (!scenario.logger.enabled) {
+      std::cout << "\n" << scenario.name << ": completed in " << wall_s
+                << " s; not recorded (logger.enabled is false), so no results table\n";
+      continue;
+    }
     RunSummary summary = summarize_recording(db_path, scenario);
     summary.mode = options.mode;
-    summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    summary.wall_time_s = wall_s;
     std::ofstream((out / "summary.json").string()) << to_json(summary).dump(2) << "\n";
     std::cout << results_table(scenario, summary) << std::flush;
   }

@@ -180,18 +180,18 @@ std::string state_text(std::int32_t state) {
 }
 
 std::vector<std::string> status_cells(const ParticipantStatus& s) {
-  const std::string waiting = s.waiting_topic().empty()
+  const std::string waiting = s.waiting_topic().size() == 0
                                   ? "-"
-                                  : s.waiting_topic() + "@" + std::to_string(s.waiting_step());
-  return {s.run_id(),
-          s.name(),
-          s.role(),
+                                  : s.waiting_topic().to_string() + "@" + std::to_string(s.waiting_step());
+  return {s.run_id().to_string(),
+          s.name().to_string(),
+          s.role().to_string(),
           state_text(s.state()),
           s.period_ns() > 0 ? decimal(s.period_ns(), 1'000'000) : "-",
           s.last_step() >= 0 ? std::to_string(s.last_step()) : "-",
           s.last_sim_time_ns() >= 0 ? decimal(s.last_sim_time_ns(), kNanosPerSecond) : "-",
           waiting,
-          s.message()};
+          s.message().to_string()};
 }
 
 void print_participants(std::ostream& out, int domain, const StatusTable& statuses) {
@@ -227,16 +227,16 @@ template <>
 ordered_json sample_json(const ParticipantStatus& s) {
   const std::string_view state = to_string(static_cast<ParticipantState>(s.state()));
   ordered_json j = ordered_json::object();
-  j["run_id"] = s.run_id();
-  j["name"] = s.name();
-  j["role"] = s.role();
+  j["run_id"] = s.run_id().to_string();
+  j["name"] = s.name().to_string();
+  j["role"] = s.role().to_string();
   j["state"] = state == "unknown" ? ordered_json(s.state()) : ordered_json(std::string(state));
   j["period_ns"] = s.period_ns();
   j["last_step"] = s.last_step();
   j["last_sim_time_ns"] = s.last_sim_time_ns();
-  j["waiting_topic"] = s.waiting_topic();
+  j["waiting_topic"] = s.waiting_topic().to_string();
   j["waiting_step"] = s.waiting_step();
-  j["message"] = s.message();
+  j["message"] = s.message().to_string();
   return j;
 }
 
@@ -249,11 +249,11 @@ ordered_json sample_json(const RunControl& c) {
       {static_cast<std::int32_t>(RunCommand::abort), "abort"}};
   const auto name = names.find(c.command());
   ordered_json j = ordered_json::object();
-  j["run_id"] = c.run_id();
+  j["run_id"] = c.run_id().to_string();
   j["command"] = name == names.end() ? ordered_json(c.command()) : ordered_json(name->second);
   j["final_time_ns"] = c.final_time_ns();
-  j["reason"] = c.reason();
-  j["admitted"] = c.admitted();
+  j["reason"] = c.reason().to_string();
+  j["admitted"] = c.admitted().to_string();
   return j;
 }
 
@@ -329,8 +329,8 @@ int list_participants(int domain, double seconds, const std::string& run_id) {
     while (!deadline.over()) {
       waitset.wait(deadline.slice());
       reader->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
-        if (!run_id.empty() && s.run_id() != run_id) return;
-        statuses[StatusKey{s.run_id(), s.name(), origin.participant()}] = s;
+        if (!run_id.empty() && s.run_id().to_string() != run_id) return;
+        statuses[StatusKey{s.run_id().to_string(), s.name().to_string(), origin.participant()}] = s;
       });
     }
     print_participants(std::cout, domain, statuses);

@@ -172,13 +172,8 @@ class Orchestrator {
       const auto* running = first_not([](const Expected& e) {
         return !e.steps || e.state == ParticipantState::finished;
       });
-      if (running == nullptr) {
-        SimTimeNs final_time = scenario_.end.max_time_ns;
-        for (const auto& entry : expected_) {
-          if (entry.second.steps) final_time = std::min(final_time, entry.second.last_time_ns);
-        }
-        return final_time;
-      }
+      // Everyone reached the end time: each has computed every step up to it.
+      if (running == nullptr) return scenario_.end.max_time_ns;
       waitset_.wait(std::chrono::milliseconds(50));
     }
   }
@@ -196,23 +191,30 @@ class Orchestrator {
     const auto timeout = std::chrono::nanoseconds(scenario_.step_timeout_ns) +
                          std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::duration<double>(paced_s));
+    bool anyone_stepping = false;
     for (const auto& [name, e] : expected_) {
-      if (e.steps && e.state != ParticipantState::finished && now - e.last_progress < timeout) {
-        return {};
-      }
+      if (!e.steps || e.state == ParticipantState::finished) continue;
+      anyone_stepping = true;
+      if (now - e.last_progress < timeout) return {};
     }
+    if (!anyone_stepping) return {};
     std::map<std::string, std::string> producer;  // topic -> participant name
     for (const TopicInfo& t : Recorder::topics_of(scenario_)) producer[t.topic] = t.writer;
     std::string blocking, waits;
     std::set<std::string> named;
+    auto silent_for = [&](const Expected& e) {
+      return std::chrono::duration<double>(now - e.last_report).count();
+    };
     for (const auto& [name, e] : expected_) {
-      if (!e.steps || e.waiting.topic.empty()) continue;
+      // A silent participant's last report of what it waited for is stale: it is itself
+      // the suspect, named by those who wait for it.
+      if (!e.steps || e.waiting.topic.empty() || silent_for(e) > 1.0) continue;
       waits += "; " + name + " waits for " + e.waiting.topic + " step " +
                std::to_string(e.waiting.step);
       const std::string& culprit = producer[e.waiting.topic];
       if (!named.insert(culprit).second) continue;
       const Expected& c = expected_.at(culprit);
-      const double silent_s = std::chrono::duration<double>(now - c.last_report).count();
+      const double silent_s = silent_for(c);
       blocking += (blocking.empty() ? "" : ", ") + culprit + " (role " + c.role +
                   ") has not delivered " + e.waiting.topic + " step " +
                   std::to_string(e.waiting.step) + " (last completed step " +

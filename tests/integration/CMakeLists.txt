@@ -15,6 +15,14 @@ target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COSIM_BINARY="$<TARGET_FILE:cosim>")
+# The terrain written in C against Cyclone DDS (tests/interop), where Cyclone is installed;
+# deploy/setup.sh installs it, so CI always runs this.
+if(TARGET cosim-cyclone-terrain)
+  target_sources(cosim_integration_tests PRIVATE interop_test.cpp)
+  target_compile_definitions(cosim_integration_tests PRIVATE
+    COSIM_CYCLONE_TERRAIN="$<TARGET_FILE:cosim-cyclone-terrain>")
+  add_dependencies(cosim_integration_tests cosim-cyclone-terrain)
+endif()
 add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor
   cosim-terrain cosim-vehicle)
 gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60

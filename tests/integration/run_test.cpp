@@ -133,6 +133,27 @@ TEST(DistributedRun, RealtimeFactorPacesTheRunWithoutChangingIt) {
   EXPECT_GE(wall_s, 10.8 / 20.0 * 0.95);
 }
 
+TEST(DistributedRun, ARunEndingAtItsMaximumTimeMatchesInProcess) {
+  const std::string dir = fresh_dir("max-time");
+  const std::string scenario = dir + "/max_time.yaml";
+  std::ofstream(scenario) << R"(scenario: to-max-time
+motor: { period_ms: 20, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 20 }
+terrain: { period_ms: 40 }
+drive: { cutoff_s: 3 }
+end: { max_time_s: 4.5, stop_when_at_rest: false }
+)";
+  const std::string distributed = fresh_dir("max-time-distributed");
+  const std::string in_process = fresh_dir("max-time-in-process");
+  const ProcessResult d = run_cosim({"run", scenario, "--out", distributed, "--domain", "119"});
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  ASSERT_EQ(run_cosim({"run", scenario, "--out", in_process, "--mode", "in-process"}).exit_code, 0);
+  expect_tables_identical(distributed + "/run.db", in_process + "/run.db");
+  EXPECT_EQ(table_bits(distributed + "/run.db", "vehicle_state").size(), 226u);  // 0..4.5 s
+  EXPECT_EQ(table_bits(distributed + "/run.db", "terrain_state").size(), 113u);  // 40 ms
+  EXPECT_DOUBLE_EQ(read_summary(distributed)["sim_time_s"].get<double>(), 4.5);
+}
+
 TEST(DistributedRun, SummaryHasTheContractFields) {
   const std::string out = fresh_dir("contract");
   ASSERT_EQ(run("configs/paper/flat.yaml", out, {"--domain", "117"}).exit_code, 0);

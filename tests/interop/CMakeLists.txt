@@ -48,13 +48,3 @@ set_target_properties(cosim-cyclone-terrain PROPERTIES C_STANDARD 11 C_STANDARD_
 target_include_directories(cosim-cyclone-terrain PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_terrain)
 target_link_libraries(cosim-cyclone-terrain PRIVATE ${COSIM_CYCLONE_TYPES} CycloneDDS::ddsc)
 target_compile_options(cosim-cyclone-terrain PRIVATE -Wall -Wextra)
-
-# ParticipantStatus may carry what a participant waits for (waiting_topic, waiting_step);
-# fill them in when the IDL has them. Re-checked whenever control.idl changes.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/control.idl)
-file(STRINGS ${PROJECT_SOURCE_DIR}/idl/control.idl cosim_waiting_fields
-     REGEX "^[ \t]*(string<[0-9]+>[ \t]+waiting_topic|long long[ \t]+waiting_step)[ \t]*;")
-list(LENGTH cosim_waiting_fields cosim_waiting_field_count)
-if(cosim_waiting_field_count EQUAL 2)
-  target_compile_definitions(cosim-cyclone-terrain PRIVATE COSIM_STATUS_HAS_WAITING=1)
-endif()

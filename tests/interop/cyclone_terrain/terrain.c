@@ -294,7 +294,7 @@ static void guid_prefix_hex(const dds_guid_t *guid, char out[25]) {
 }
 
 /* waiting_topic / waiting_step: the input a running participant waits for ("" / -1 when
- * none); sent only when the IDL has those fields (CMake defines COSIM_STATUS_HAS_WAITING). */
+ * none). */
 static void publish_status(terrain *t, int32_t state, int64_t last_step, int64_t last_time_ns,
                            const char *message, const char *waiting_topic, int64_t waiting_step) {
   cosim_ParticipantStatus s;
@@ -307,13 +307,8 @@ static void publish_status(terrain *t, int32_t state, int64_t last_step, int64_t
   s.last_step = last_step;
   s.last_sim_time_ns = last_time_ns;
   snprintf(s.message, sizeof s.message, "%s", message ? message : "");
-#if COSIM_STATUS_HAS_WAITING
   snprintf(s.waiting_topic, sizeof s.waiting_topic, "%s", waiting_topic);
   s.waiting_step = waiting_step;
-#else
-  (void)waiting_topic;
-  (void)waiting_step;
-#endif
   dds_check(dds_write(t->status_writer, &s), "write participant_status");
 }
 

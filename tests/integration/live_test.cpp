@@ -1,0 +1,302 @@
+// `cosim topics`, `cosim participants` and `cosim echo` against a live distributed run.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <future>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The paper's flat floor at 50 ms for every role, running long enough to be watched.
+std::string write_long_scenario(const std::string& dir) {
+  const std::string path = dir + "/live.yaml";
+  std::ofstream(path) << R"(scenario: live-flat
+drivetrain: { gear_ratio: 9.21, efficiency: 1.0, wheel_radius_m: 0.024 }
+motor: { period_ms: 50, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 50, mass_kg: 1.2, gravity_mps2: 9.81 }
+terrain:
+  period_ms: 50
+  segments: [{ start_m: 0, slope_deg: 0.0, rolling_coefficient: 0.136 }]
+drive: { power_on_s: 0, cutoff_s: 15, supply_voltage_v: 6.0 }
+end: { max_time_s: 60, stop_when_at_rest: false }
+)";
+  return path;
+}
+
+/// A distributed `cosim run` in the background (5x real time); interrupted with SIGINT and
+/// reaped on leaving the scope unless the test did so itself.
+class LiveRun {
+ public:
+  LiveRun(const std::string& name, int domain)
+      : dir_(fresh_dir(name)), scenario_(write_long_scenario(dir_)), run_id_(name) {
+    process_ = start_process(COSIM_BINARY, {"run", scenario_, "--out", dir_, "--domain",
+                                            std::to_string(domain), "--realtime-factor", "5",
+                                            "--run-id", run_id_});
+  }
+  ~LiveRun() {
+    if (!reaped_) interrupt();
+  }
+  LiveRun(const LiveRun&) = delete;
+  LiveRun& operator=(const LiveRun&) = delete;
+
+  /// Sends SIGINT and waits for the run to end.
+  ProcessResult interrupt() {
+    kill(process_.pid, SIGINT);
+    reaped_ = true;
+    return process_.wait();
+  }
+  const std::string& dir() const { return dir_; }
+  const std::string& scenario() const { return scenario_; }
+  const std::string& run_id() const { return run_id_; }
+
+ private:
+  std::string dir_, scenario_, run_id_;
+  BackgroundProcess process_;
+  bool reaped_ = false;
+};
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+/// The cells of a table line: columns are separated by two or more spaces.
+std::vector<std::string> cells_of(const std::string& line) {
+  static const std::regex separator(" {2,}");
+  return {std::sregex_token_iterator(line.begin(), line.end(), separator, -1),
+          std::sregex_token_iterator()};
+}
+
+/// The rows of a table whose first cell is `key`, by that key (the header included).
+std::map<std::string, std::vector<std::string>> rows_by(const std::string& out,
+                                                        std::size_t key_column) {
+  std::map<std::string, std::vector<std::string>> rows;
+  for (const std::string& line : lines_of(out)) {
+    const std::vector<std::string> cells = cells_of(line);
+    if (cells.size() > key_column) rows[cells[key_column]] = cells;
+  }
+  return rows;
+}
+
+// Columns of `cosim participants`.
+enum Column { kRun, kName, kRole, kState, kPeriod, kLastStep, kSimTime, kWaiting };
+
+bool stepping(const std::map<std::string, std::vector<std::string>>& rows) {
+  for (const char* name : {"motor", "vehicle", "terrain"}) {
+    const auto row = rows.find(name);
+    if (row == rows.end() || row->second.size() <= kLastStep) return false;
+    if (row->second[kState] != "running" || row->second[kLastStep] == "-") return false;
+  }
+  return true;
+}
+
+/// Runs `cosim participants` until motor, vehicle and terrain report a completed step.
+ProcessResult participants_once_stepping(int domain) {
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  ProcessResult r;
+  do {
+    r = run_cosim({"participants", "--domain", std::to_string(domain), "--seconds", "1"});
+    if (r.exit_code != 0 || stepping(rows_by(r.out, kName))) break;
+  } while (Clock::now() < deadline);
+  return r;
+}
+
+/// A writers/readers cell "N (a, b, c)" as N and the names.
+std::pair<int, std::set<std::string>> endpoint_cell(const std::string& cell) {
+  std::smatch m;
+  if (!std::regex_match(cell, m, std::regex(R"((\d+)(?: \((.*)\))?)"))) return {-1, {}};
+  std::set<std::string> names;
+  std::stringstream in(m[2].str());
+  for (std::string name; std::getline(in, name, ',');) names.insert(name.substr(name[0] == ' '));
+  return {std::stoi(m[1].str()), names};
+}
+
+using Names = std::set<std::string>;
+
+void expect_topic(const std::map<std::string, std::vector<std::string>>& rows,
+                  const std::string& topic, const std::string& type, const Names& writers,
+                  const Names& readers) {
+  const auto row = rows.find(topic);
+  ASSERT_NE(row, rows.end()) << topic;
+  ASSERT_EQ(row->second.size(), 4u) << topic;
+  EXPECT_EQ(row->second[1], type) << topic;
+  const auto [writer_count, writer_names] = endpoint_cell(row->second[2]);
+  EXPECT_EQ(writer_names, writers) << topic;
+  EXPECT_EQ(writer_count, static_cast<int>(writers.size())) << topic;
+  const auto [reader_count, reader_names] = endpoint_cell(row->second[3]);
+  for (const std::string& reader : readers) EXPECT_EQ(reader_names.count(reader), 1u) << topic << " " << reader;
+  EXPECT_GE(reader_count, static_cast<int>(readers.size())) << topic;
+}
+
+void check_topics(const ProcessResult& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = rows_by(r.out, 0);
+  const Names stepped{"logger", "motor", "terrain", "vehicle"};
+  expect_topic(rows, "vehicle_kinematics", "cosim::VehicleKinematics", {"vehicle"},
+               {"motor", "terrain", "logger"});
+  expect_topic(rows, "motor_state", "cosim::MotorState", {"motor"}, {"vehicle", "logger"});
+  expect_topic(rows, "terrain_state", "cosim::TerrainState", {"terrain"}, {"vehicle", "logger"});
+  expect_topic(rows, "vehicle_state", "cosim::VehicleState", {"vehicle"}, {"logger"});
+  expect_topic(rows, "participant_status", "cosim::ParticipantStatus", stepped, {"orchestrator"});
+  expect_topic(rows, "run_control", "cosim::RunControl", {"orchestrator"}, stepped);
+}
+
+void check_participants(const ProcessResult& r, const std::string& run_id) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = rows_by(r.out, kName);
+  ASSERT_TRUE(stepping(rows)) << r.out;
+  for (const char* name : {"motor", "vehicle", "terrain"}) {
+    const std::vector<std::string>& row = rows.at(name);
+    EXPECT_EQ(row[kRun], run_id) << r.out;
+    EXPECT_EQ(row[kRole], name) << r.out;
+    EXPECT_GE(std::stoll(row[kLastStep]), 0) << r.out;
+    EXPECT_NE(row[kSimTime], "-") << r.out;
+  }
+  ASSERT_EQ(rows.count("logger"), 1u) << r.out;
+  EXPECT_EQ(rows.at("logger")[kRole], "logger") << r.out;
+  // The logger records rather than steps: it stays ready until it commits.
+  EXPECT_TRUE(rows.at("logger")[kState] == "ready" || rows.at("logger")[kState] == "running")
+      << r.out;
+}
+
+/// The echoed vehicle_state lines as table_bits() rows (doubles as bit patterns).
+std::vector<std::vector<std::string>> echoed_rows(const ProcessResult& r) {
+  const std::vector<std::string> keys{"step",
+                                      "sim_time_ns",
+                                      "vehicle_id",
+                                      "position_m",
+                                      "velocity_mps",
+                                      "acceleration_mps2",
+                                      "tractive_force_n",
+                                      "rolling_resistance_n",
+                                      "grade_resistance_n",
+                                      "aero_drag_n",
+                                      "inertia_force_n"};
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : lines_of(r.out)) {
+    const auto object = nlohmann::ordered_json::parse(line);
+    EXPECT_TRUE(object.is_object()) << line;
+    std::vector<std::string> row, order;
+    for (const auto& [key, value] : object.items()) {
+      order.push_back(key);
+      if (value.is_number_float()) {
+        const double d = value.get<double>();
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &d, sizeof bits);
+        row.push_back("f:" + std::to_string(bits));
+      } else {
+        row.push_back(value.is_string() ? value.get<std::string>() : value.dump());
+      }
+    }
+    EXPECT_EQ(order, keys) << line;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void check_echo(const ProcessResult& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = echoed_rows(r);
+  ASSERT_EQ(rows.size(), 5u) << r.out;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(std::stoll(rows[i][0]), std::stoll(rows[i - 1][0]) + 1) << r.out;
+  }
+  for (const auto& row : rows) {
+    EXPECT_EQ(std::stoll(row[1]), std::stoll(row[0]) * 50'000'000) << r.out;
+    EXPECT_EQ(row[2], "ev1");
+  }
+}
+
+void check_status_echo(const ProcessResult& r, const std::string& run_id) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<std::string> names;
+  for (const std::string& line : lines_of(r.out)) {
+    const auto status = nlohmann::ordered_json::parse(line);
+    EXPECT_EQ(status.begin().key(), "run_id") << line;
+    EXPECT_EQ(status.at("run_id"), run_id) << line;
+    EXPECT_TRUE(status.at("state").is_string()) << line;
+    names.insert(status.at("name").get<std::string>());
+  }
+  // Each one's current state arrives on joining, then every change and progress report.
+  EXPECT_EQ(names, (std::set<std::string>{"logger", "motor", "terrain", "vehicle"})) << r.out;
+}
+
+/// Runs `cosim args...` on another thread.
+std::future<ProcessResult> in_background(std::vector<std::string> args) {
+  return std::async(std::launch::async, [args] { return run_cosim(args); });
+}
+
+TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
+  LiveRun run("live-commands", 150);
+  const ProcessResult participants = participants_once_stepping(150);
+  check_participants(participants, run.run_id());
+
+  auto topics = in_background({"topics", "--domain", "150", "--seconds", "2"});
+  auto echo = in_background({"echo", "vehicle_state", "--domain", "150", "--count", "5",
+                             "--seconds", "30"});
+  auto statuses =
+      in_background({"echo", "participant_status", "--domain", "150", "--seconds", "1.5"});
+  auto this_run = in_background({"participants", "--domain", "150", "--seconds", "1",
+                                 "--run-id", run.run_id()});
+  auto other_run = in_background({"participants", "--domain", "150", "--seconds", "1",
+                                  "--run-id", "another-run"});
+  const ProcessResult echoed = echo.get();
+  check_topics(topics.get());
+  check_echo(echoed);
+  check_status_echo(statuses.get(), run.run_id());
+  const ProcessResult filtered = this_run.get();
+  EXPECT_EQ(rows_by(filtered.out, kName).count("vehicle"), 1u) << filtered.out;
+  EXPECT_EQ(other_run.get().out, "domain 150: no participant status\n");
+
+  const ProcessResult r = run.interrupt();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_TRUE(processes_matching(run.scenario()).empty()) << "a process was left running";
+  // What echo printed is what the logger recorded, bit for bit.
+  const auto recorded = table_bits(run.dir() + "/run.db", "vehicle_state");
+  for (const auto& row : echoed_rows(echoed)) {
+    const auto same_step = std::find_if(recorded.begin(), recorded.end(),
+                                        [&](const auto& rec) { return rec[0] == row[0]; });
+    ASSERT_NE(same_step, recorded.end()) << "step " << row[0] << " not recorded";
+    EXPECT_EQ(*same_step, row);
+  }
+}
+
+TEST(LiveCommands, EchoOfAnUnknownTopicIsOneLineAndExitCode2) {
+  const ProcessResult r = run_cosim({"echo", "wheel_state", "--domain", "151"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err,
+            "echo: unknown topic 'wheel_state' (known: vehicle_kinematics, motor_state, "
+            "terrain_state, vehicle_state, participant_status, run_control)\n");
+}
+
+TEST(LiveCommands, AnEmptyDomainHasNoTopicsParticipantsOrSamples) {
+  const ProcessResult topics = run_cosim({"topics", "--domain", "152", "--seconds", "0.5"});
+  EXPECT_EQ(topics.exit_code, 0) << topics.err;
+  EXPECT_EQ(topics.out, "domain 152: 0 participant(s), 0 topic(s)\n");
+  const ProcessResult participants =
+      run_cosim({"participants", "--domain", "152", "--seconds", "0.5"});
+  EXPECT_EQ(participants.exit_code, 0) << participants.err;
+  EXPECT_EQ(participants.out, "domain 152: no participant status\n");
+  const ProcessResult echo =
+      run_cosim({"echo", "motor_state", "--domain", "152", "--seconds", "0.5"});
+  EXPECT_EQ(echo.exit_code, 0) << echo.err;
+  EXPECT_EQ(echo.out, "");
+}
+
+}  // namespace
+}  // namespace cosim::testing
