@@ -104,7 +104,29 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
       waitpid(c.pid, nullptr, 0);
       c.running = false;
       c.how = "killed after the grace period";
+      c.exit_code = 128 + SIGKILL;
     }
+  }
+}
+
+/// A participant killed by a signal leaves Fast DDS shared-memory ports and segments in
+/// /dev/shm. `fastdds shm clean` (fastdds-tools) removes those no live process uses.
+void clean_shared_memory_after(const std::vector<Child>& children) {
+  const bool killed = std::any_of(children.begin(), children.end(),
+                                  [](const Child& c) { return c.exit_code >= 128; });
+  if (!killed) return;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null_fd = open("/dev/null", O_WRONLY);
+    dup2(null_fd, 1);
+    dup2(null_fd, 2);
+    execlp("fastdds", "fastdds", "shm", "clean", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (pid > 0) waitpid(pid, &status, 0);
+  if (pid < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    spdlog::warn("could not clean stale shared memory (`fastdds shm clean` failed)");
   }
 }
 
@@ -223,6 +245,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
       progress.finish();
       spdlog::warn("interrupted: stopping every participant");
       stop_all(children, std::chrono::milliseconds(1500));
+      clean_shared_memory_after(children);
       return kExitInterrupted;
     }
     Child* failed = reap(children);
@@ -242,6 +265,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
                     failed->pid, failed->how);
       const int code = failed->exit_code == kExitUsage ? kExitFailed : failed->exit_code;
       stop_all(children, std::chrono::milliseconds(2000));
+      clean_shared_memory_after(children);
       return code == kExitInterrupted ? kExitFailed : code;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -57,7 +57,7 @@ timeouts: { step_s: 1 }
       COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "129", "--realtime-factor", "1"});
   // Once the run is under way, freeze the motor.
   std::vector<int> motor;
-  ASSERT_TRUE(eventually(
+  const bool under_way = eventually(
       [&] {
         for (int pid : processes_matching(scenario)) {
           std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
@@ -66,7 +66,11 @@ timeouts: { step_s: 1 }
         }
         return !motor.empty() && recorded_steps(dir + "/run.db") >= 20;
       },
-      std::chrono::seconds(30)));
+      std::chrono::seconds(30));
+  if (!under_way) {
+    kill(run.pid, SIGINT);
+    FAIL() << "the run did not get under way: " << run.wait().err;
+  }
   ASSERT_EQ(kill(motor[0], SIGSTOP), 0);
 
   const ProcessResult r = run.wait();

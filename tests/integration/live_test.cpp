@@ -30,7 +30,7 @@ terrain:
   period_ms: 50
   segments: [{ start_m: 0, slope_deg: 0.0, rolling_coefficient: 0.136 }]
 drive: { power_on_s: 0, cutoff_s: 15, supply_voltage_v: 6.0 }
-end: { max_time_s: 60, stop_when_at_rest: false }
+end: { max_time_s: 300, stop_when_at_rest: false }
 )";
   return path;
 }
