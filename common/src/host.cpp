@@ -177,9 +177,9 @@ bool ParticipantHost::wait_admitted() {
   return true;
 }
 
-void ParticipantHost::flush_writers() {
+void ParticipantHost::flush_writers(std::chrono::milliseconds timeout) {
   for (auto& w : writers_) {
-    if (!w->wait_for_acknowledgments(std::chrono::seconds(5))) {
+    if (!w->wait_for_acknowledgments(timeout)) {
       spdlog::warn("{}: not every sample was acknowledged before leaving", w->topic());
     }
   }
@@ -254,7 +254,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   }
   if (interrupt_requested()) {
     spdlog::warn("interrupted at step {}", runner.next_step());
-    flush_writers();
+    // Being stopped: a reader that died may never acknowledge, so do not wait for long.
+    flush_writers(std::chrono::milliseconds(300));
     return kExitInterrupted;
   }
   if (control_.aborted()) {

@@ -111,7 +111,8 @@ class Orchestrator {
 
   int abort(const std::string& reason, int code) {
     command(RunCommand::abort, -1, reason);
-    control_->wait_for_acknowledgments(std::chrono::seconds(2));
+    // Short: when aborting, some readers may be gone and never acknowledge.
+    control_->wait_for_acknowledgments(std::chrono::milliseconds(300));
     exit_code_ = code;
     return code;
   }

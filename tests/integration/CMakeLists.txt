@@ -6,6 +6,7 @@ add_executable(cosim_integration_tests
   inspect_test.cpp
   external_test.cpp
   hang_test.cpp
+  crash_test.cpp
   plot_report_test.cpp
   qos_test.cpp
   process.cpp

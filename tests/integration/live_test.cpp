@@ -144,6 +144,7 @@ void expect_topic(const std::map<std::string, std::vector<std::string>>& rows,
 
 void check_topics(const ProcessResult& r) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  SCOPED_TRACE(r.out);
   const auto rows = rows_by(r.out, 0);
   const Names stepped{"logger", "motor", "terrain", "vehicle"};
   expect_topic(rows, "vehicle_kinematics", "cosim::VehicleKinematics", {"vehicle"},

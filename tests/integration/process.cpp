@@ -1,6 +1,8 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace cosim::testing {
 namespace fs = std::filesystem;
@@ -142,6 +145,56 @@ std::vector<int> processes_matching(const std::string& needle) {
     if (cmdline.find(needle) != std::string::npos) found.push_back(pid);
   }
   return found;
+}
+
+long long recorded_rows(const std::string& db_path, const std::string& table) {
+  sqlite3* db = nullptr;
+  long long rows = 0;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    const std::string sql = "SELECT COUNT(*) FROM " + table;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW) {
+      rows = sqlite3_column_int64(s, 0);
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return rows;
+}
+
+int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,
+                         const std::string& binary_name, const std::string& db_path,
+                         long long steps) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  int service = -1;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (int pid : processes_matching(scenario)) {
+      std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
+      std::string text((std::istreambuf_iterator<char>(cmdline)), {});
+      if (text.find(binary_name) != std::string::npos) service = pid;
+    }
+    if (service > 0 && recorded_rows(db_path) >= steps) return service;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // polling a state, bounded
+  }
+  kill(run.pid, SIGINT);
+  ADD_FAILURE() << "the run did not get under way: " << run.wait().err;
+  return -1;
+}
+
+std::string integrity_check(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  std::string result = "cannot open";
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, "PRAGMA integrity_check", -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW) {
+      result = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return result;
 }
 
 }  // namespace cosim::testing

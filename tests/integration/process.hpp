@@ -42,4 +42,16 @@ std::vector<int> processes_matching(const std::string& needle);
 
 std::string source_path(const std::string& relative);
 
+/// Rows in `table` of a recording being written (0 while it cannot be read yet).
+long long recorded_rows(const std::string& db_path, const std::string& table = "vehicle_state");
+
+/// Waits (polling, bounded to 30 s) until the service `binary_name` of the run of
+/// `scenario` is running and `db_path` holds at least `steps` vehicle steps; returns the
+/// service's pid. On failure it interrupts `run` and returns -1 after reporting why.
+int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,
+                         const std::string& binary_name, const std::string& db_path, long long steps);
+
+/// `PRAGMA integrity_check` of a database: "ok" when sound.
+std::string integrity_check(const std::string& db_path);
+
 }  // namespace cosim::testing

@@ -133,7 +133,7 @@ class ParticipantHost {
   void drain_inputs();
   std::string unmatched() const;
   bool wait_admitted();
-  void flush_writers();
+  void flush_writers(std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
   Scenario scenario_;
   HostOptions options_;

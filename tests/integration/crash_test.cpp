@@ -1,0 +1,114 @@
+// A participant killed mid-run (SIGKILL) is named at once, the others are stopped, nothing
+// is left behind, and the recording stays valid and gap-free.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+struct Victim {
+  std::string role;
+  int domain;
+};
+
+void PrintTo(const Victim& v, std::ostream* out) { *out << v.role; }
+
+class Crash : public ::testing::TestWithParam<Victim> {};
+
+/// Steps 0..n-1 of vehicle_state, each once: no gaps.
+void expect_gap_free(const std::string& db_path) {
+  const auto rows = table_bits(db_path, "vehicle_state");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i][0], std::to_string(i)) << "gap before row " << i;
+  }
+}
+
+TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
+  const Victim& victim = GetParam();
+  const std::string dir = fresh_dir("crash-" + victim.role);
+  const std::string scenario = dir + "/long.yaml";
+  std::ofstream(scenario) << R"(scenario: crash-)" << victim.role << R"(
+motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 10 }
+terrain: { period_ms: 10 }
+logger: { commit_interval_s: 0.1 }
+drive: { cutoff_s: 500 }
+end: { max_time_s: 600, stop_when_at_rest: false }
+)";
+  BackgroundProcess run = start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
+                                                       std::to_string(victim.domain),
+                                                       "--realtime-factor", "2"});
+  // A random step between 20 and 120 (printed, so a failure can be replayed).
+  std::random_device seed;
+  const long long at_step = 20 + static_cast<long long>(seed() % 100);
+  SCOPED_TRACE("killed after step " + std::to_string(at_step));
+  const int pid = wait_until_under_way(run, scenario, "cosim-" + victim.role, dir + "/run.db", at_step);
+  ASSERT_GT(pid, 0);
+  const auto killed_at = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  const ProcessResult r = run.wait();
+  const double ended_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("participant " + victim.role + " (role " + victim.role + ", pid " +
+                       std::to_string(pid) + ") killed by signal 9"),
+            std::string::npos)
+      << r.err;
+  // The launcher sees the death at once (waitpid), stops the others with SIGTERM.
+  EXPECT_LT(ended_after_s, 2.0) << "the run took too long to end";
+  std::cout << "run ended " << ended_after_s << " s after the kill\n";
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
+  expect_gap_free(dir + "/run.db");
+  EXPECT_GE(recorded_rows(dir + "/run.db"), victim.role == "logger" ? 1 : at_step);
+}
+
+INSTANTIATE_TEST_SUITE_P(Services, Crash,
+                         ::testing::Values(Victim{"motor", 134}, Victim{"vehicle", 135},
+                                           Victim{"terrain", 136}, Victim{"logger", 137}),
+                         [](const auto& test) { return test.param.role; });
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, EndsEveryProcessWithinTwoSecondsKeepingTheData) {
+  const int signal_number = GetParam();
+  const std::string dir = fresh_dir("interrupt-" + std::to_string(signal_number));
+  const std::string scenario = dir + "/long.yaml";
+  std::ofstream(scenario) << R"(scenario: interrupted
+motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 10 }
+terrain: { period_ms: 10 }
+drive: { cutoff_s: 500 }
+end: { max_time_s: 600, stop_when_at_rest: false }
+)";
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
+                     std::to_string(signal_number == SIGINT ? 138 : 139), "--realtime-factor", "2"});
+  ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/run.db", 1), 0);
+  const auto sent_at = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(run.pid, signal_number), 0);
+  const ProcessResult r = run.wait();
+  const double ended_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent_at).count();
+  EXPECT_EQ(r.exit_code, 130) << r.err;  // distinct from failure (1) and timeouts (3)
+  EXPECT_LT(ended_after_s, 2.0);
+  EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
+  expect_gap_free(dir + "/run.db");
+  EXPECT_GE(recorded_rows(dir + "/run.db"), 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& test) { return test.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+
+}  // namespace
+}  // namespace cosim::testing
