@@ -93,6 +93,19 @@ fdds::TopicDataType* make_type_support<ParticipantStatus>() {
 template <>
 fdds::TopicDataType* make_type_support<RunControl>() { return new RunControlPubSubType(); }
 
+namespace {
+std::string hex(const std::uint8_t* bytes, std::size_t count);
+
+/// Keeps the per-participant count of matched peers from a matched-status change.
+void track_peer(std::mutex& mutex, std::map<std::string, int>& peers,
+                const fdds::InstanceHandle_t& handle, int32_t change) {
+  if (change == 0) return;
+  const std::string prefix = hex(handle.value, 12);
+  std::lock_guard<std::mutex> lock(mutex);
+  if ((peers[prefix] += change) <= 0) peers.erase(prefix);
+}
+}  // namespace
+
 struct DdsParticipant::TopicEntry {
   std::string name;
   fdds::Topic* topic;
@@ -137,19 +150,21 @@ fdds::Topic* DdsParticipant::topic(const std::string& name, TypeFactory make_typ
 
 class WriterBase::Listener final : public fdds::DataWriterListener {
  public:
-  explicit Listener(std::atomic<int>& matched) : matched_(matched) {}
+  explicit Listener(WriterBase& owner) : owner_(owner) {}
   void on_publication_matched(fdds::DataWriter*,
                               const fdds::PublicationMatchedStatus& status) override {
-    matched_.store(status.current_count);
+    track_peer(owner_.peers_mutex_, owner_.peers_, status.last_subscription_handle,
+               status.current_count_change);
+    owner_.matched_.store(status.current_count);
   }
 
  private:
-  std::atomic<int>& matched_;
+  WriterBase& owner_;
 };
 
 WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
                        QosKind kind)
-    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(matched_)) {
+    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
   writer_ = owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind),
                                                  listener_.get(),
@@ -173,19 +188,31 @@ bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
 
 class ReaderBase::Listener final : public fdds::DataReaderListener {
  public:
-  explicit Listener(std::atomic<int>& matched) : matched_(matched) {}
+  explicit Listener(ReaderBase& owner) : owner_(owner) {}
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
-    matched_.store(status.current_count);
+    track_peer(owner_.peers_mutex_, owner_.peers_, status.last_publication_handle,
+               status.current_count_change);
+    owner_.matched_.store(status.current_count);
   }
 
  private:
-  std::atomic<int>& matched_;
+  ReaderBase& owner_;
 };
+
+std::map<std::string, int> ReaderBase::matched_participants() const {
+  std::lock_guard<std::mutex> lock(peers_mutex_);
+  return peers_;
+}
+
+std::map<std::string, int> WriterBase::matched_participants() const {
+  std::lock_guard<std::mutex> lock(peers_mutex_);
+  return peers_;
+}
 
 ReaderBase::ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
                        QosKind kind)
-    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(matched_)) {
+    : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
   reader_ = owner_.subscriber_->create_datareader(t, reader_qos(owner_.subscriber_, kind),
                                                   listener_.get(),

@@ -29,13 +29,60 @@ void install_interrupt_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+std::vector<TopicLink> topology(const Scenario& s) {
+  std::vector<std::string> logger;
+  if (s.logger.enabled) logger.push_back(s.logger.name);
+  auto with_logger = [&](std::vector<std::string> readers) {
+    readers.insert(readers.end(), logger.begin(), logger.end());
+    return readers;
+  };
+  return {
+      {TopicTraits<VehicleKinematics>::topic, s.vehicle.name, with_logger({s.motor.name, s.terrain.name})},
+      {TopicTraits<MotorState>::topic, s.motor.name, with_logger({s.vehicle.name})},
+      {TopicTraits<TerrainState>::topic, s.terrain.name, with_logger({s.vehicle.name})},
+      {TopicTraits<VehicleState>::topic, s.vehicle.name, logger},
+  };
+}
+
 int expected_readers(const Scenario& scenario, const std::string& topic) {
-  const int logger = scenario.logger.enabled ? 1 : 0;
-  if (topic == TopicTraits<VehicleKinematics>::topic) return 2 + logger;  // motor, terrain
-  if (topic == TopicTraits<MotorState>::topic) return 1 + logger;         // vehicle
-  if (topic == TopicTraits<TerrainState>::topic) return 1 + logger;       // vehicle
-  if (topic == TopicTraits<VehicleState>::topic) return logger;
+  for (const TopicLink& link : topology(scenario)) {
+    if (link.topic == topic) return static_cast<int>(link.readers.size());
+  }
   return 0;
+}
+
+std::string matched_text(
+    const std::vector<std::pair<std::string, std::map<std::string, int>>>& endpoints) {
+  std::string text;
+  for (const auto& [topic, peers] : endpoints) {
+    text += (text.empty() ? "" : ";") + topic + "=";
+    bool first = true;
+    for (const auto& entry : peers) {
+      text += (first ? "" : "|") + entry.first;
+      first = false;
+    }
+  }
+  return text;
+}
+
+std::map<std::string, std::set<std::string>> parse_matched(const std::string& text) {
+  std::map<std::string, std::set<std::string>> out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(';', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    const std::size_t equals = item.find('=');
+    if (equals != std::string::npos) {
+      auto& peers = out[item.substr(0, equals)];
+      for (std::size_t p = equals + 1; p < item.size();) {
+        const std::size_t bar = std::min(item.find('|', p), item.size());
+        peers.insert(item.substr(p, bar - p));
+        p = bar + 1;
+      }
+    }
+    at = end + 1;
+  }
+  return out;
 }
 
 ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::string role,
@@ -47,7 +94,8 @@ ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::str
       commands_(dds.reader<RunControl>(QosKind::status, kRunControlTopic)) {}
 
 void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs last_time_ns,
-                             const std::string& message, const Wait& waiting) {
+                             const std::string& message, const Wait& waiting,
+                             const std::string& matched) {
   ParticipantStatus status;
   status.run_id(run_id_);
   status.name(name_);
@@ -59,6 +107,7 @@ void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs l
   status.message(message.substr(0, 255));
   status.waiting_topic(waiting.topic.substr(0, 31));
   status.waiting_step(waiting.step);
+  status.matched(matched.substr(0, 2047));
   status_->write(status);
 }
 
@@ -135,6 +184,15 @@ void ParticipantHost::drain_inputs() {
   for (auto& drain : drains_) drain();
 }
 
+std::string ParticipantHost::matched_now() const {
+  std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
+  for (const Expectation& e : expected_) {
+    if (e.writer != nullptr) endpoints.emplace_back(e.writer->topic(), e.writer->matched_participants());
+    if (e.reader != nullptr) endpoints.emplace_back(e.reader->topic(), e.reader->matched_participants());
+  }
+  return matched_text(endpoints);
+}
+
 std::string ParticipantHost::unmatched() const {
   for (const Expectation& e : expected_) {
     if (e.writer != nullptr && e.writer->matched_readers() < e.count) {
@@ -155,13 +213,18 @@ bool ParticipantHost::wait_admitted() {
   const auto deadline = Clock::now() + 2 * std::chrono::nanoseconds(scenario_.join_timeout_ns) +
                         std::chrono::seconds(1);
   bool ready_sent = false;
+  std::string matched_sent;
   while (!control_.started()) {
     if (interrupt_requested() || control_.aborted() || control_.stop_requested()) return false;
     const std::string missing = unmatched();
-    if (missing.empty() && !ready_sent) {
-      control_.publish(ParticipantState::ready, -1, -1);
+    // Ready once every endpoint has as many peers as the topology says; the orchestrator
+    // then checks, from `matched`, that they are the admitted ones (not an intruder).
+    const std::string matched = matched_now();
+    if (missing.empty() && (!ready_sent || matched != matched_sent)) {
+      control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched);
+      if (!ready_sent) spdlog::debug("matched every peer; ready");
       ready_sent = true;
-      spdlog::debug("matched every peer; ready");
+      matched_sent = matched;
     }
     if (Clock::now() > deadline) {
       const std::string why = ready_sent ? "no START from the orchestrator" : missing;

@@ -88,10 +88,15 @@ class LoggerService {
       waitset_.wait(std::chrono::milliseconds(2));
       control_.poll();
     }
-    control_.publish(ParticipantState::ready);
+    std::string matched_sent = matched_now();
+    control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
     while (true) {
       for (auto& drain : drains_) drain();
       control_.poll();
+      if (!control_.started() && matched_now() != matched_sent) {
+        matched_sent = matched_now();  // the orchestrator checks who is matched before START
+        control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
+      }
       if (control_.aborted()) {
         recorder_.finish(complete_through_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
@@ -137,6 +142,12 @@ class LoggerService {
       });
     });
     readers_.push_back(std::move(reader));
+  }
+
+  std::string matched_now() const {
+    std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
+    for (const auto& r : readers_) endpoints.emplace_back(r->topic(), r->matched_participants());
+    return matched_text(endpoints);
   }
 
   bool all_matched() const {

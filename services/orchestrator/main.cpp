@@ -29,6 +29,7 @@ struct Expected {
   std::string guid_prefix;  ///< of the participant admitted under this name
   Step last_step = -1;
   Wait waiting;
+  std::map<std::string, std::set<std::string>> matched;  ///< topic -> matched prefixes
   Clock::time_point last_report{};
   Clock::time_point last_progress{};
 };
@@ -91,6 +92,7 @@ class Orchestrator {
       e.last_time_ns = s.last_sim_time_ns();
       e.last_step = s.last_step();
       e.waiting = Wait{s.waiting_topic().c_str(), s.waiting_step()};
+      if (s.matched().size() > 0) e.matched = parse_matched(s.matched().c_str());
       e.message = s.message().c_str();
       e.last_report = now;
     });
@@ -140,7 +142,18 @@ class Orchestrator {
       if (missing == nullptr) {
         missing = first_not([](const Expected& e) { return e.state != ParticipantState::joining; });
       }
-      if (missing == nullptr) return true;
+      if (missing == nullptr) {
+        const std::string unmatched = unmatched_pair();
+        if (unmatched.empty()) return true;
+        if (Clock::now() > deadline) {
+          spdlog::error("not every admitted pair of participants matched within {} s: {}",
+                        to_seconds(scenario_.join_timeout_ns), unmatched);
+          abort("admission: " + unmatched, kExitTimeout);
+          return false;
+        }
+        waitset_.wait(std::chrono::milliseconds(20));
+        continue;
+      }
       if (Clock::now() > deadline) {
         const std::string why = missing->second.seen ? "joined but never matched its peers"
                                                      : "never joined";
@@ -152,6 +165,26 @@ class Orchestrator {
       }
       waitset_.wait(std::chrono::milliseconds(50));
     }
+  }
+
+  /// The first writer/reader pair of the topology that the admitted participants have not
+  /// both matched ("" when all are). A participant that does not report `matched` (another
+  /// implementation) is trusted on its side.
+  std::string unmatched_pair() const {
+    for (const TopicLink& link : topology(scenario_)) {
+      const Expected& writer = expected_.at(link.writer);
+      for (const std::string& reader_name : link.readers) {
+        const Expected& reader = expected_.at(reader_name);
+        const auto has = [&](const Expected& side, const Expected& peer) {
+          if (side.matched.empty()) return true;
+          const auto it = side.matched.find(link.topic);
+          return it != side.matched.end() && it->second.count(peer.guid_prefix) > 0;
+        };
+        if (!has(writer, reader)) return link.writer + "'s " + link.topic + " writer has not matched " + reader_name;
+        if (!has(reader, writer)) return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
+      }
+    }
+    return {};
   }
 
   /// The final instant: where a model ended the run, else where every participant ended.

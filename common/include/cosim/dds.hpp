@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <chrono>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <memory>
 #include <string>
@@ -61,6 +63,8 @@ class WriterBase {
   WriterBase& operator=(const WriterBase&) = delete;
 
   int matched_readers() const { return matched_.load(); }
+  /// How many matched readers each participant (GUID prefix, 24 hex digits) has.
+  std::map<std::string, int> matched_participants() const;
   /// Waits until every matched reader has acknowledged every sample written.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   const std::string& topic() const { return topic_; }
@@ -75,6 +79,8 @@ class WriterBase {
   std::unique_ptr<Listener> listener_;
   fdds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
+  mutable std::mutex peers_mutex_;
+  std::map<std::string, int> peers_;
 };
 
 template <class T>
@@ -94,6 +100,8 @@ class ReaderBase {
   ReaderBase& operator=(const ReaderBase&) = delete;
 
   int matched_writers() const { return matched_.load(); }
+  /// How many matched writers each participant (GUID prefix, 24 hex digits) has.
+  std::map<std::string, int> matched_participants() const;
   const std::string& topic() const { return topic_; }
 
  protected:
@@ -108,6 +116,8 @@ class ReaderBase {
   std::unique_ptr<Listener> listener_;
   fdds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};
+  mutable std::mutex peers_mutex_;
+  std::map<std::string, int> peers_;
 };
 
 template <class T>

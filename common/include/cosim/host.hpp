@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -40,8 +41,21 @@ enum ExitCode : int {
 std::atomic<bool>& interrupt_requested();
 void install_interrupt_handlers();
 
-/// How many readers/writers of a topic the scenario's built-in topology has.
+/// Who writes and who reads a step topic in the scenario (participant names).
+struct TopicLink {
+  std::string topic;
+  std::string writer;
+  std::vector<std::string> readers;
+};
+std::vector<TopicLink> topology(const Scenario& scenario);
+
+/// How many readers of a topic the scenario's topology has.
 int expected_readers(const Scenario& scenario, const std::string& topic);
+
+/// Text for ParticipantStatus.matched from each endpoint's matched participants.
+std::string matched_text(const std::vector<std::pair<std::string, std::map<std::string, int>>>& endpoints);
+/// The reverse: topic -> matched participant prefixes.
+std::map<std::string, std::set<std::string>> parse_matched(const std::string& text);
 
 /// A participant's side of the run control: its status out, the orchestrator's commands in.
 class ControlChannel {
@@ -49,7 +63,8 @@ class ControlChannel {
   ControlChannel(DdsParticipant& dds, std::string run_id, std::string role, std::string name);
 
   void publish(ParticipantState state, Step last_step = -1, SimTimeNs last_time_ns = -1,
-               const std::string& message = {}, const Wait& waiting = {});
+               const std::string& message = {}, const Wait& waiting = {},
+               const std::string& matched = {});
   /// Takes the commands that arrived (of this run only).
   void poll();
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }
@@ -132,6 +147,7 @@ class ParticipantHost {
               const std::function<bool()>& deliver);
   void drain_inputs();
   std::string unmatched() const;
+  std::string matched_now() const;
   bool wait_admitted();
   void flush_writers(std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
