@@ -41,17 +41,8 @@ StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
 
 std::unique_ptr<SteppedParticipant> make_motor_participant(
     const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics) {
-  const auto& config = scenario.motor;
-  if (config.implementation == Implementation::replay) {
-    auto replay = std::make_unique<ReplayParticipant<MotorState, VehicleKinematics>>(
-        "motor", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
-        scenario.vehicle_ids, out);
-    kinematics = &replay->gate;
-    return replay;
-  }
-  auto live = std::make_unique<MotorParticipant>(scenario, out);
-  kinematics = &live->kinematics;
-  return live;
+  return make_kinematics_driven<MotorParticipant>(scenario, scenario.motor, "motor",
+                                       scenario.motor.period_ns, out, kinematics);
 }
 
 }  // namespace cosim

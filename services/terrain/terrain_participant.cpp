@@ -33,17 +33,8 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
 
 std::unique_ptr<SteppedParticipant> make_terrain_participant(
     const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
-  const auto& config = scenario.terrain;
-  if (config.implementation == Implementation::replay) {
-    auto replay = std::make_unique<ReplayParticipant<TerrainState, VehicleKinematics>>(
-        "terrain", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
-        scenario.vehicle_ids, out);
-    kinematics = &replay->gate;
-    return replay;
-  }
-  auto live = std::make_unique<TerrainParticipant>(scenario, out);
-  kinematics = &live->kinematics;
-  return live;
+  return make_kinematics_driven<TerrainParticipant>(scenario, scenario.terrain, "terrain",
+                                       scenario.terrain.period_ns, out, kinematics);
 }
 
 }  // namespace cosim

@@ -4,11 +4,13 @@
 // inputs the live participant would have needed for step n exist, so the run's order of
 // events is the live run's and the consumers see exactly the recorded values.
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cosim/lockstep.hpp"
 #include "cosim/recording.hpp"
+#include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
 
 namespace cosim {
@@ -120,5 +122,23 @@ class ReplayParticipant final : public SteppedParticipant {
   SimTimeNs period_ns_ = 0;
   Sink<Output>& out_;
 };
+
+/// A role fed by vehicle_kinematics (motor, terrain), played live by `Live` or replayed
+/// from its recording; `kinematics` is set to the port the host must feed.
+template <class Live, class Output>
+std::unique_ptr<SteppedParticipant> make_kinematics_driven(
+    const Scenario& scenario, const ParticipantConfig& config, const std::string& role,
+    SimTimeNs period_ns, Sink<Output>& out, InputPort<VehicleKinematics>*& kinematics) {
+  if (config.implementation == Implementation::replay) {
+    auto replay = std::make_unique<ReplayParticipant<Output, VehicleKinematics>>(
+        role, config.name, config.replay_path, period_ns, scenario.vehicle.period_ns,
+        scenario.vehicle_ids, out);
+    kinematics = &replay->gate;
+    return replay;
+  }
+  auto live = std::make_unique<Live>(scenario, out);
+  kinematics = &live->kinematics;
+  return live;
+}
 
 }  // namespace cosim
