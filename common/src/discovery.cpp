@@ -11,6 +11,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <set>
 #include <tuple>
 
 #include "cosim/dds.hpp"
@@ -74,11 +75,11 @@ class DiscoveryState {
     changed();
   }
 
-  std::vector<ParticipantSeen> participants(const std::string& own_prefix) const {
+  std::vector<ParticipantSeen> participants(const std::set<std::string>& own) const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<ParticipantSeen> out;
     for (const auto& [prefix, name] : participants_) {
-      if (prefix != own_prefix) out.push_back({prefix, name});
+      if (own.count(prefix) == 0) out.push_back({prefix, name});
     }
     std::sort(out.begin(), out.end(), [](const ParticipantSeen& a, const ParticipantSeen& b) {
       return std::tie(a.name, a.guid_prefix) < std::tie(b.name, b.guid_prefix);
@@ -86,11 +87,11 @@ class DiscoveryState {
     return out;
   }
 
-  std::vector<EndpointSeen> endpoints(const std::string& own_prefix) const {
+  std::vector<EndpointSeen> endpoints(const std::set<std::string>& own) const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<EndpointSeen> out;
     for (const auto& entry : endpoints_) {
-      if (entry.second.participant_guid_prefix == own_prefix) continue;
+      if (own.count(entry.second.participant_guid_prefix) != 0) continue;
       EndpointSeen e = entry.second;
       const auto owner = participants_.find(e.participant_guid_prefix);
       if (owner != participants_.end()) e.participant_name = owner->second;
@@ -148,39 +149,76 @@ class DiscoveryListener final : public fdds::DomainParticipantListener {
 
 }  // namespace
 
+namespace {
+
+/// A participant without endpoints, with the project's default participant QoS.
+fdds::DomainParticipant* create_bare_participant(int domain, const std::string& name,
+                                                 fdds::DomainParticipantListener* listener) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(name);
+  fdds::DomainParticipant* participant = factory->create_participant(
+      static_cast<fdds::DomainId_t>(domain), qos, listener,
+      listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none());
+  if (participant == nullptr) {
+    throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain));
+  }
+  return participant;
+}
+
+void delete_bare_participant(fdds::DomainParticipant* participant) {
+  if (participant != nullptr) {
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+}
+
+}  // namespace
+
+struct DiscoveryNudge::Impl {
+  fdds::DomainParticipant* participant = nullptr;
+  ~Impl() { delete_bare_participant(participant); }
+};
+
+DiscoveryNudge::DiscoveryNudge(int domain, const std::string& name)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->participant = create_bare_participant(domain, name, nullptr);
+}
+
+DiscoveryNudge::~DiscoveryNudge() = default;
+
+std::string DiscoveryNudge::guid_prefix() const {
+  return prefix_text(impl_->participant->guid().guidPrefix);
+}
+
 struct DomainObserver::Impl {
   DiscoveryState state;
   DiscoveryListener listener{state};
   fdds::DomainParticipant* participant = nullptr;
-  std::string own_prefix;
+  std::unique_ptr<DiscoveryNudge> nudge;  ///< created after `participant`, deleted before it
+  std::string own_prefix, nudge_prefix;
 
   ~Impl() {
-    if (participant == nullptr) return;
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    nudge.reset();
+    delete_bare_participant(participant);
   }
 };
 
 DomainObserver::DomainObserver(int domain, const std::string& name)
     : impl_(std::make_unique<Impl>()) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  qos.name(name);
-  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos,
-                                                   &impl_->listener, fdds::StatusMask::all());
-  if (impl_->participant == nullptr) {
-    throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain));
-  }
+  impl_->participant = create_bare_participant(domain, name, &impl_->listener);
   impl_->own_prefix = prefix_text(impl_->participant->guid().guidPrefix);
+  impl_->nudge = std::make_unique<DiscoveryNudge>(domain, name + "/nudge");
+  impl_->nudge_prefix = impl_->nudge->guid_prefix();
 }
 
 DomainObserver::~DomainObserver() = default;
 
 std::vector<ParticipantSeen> DomainObserver::participants() const {
-  return impl_->state.participants(impl_->own_prefix);
+  return impl_->state.participants({impl_->own_prefix, impl_->nudge_prefix});
 }
 
 std::vector<EndpointSeen> DomainObserver::endpoints() const {
-  return impl_->state.endpoints(impl_->own_prefix);
+  return impl_->state.endpoints({impl_->own_prefix, impl_->nudge_prefix});
 }
 
 bool DomainObserver::wait_for_change(std::chrono::milliseconds timeout) const {

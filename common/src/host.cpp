@@ -162,7 +162,8 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options,
 ParticipantHost::~ParticipantHost() = default;
 
 void ParticipantHost::accept(const std::string& topic, const SampleOrigin& origin,
-                             const std::string& problem, const std::function<bool()>& deliver) {
+                             const std::string& problem,
+                             const std::function<std::string()>& deliver) {
   if (!control_.admits(origin)) {
     if (refused_writers_.insert(origin.participant()).second) {
       spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
@@ -170,13 +171,11 @@ void ParticipantHost::accept(const std::string& topic, const SampleOrigin& origi
     }
     return;
   }
-  if (!problem.empty()) {
-    spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), problem);
-    return;
-  }
-  if (!deliver()) {
-    spdlog::warn("rejected sample on {} from writer {}: unknown vehicle id", topic,
-                 origin.writer());
+  const std::string why = problem.empty() ? deliver() : problem;
+  if (why.empty()) return;
+  spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), why);
+  if (scenario_.faults.abort_on_bad_sample && bad_sample_.empty()) {
+    bad_sample_ = "bad sample on " + topic + " from writer " + origin.writer() + ": " + why;
   }
 }
 
@@ -275,6 +274,13 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       2 * std::chrono::nanoseconds(scenario_.step_timeout_ns) + std::chrono::seconds(1);
   while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
     drain_inputs();
+    if (!bad_sample_.empty()) {
+      spdlog::error("{} (faults.bad_sample: abort)", bad_sample_);
+      control_.publish(ParticipantState::failed, runner.last_completed_step(),
+                       runner.time_of(runner.last_completed_step()), bad_sample_);
+      flush_writers(std::chrono::milliseconds(300));
+      return kExitFailed;
+    }
     Step limit = std::numeric_limits<Step>::max();
     if (options_.realtime_factor > 0.0) {
       const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();

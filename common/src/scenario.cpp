@@ -336,7 +336,8 @@ class Section {
 const std::vector<std::string> kTopKeys{"scenario", "description", "vehicles", "drivetrain",
                                         "motor",    "vehicle",     "terrain",  "logger",
                                         "drive",    "end",         "analysis", "timeouts",
-                                        "reference"};
+                                        "reference", "faults"};
+const std::vector<std::string> kFaultKeys{"bad_sample"};
 // Published values that the results table puts beside ours (keys of the table's rows).
 const std::vector<std::string> kReferenceKeys{
     "source",
@@ -739,6 +740,9 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section timeouts = top.child("timeouts", kTimeoutKeys);
   sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
   sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
+  sc.faults.abort_on_bad_sample = top.child("faults", kFaultKeys)
+                                      .choice<bool>("bad_sample", true,
+                                                    {{"abort", true}, {"ignore", false}});
   const Section reference = top.child("reference", kReferenceKeys);
   for (const std::string& key : reference.present(kReferenceKeys)) {
     if (key == "source") {

@@ -180,9 +180,8 @@ std::string state_text(std::int32_t state) {
 }
 
 std::vector<std::string> status_cells(const ParticipantStatus& s) {
-  const std::string waiting = s.waiting_topic().size() == 0
-                                  ? "-"
-                                  : s.waiting_topic().to_string() + "@" + std::to_string(s.waiting_step());
+  const std::string topic = s.waiting_topic().to_string();
+  const std::string waiting = topic.empty() ? "-" : topic + "@" + std::to_string(s.waiting_step());
   return {s.run_id().to_string(),
           s.name().to_string(),
           s.role().to_string(),
@@ -322,6 +321,7 @@ int list_participants(int domain, double seconds, const std::string& run_id) {
   return guarded([&] {
     const Deadline deadline("participants", seconds);
     DdsParticipant dds(domain, "cosim-participants");
+    const DiscoveryNudge nudge(domain, "cosim-participants/nudge");  // see discovery.hpp
     auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     WaitSet waitset;
     waitset.attach(*reader);
@@ -348,6 +348,7 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     const Deadline deadline("echo", seconds);
     DdsParticipant dds(domain, "cosim-echo");
+    const DiscoveryNudge nudge(domain, "cosim-echo/nudge");  // see discovery.hpp
     return echo_known_topic(topic, dds, count, deadline);
   });
 }

@@ -91,7 +91,11 @@ class LoggerService {
     std::string matched_sent = matched_now();
     control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
     while (true) {
-      for (auto& drain : drains_) drain();
+      // Nothing is taken before START: only then is it known whose samples belong to the
+      // run (they wait in the readers' histories meanwhile).
+      if (control_.started()) {
+        for (auto& drain : drains_) drain();
+      }
       control_.poll();
       if (!control_.started() && matched_now() != matched_sent) {
         matched_sent = matched_now();  // the orchestrator checks who is matched before START

@@ -6,7 +6,7 @@ namespace cosim {
 
 MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& out)
     : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
-                 scenario.vehicle_ids),
+                 scenario.vehicle_ids, scenario.motor.period_ns),
       config_(scenario.motor),
       drive_(scenario.drive),
       vehicle_ids_(scenario.vehicle_ids),

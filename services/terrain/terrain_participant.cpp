@@ -6,7 +6,7 @@ namespace cosim {
 
 TerrainParticipant::TerrainParticipant(const Scenario& scenario, Sink<TerrainState>& out)
     : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
-                 scenario.vehicle_ids),
+                 scenario.vehicle_ids, scenario.terrain.period_ns),
       config_(scenario.terrain),
       floor_(scenario.terrain),
       vehicle_ids_(scenario.vehicle_ids),

@@ -7,9 +7,10 @@ namespace cosim {
 VehicleParticipant::VehicleParticipant(const Scenario& scenario,
                                        Sink<VehicleKinematics>& kinematics_out,
                                        Sink<VehicleState>& state_out)
-    : motor(TopicTraits<MotorState>::topic, scenario.motor.period_ns, scenario.vehicle_ids),
+    : motor(TopicTraits<MotorState>::topic, scenario.motor.period_ns, scenario.vehicle_ids,
+            scenario.vehicle.period_ns),
       terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns,
-              scenario.vehicle_ids),
+              scenario.vehicle_ids, scenario.vehicle.period_ns),
       config_(scenario.vehicle),
       drivetrain_(scenario.drivetrain),
       drive_(scenario.drive),

@@ -7,6 +7,7 @@ add_executable(cosim_integration_tests
   external_test.cpp
   hang_test.cpp
   crash_test.cpp
+  bad_sample_test.cpp
   plot_report_test.cpp
   qos_test.cpp
   process.cpp

@@ -41,7 +41,7 @@ class FakeParticipant final : public SteppedParticipant {
   }
 
   /// Delivers the value 100 + n for step n.
-  void feed(Step n) { ASSERT_TRUE(input.deliver("ev1", n, 100.0 + static_cast<double>(n))); }
+  void feed(Step n) { ASSERT_EQ(input.deliver("ev1", n, 100.0 + static_cast<double>(n)), ""); }
 
   InputPort<double> input;
   std::vector<std::string> log;
@@ -205,11 +205,37 @@ TEST(InputPort, ReleaseBeforeDropsOnlySamplesNoLaterStepNeeds) {
 
 TEST(InputPort, RefusesUnknownVehicleIds) {
   InputPort<double> port("in", 10 * kMs, {"ev1"});
-  EXPECT_FALSE(port.deliver("ev9", 0, 1.0));
+  EXPECT_EQ(port.deliver("ev9", 0, 1.0), "unknown vehicle id 'ev9'");
   EXPECT_EQ(port.at(0, 0), nullptr);
   EXPECT_EQ(port.missing_at(0, {"ev1"}), "in step 0 for ev1");
-  EXPECT_TRUE(port.deliver("ev1", 0, 1.0));
+  EXPECT_EQ(port.deliver("ev1", 0, 1.0), "");
   EXPECT_EQ(port.missing_at(0, {"ev1"}), "");
+}
+
+TEST(InputPort, RefusesDuplicatePastAndFarFutureSteps) {
+  InputPort<double> port("terrain_state", 10 * kMs, {"ev1"});
+  EXPECT_EQ(port.deliver("ev1", 4, 1.0), "");
+  EXPECT_EQ(port.deliver("ev1", 4, 2.0), "step 4 for ev1 was already received");
+  EXPECT_EQ(*port.at(0, 40 * kMs), 1.0);  // the first one stands
+  EXPECT_EQ(port.deliver("ev1", 2, 1.0), "");  // any order, while still ahead
+  port.release_before(50 * kMs);               // steps 0..4 are done
+  EXPECT_EQ(port.deliver("ev1", 3, 1.0), "step 3 for ev1 is in the past (steps before 5 are done)");
+  EXPECT_EQ(port.deliver("ev1", 5 + InputPort<double>::kMaxLeadSteps + 1, 1.0),
+            "step 1048582 is too far in the future (now at step 5)");
+  EXPECT_EQ(port.deliver("ev1", 5 + InputPort<double>::kMaxLeadSteps, 1.0), "");
+}
+
+TEST(InputPort, AcceptsAndDropsAFasterProducersIntermediateSteps) {
+  // A 10 ms consumer of a 1 ms producer needs its steps 0, 10, 20, ...
+  InputPort<double> port("motor_state", 1 * kMs, {"ev1"}, 10 * kMs);
+  EXPECT_TRUE(port.needed(10));
+  EXPECT_FALSE(port.needed(11));
+  EXPECT_EQ(port.deliver("ev1", 0, 0.0), "");
+  port.release_before(10 * kMs);
+  for (Step n = 1; n < 10; ++n) EXPECT_EQ(port.deliver("ev1", n, 1.0), "") << n;
+  EXPECT_EQ(port.deliver("ev1", 0, 0.0), "step 0 for ev1 is in the past (steps before 10 are done)");
+  EXPECT_EQ(port.deliver("ev1", 10, 10.0), "");
+  EXPECT_EQ(*port.at(0, 10 * kMs), 10.0);
 }
 
 TEST(InputPort, NamesTheFirstVehicleWithoutASample) {

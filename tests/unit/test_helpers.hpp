@@ -121,9 +121,8 @@ class MemoryTopic final : public Sink<T> {
   void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
   void write(const T& sample) override {
     for (InputPort<T>* port : ports_) {
-      const bool known =
-          port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
-      EXPECT_TRUE(known) << sample.vehicle_id().c_str();
+      EXPECT_EQ(port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample),
+                "");
     }
     written.push_back(sample);
     if (recorder != nullptr) {

@@ -27,9 +27,36 @@ struct EndpointSeen {
   std::string participant_name;       ///< "" while its participant has not been seen
 };
 
+/// Makes the participants already in `domain` announce themselves again, at once, by joining
+/// it with a participant of its own (no readers, no writers) for as long as it lives.
+///
+/// Why: an existing participant answers a newcomer's first announcement within a
+/// millisecond, and Fast DDS 2.9 loses an answer that arrives while the newcomer is still
+/// being created (its receivers start only after that first announcement). The newcomer then
+/// learns of that peer at the peer's next periodic announcement, up to 3 s later — too late
+/// for a command that watches a domain for a second or two (measured: about one peer in
+/// five). Created right after the participant that watches, a nudge makes every peer
+/// announce itself again (to the multicast group), and this time the watcher is ready.
+class DiscoveryNudge {
+ public:
+  /// Throws DdsError if the participant cannot be created.
+  DiscoveryNudge(int domain, const std::string& name);
+  ~DiscoveryNudge();
+  DiscoveryNudge(const DiscoveryNudge&) = delete;
+  DiscoveryNudge& operator=(const DiscoveryNudge&) = delete;
+
+  /// The nudging participant's GUID prefix (24 hex digits).
+  std::string guid_prefix() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Joins `domain` as a passive participant and keeps what discovery reports, until it is
 /// destroyed. Endpoints and participants that leave are forgotten. The observer's own
-/// participant is never reported. Every member is safe to call from any thread.
+/// participants (it nudges the domain: see DiscoveryNudge) are never reported. Every member
+/// is safe to call from any thread.
 class DomainObserver {
  public:
   /// Throws DdsError if the participant cannot be created.
@@ -44,7 +71,7 @@ class DomainObserver {
   std::vector<EndpointSeen> endpoints() const;
   /// Blocks until discovery reports a change or `timeout` passes; true on a change.
   bool wait_for_change(std::chrono::milliseconds timeout) const;
-  /// This observer's own GUID prefix (24 hex digits).
+  /// The GUID prefix (24 hex digits) of the observer's participant.
   std::string own_guid_prefix() const;
 
  private:

@@ -144,7 +144,7 @@ class ParticipantHost {
     int count;
   };
   void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
-              const std::function<bool()>& deliver);
+              const std::function<std::string()>& deliver);
   void drain_inputs();
   std::string unmatched() const;
   std::string matched_now() const;
@@ -163,6 +163,7 @@ class ParticipantHost {
   std::vector<Expectation> expected_;
   ControlChannel control_;
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
+  std::string bad_sample_;  ///< the first rejected sample, when the scenario aborts on one
 };
 
 /// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.

@@ -10,6 +10,7 @@
 // Nothing else orders the participants: a step happens as soon as its inputs exist, so
 // the result does not depend on arrival order, thread timing or load, and there is no
 // central barrier. The same runner drives a participant over DDS or in one process.
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <limits>
@@ -35,9 +36,13 @@ class Sink {
 template <class T>
 class InputPort {
  public:
+  /// `consumer_period_ns`: the reading participant's period (0: the producer's), which
+  /// tells which producer steps it needs.
   InputPort(std::string topic, SimTimeNs producer_period_ns,
-            const std::vector<std::string>& vehicle_ids)
-      : topic_(std::move(topic)), producer_period_ns_(producer_period_ns) {
+            const std::vector<std::string>& vehicle_ids, SimTimeNs consumer_period_ns = 0)
+      : topic_(std::move(topic)),
+        producer_period_ns_(producer_period_ns),
+        consumer_period_ns_(consumer_period_ns > 0 ? consumer_period_ns : producer_period_ns) {
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index_[vehicle_ids[i]] = i;
     samples_.resize(vehicle_ids.size());
   }
@@ -45,12 +50,38 @@ class InputPort {
   const std::string& topic() const { return topic_; }
   SimTimeNs producer_period_ns() const { return producer_period_ns_; }
 
-  /// Stores a sample. Returns false (and stores nothing) for an unknown vehicle id.
-  bool deliver(const std::string& vehicle_id, Step step, const T& sample) {
+  /// How far ahead of the steps still needed a sample may be (a producer leads by at most
+  /// its bounded history; anything beyond is not a sample of this run's present).
+  static constexpr Step kMaxLeadSteps = 1 << 20;
+
+  /// Stores a sample; "" when accepted, else why it was refused (nothing is stored): an
+  /// unknown vehicle; a step already received, or one that was needed and is done (a stamp
+  /// in the past); a step far in the future. Arrival order does not matter. A step that no
+  /// consumer step needs (a faster producer's intermediate steps) is accepted and dropped.
+  std::string deliver(const std::string& vehicle_id, Step step, const T& sample) {
     auto it = index_.find(vehicle_id);
-    if (it == index_.end()) return false;
-    samples_[it->second].insert_or_assign(step, sample);
-    return true;
+    if (it == index_.end()) return "unknown vehicle id '" + vehicle_id + "'";
+    if (step < keep_from_) {
+      if (!needed(step)) return {};
+      return "step " + std::to_string(step) + " for " + vehicle_id +
+             " is in the past (steps before " + std::to_string(keep_from_) + " are done)";
+    }
+    if (step > keep_from_ + kMaxLeadSteps) {
+      return "step " + std::to_string(step) + " is too far in the future (now at step " +
+             std::to_string(keep_from_) + ")";
+    }
+    if (!samples_[it->second].emplace(step, sample).second) {
+      return "step " + std::to_string(step) + " for " + vehicle_id + " was already received";
+    }
+    return {};
+  }
+
+  /// Whether some consumer step reads producer step `step` (zero-order hold).
+  bool needed(Step step) const {
+    const SimTimeNs from_ns = step * producer_period_ns_;
+    const SimTimeNs first_consumer_ns =
+        (from_ns + consumer_period_ns_ - 1) / consumer_period_ns_ * consumer_period_ns_;
+    return first_consumer_ns < from_ns + producer_period_ns_;
   }
 
   /// The sample that holds at `time_ns` for vehicle number `vehicle`, or nullptr.
@@ -62,8 +93,8 @@ class InputPort {
 
   /// Drops what no step from `time_ns` on can need.
   void release_before(SimTimeNs time_ns) {
-    const Step keep_from = held_step(time_ns, producer_period_ns_);
-    for (auto& by_step : samples_) by_step.erase(by_step.begin(), by_step.lower_bound(keep_from));
+    keep_from_ = std::max(keep_from_, held_step(time_ns, producer_period_ns_));
+    for (auto& by_step : samples_) by_step.erase(by_step.begin(), by_step.lower_bound(keep_from_));
   }
 
   /// Names the first vehicle whose sample for `time_ns` is missing ("" when none is), as
@@ -83,6 +114,8 @@ class InputPort {
   SimTimeNs producer_period_ns_;
   std::unordered_map<std::string, std::size_t> index_;
   std::vector<std::map<Step, T>> samples_;
+  SimTimeNs consumer_period_ns_;
+  Step keep_from_ = 0;  ///< steps before this one can no longer be needed
 };
 
 enum class StepResult { running, finished };

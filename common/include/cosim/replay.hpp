@@ -78,7 +78,7 @@ class ReplayParticipant final : public SteppedParticipant {
   ReplayParticipant(std::string role, std::string name, const std::string& recording_path,
                     SimTimeNs period_ns, SimTimeNs gate_period_ns,
                     const std::vector<std::string>& vehicle_ids, Sink<Output>& out)
-      : gate(TopicTraits<Gate>::topic, gate_period_ns, vehicle_ids),
+      : gate(TopicTraits<Gate>::topic, gate_period_ns, vehicle_ids, period_ns),
         role_(std::move(role)),
         name_(std::move(name)),
         vehicle_ids_(vehicle_ids),

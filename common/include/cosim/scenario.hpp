@@ -43,6 +43,13 @@ struct EndCondition {
   bool stop_when_at_rest = true;  ///< end once every vehicle is at rest after cut-off
 };
 
+/// What a participant does with a sample it rejects (a NaN, a wrong stamp, a step in the
+/// past or far in the future, an unknown vehicle) from an admitted writer. Samples from
+/// writers that were not admitted are always ignored.
+struct FaultPolicy {
+  bool abort_on_bad_sample = true;  ///< `faults.bad_sample: abort` (default) or `ignore`
+};
+
 /// How the results are summarised (docs: README "Acceleration and cruising").
 struct AnalysisConfig {
   /// Cruising starts at the first step whose speed reaches this fraction of the top speed.
@@ -63,6 +70,7 @@ struct Scenario {
   DriveSchedule drive;
   EndCondition end;
   AnalysisConfig analysis;
+  FaultPolicy faults;
   /// Published values to compare against (`reference:`), by results-table key.
   std::map<std::string, double> reference;
   std::string reference_source;

@@ -1,0 +1,3 @@
+# expect: -
+# expect-text: empty
+# Nothing but comments: no YAML document.

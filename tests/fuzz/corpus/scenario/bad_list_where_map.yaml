@@ -1,0 +1,8 @@
+# expect: drivetrain
+# expect-text: expected a map, got a list
+# A list where a map belongs.
+scenario: bad
+motor:
+  max_tractive_force_n: 2.8
+  wheel_torque_slope_nm_per_mps: 0.0284
+drivetrain: [9.21, 1.0, 0.024]

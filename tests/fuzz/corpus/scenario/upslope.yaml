@@ -1,0 +1,55 @@
+# The paper's 3 degree upslope (Pungle, section 5.2): Table 1 parameters, 200 ms step,
+# power on for 10 s, then cut-off and coast until the vehicle is at rest.
+scenario: paper-upslope
+description: Small PMDC electric vehicle on a 3 degree upslope (Table 1, 200 ms Euler step)
+
+vehicles: [ev1]
+
+drivetrain:
+  gear_ratio: 9.21          # Table 1
+  efficiency: 1.0           # the paper's F_t max is measured at the wheel
+  wheel_radius_m: 0.024     # Table 1
+
+motor:
+  model: quasi_static       # T = T_stall - K * omega (eq. 4)
+  period_ms: 200
+  max_tractive_force_n: 2.8           # Table 1, F_t at stall
+  wheel_torque_slope_nm_per_mps: 0.0284  # Table 1, K_m (eq. 6)
+
+vehicle:
+  period_ms: 200
+  mass_kg: 1.2              # Table 1
+  gravity_mps2: 9.81        # Table 1
+  frontal_area_m2: 0.0      # aerodynamic drag neglected (section 3.3)
+  integrator: euler         # eq. 19-20
+
+terrain:
+  period_ms: 200
+  segments:
+    - { start_m: 0, slope_deg: 3.0, rolling_coefficient: 0.136 }   # Table 1
+
+drive:
+  power_on_s: 0
+  cutoff_s: 10              # "simulated for 10 sec", then power cut-off
+  supply_voltage_v: 6.0
+
+end:
+  max_time_s: 60
+  stop_when_at_rest: true   # coast until stopped (the deceleration range)
+
+analysis:
+  cruise_speed_fraction: 0.99   # cruising = speed within 1 % of the top speed
+
+# The paper's own figures (Table 2, section 5), printed beside ours in the results table.
+reference:
+  source: Pungle, Table 2 and section 5.2
+  top_speed_mps: 0.5
+  distance_acceleration_m: 2.87
+  distance_cruising_m: 1.58
+  distance_powered_m: 4.45
+  distance_deceleration_m: 0.3
+  distance_total_m: 4.75
+  deceleration_time_paper_convention_s: 0.42973
+  tractive_force_n: 2.2
+  rolling_resistance_n: 1.6
+  grade_resistance_n: 0.6
