@@ -1,5 +1,6 @@
 #include "cosim/dds.hpp"
 
+#include <algorithm>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -12,8 +13,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
-#include <algorithm>
 #include <sstream>
 
 #include "controlPubSubTypes.h"
@@ -35,7 +34,7 @@ Duration_t to_duration(std::chrono::microseconds us) {
 // Step data: nothing may be lost, and a fast producer must wait for a slow reader (the
 // logger) rather than overwrite: RELIABLE + KEEP_ALL, bounded so memory stays bounded.
 constexpr int32_t kStepDataMaxSamples = 262144;
-constexpr int32_t kStepDataMaxInstances = 1024;  // vehicles per topic
+constexpr int32_t kStepDataMaxInstances = 1024;          // vehicles per topic
 constexpr int32_t kStepDataMaxSamplesPerInstance = 256;  // how far a writer may lead
 
 template <class Qos>
@@ -77,21 +76,29 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
 }  // namespace
 
 template <>
-fdds::TopicDataType* make_type_support<MotorState>() { return new MotorStatePubSubType(); }
+fdds::TopicDataType* make_type_support<MotorState>() {
+  return new MotorStatePubSubType();
+}
 template <>
-fdds::TopicDataType* make_type_support<TerrainState>() { return new TerrainStatePubSubType(); }
+fdds::TopicDataType* make_type_support<TerrainState>() {
+  return new TerrainStatePubSubType();
+}
 template <>
 fdds::TopicDataType* make_type_support<VehicleKinematics>() {
   return new VehicleKinematicsPubSubType();
 }
 template <>
-fdds::TopicDataType* make_type_support<VehicleState>() { return new VehicleStatePubSubType(); }
+fdds::TopicDataType* make_type_support<VehicleState>() {
+  return new VehicleStatePubSubType();
+}
 template <>
 fdds::TopicDataType* make_type_support<ParticipantStatus>() {
   return new ParticipantStatusPubSubType();
 }
 template <>
-fdds::TopicDataType* make_type_support<RunControl>() { return new RunControlPubSubType(); }
+fdds::TopicDataType* make_type_support<RunControl>() {
+  return new RunControlPubSubType();
+}
 
 namespace {
 std::string hex(const std::uint8_t* bytes, std::size_t count);
@@ -166,9 +173,9 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  writer_ = owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind),
-                                                 listener_.get(),
-                                                 fdds::StatusMask::publication_matched());
+  writer_ =
+      owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind), listener_.get(),
+                                           fdds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw DdsError("cannot create a writer on " + topic);
 }
 
@@ -269,7 +276,8 @@ std::string compare_qos(const std::string& profile, const Qos& ours, const Qos& 
   if (ours.reliability().kind != xml.reliability().kind) return differs("reliability");
   if (ours.durability().kind != xml.durability().kind) return differs("durability");
   if (ours.history().kind != xml.history().kind) return differs("history kind");
-  if (ours.history().kind == fdds::KEEP_LAST_HISTORY_QOS && ours.history().depth != xml.history().depth)
+  if (ours.history().kind == fdds::KEEP_LAST_HISTORY_QOS &&
+      ours.history().depth != xml.history().depth)
     return differs("history depth");
   if (ours.history().kind == fdds::KEEP_ALL_HISTORY_QOS &&
       !(ours.resource_limits() == xml.resource_limits()))
@@ -302,8 +310,8 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
         !(ours_writer.reliable_writer_qos().times == xml_writer.reliable_writer_qos().times)) {
       difference = stem + "_writer: heartbeat/NACK times differ";
     }
-    if (difference.empty() && ours_writer.reliability().max_blocking_time !=
-                                  xml_writer.reliability().max_blocking_time) {
+    if (difference.empty() &&
+        ours_writer.reliability().max_blocking_time != xml_writer.reliability().max_blocking_time) {
       difference = stem + "_writer: max_blocking_time differs";
     }
     if (!difference.empty()) return difference;

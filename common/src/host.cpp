@@ -37,7 +37,8 @@ std::vector<TopicLink> topology(const Scenario& s) {
     return readers;
   };
   return {
-      {TopicTraits<VehicleKinematics>::topic, s.vehicle.name, with_logger({s.motor.name, s.terrain.name})},
+      {TopicTraits<VehicleKinematics>::topic, s.vehicle.name,
+       with_logger({s.motor.name, s.terrain.name})},
       {TopicTraits<MotorState>::topic, s.motor.name, with_logger({s.vehicle.name})},
       {TopicTraits<TerrainState>::topic, s.terrain.name, with_logger({s.vehicle.name})},
       {TopicTraits<VehicleState>::topic, s.vehicle.name, logger},
@@ -148,8 +149,8 @@ bool ControlChannel::admitted_self(const std::string& own_guid_prefix) const {
          std::find(admitted_.begin(), admitted_.end(), own_guid_prefix) != admitted_.end();
 }
 
-ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options,
-                                 std::string role, std::string name)
+ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, std::string role,
+                                 std::string name)
     : scenario_(scenario),
       options_(std::move(options)),
       role_(std::move(role)),
@@ -186,8 +187,10 @@ void ParticipantHost::drain_inputs() {
 std::string ParticipantHost::matched_now() const {
   std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
   for (const Expectation& e : expected_) {
-    if (e.writer != nullptr) endpoints.emplace_back(e.writer->topic(), e.writer->matched_participants());
-    if (e.reader != nullptr) endpoints.emplace_back(e.reader->topic(), e.reader->matched_participants());
+    if (e.writer != nullptr)
+      endpoints.emplace_back(e.writer->topic(), e.writer->matched_participants());
+    if (e.reader != nullptr)
+      endpoints.emplace_back(e.reader->topic(), e.reader->matched_participants());
   }
   return matched_text(endpoints);
 }
@@ -285,16 +288,17 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     if (options_.realtime_factor > 0.0) {
       const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
       limit = static_cast<Step>(elapsed_s * options_.realtime_factor * 1e9 /
-                                static_cast<double>(participant.period_ns())) + 1;
+                                static_cast<double>(participant.period_ns())) +
+              1;
     }
     const auto progress = runner.advance(limit);
     const auto now = Clock::now();
     if (progress == LockstepRunner::Progress::advanced) last_progress = now;
     if (runner.done() && !reported_done) {
       const Step last = runner.last_completed_step();
-      control_.publish(runner.finished_early() ? ParticipantState::finished_early
-                                             : ParticipantState::finished,
-                     last, runner.time_of(last));
+      control_.publish(
+          runner.finished_early() ? ParticipantState::finished_early : ParticipantState::finished,
+          last, runner.time_of(last));
       reported_done = true;
     } else if (!runner.done() && now - last_report > kProgressReportInterval) {
       const Step last = runner.last_completed_step();
@@ -313,8 +317,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
                     to_seconds(runner.time_of(runner.next_step())),
                     std::chrono::duration<double>(step_timeout).count(), waiting);
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
-                     runner.time_of(runner.last_completed_step()),
-                     "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
+                       runner.time_of(runner.last_completed_step()),
+                       "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
       flush_writers();
       return kExitTimeout;
     }
@@ -333,7 +337,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   }
   flush_writers();
   control_.publish(ParticipantState::exited, runner.last_completed_step(),
-                 runner.time_of(runner.last_completed_step()));
+                   runner.time_of(runner.last_completed_step()));
   spdlog::info("stopped after step {} (final time {} s)", runner.last_completed_step(),
                to_seconds(control_.final_time_ns()));
   return kExitOk;

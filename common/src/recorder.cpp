@@ -70,9 +70,10 @@ bool RowInserter::insert() {
 
 std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
   return {
-      {TopicTraits<VehicleKinematics>::topic, TopicTraits<VehicleKinematics>::type_name, s.vehicle.name,
-       s.vehicle.period_ns},
-      {TopicTraits<MotorState>::topic, TopicTraits<MotorState>::type_name, s.motor.name, s.motor.period_ns},
+      {TopicTraits<VehicleKinematics>::topic, TopicTraits<VehicleKinematics>::type_name,
+       s.vehicle.name, s.vehicle.period_ns},
+      {TopicTraits<MotorState>::topic, TopicTraits<MotorState>::type_name, s.motor.name,
+       s.motor.period_ns},
       {TopicTraits<TerrainState>::topic, TopicTraits<TerrainState>::type_name, s.terrain.name,
        s.terrain.period_ns},
       {TopicTraits<VehicleState>::topic, TopicTraits<VehicleState>::type_name, s.vehicle.name,
@@ -93,8 +94,9 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
   exec("PRAGMA synchronous=NORMAL");
   exec("BEGIN");
   exec("CREATE TABLE metadata (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL)");
-  exec("CREATE TABLE topics (topic TEXT PRIMARY KEY NOT NULL, type_name TEXT NOT NULL, "
-       "writer TEXT NOT NULL, period_ns INTEGER NOT NULL)");
+  exec(
+      "CREATE TABLE topics (topic TEXT PRIMARY KEY NOT NULL, type_name TEXT NOT NULL, "
+      "writer TEXT NOT NULL, period_ns INTEGER NOT NULL)");
   exec(create_table_sql<VehicleKinematics>(TopicTraits<VehicleKinematics>::topic));
   exec(create_table_sql<MotorState>(TopicTraits<MotorState>::topic));
   exec(create_table_sql<TerrainState>(TopicTraits<TerrainState>::topic));

@@ -61,9 +61,9 @@ Recording::Recording(const std::string& path) : path_(path) {
     }
     Statement t = prepare(db_, path, "SELECT topic, type_name, writer, period_ns FROM topics");
     while (sqlite3_step(t.get()) == SQLITE_ROW) {
-      topics_.push_back({std::get<std::string>(cell(t.get(), 0)),
-                         std::get<std::string>(cell(t.get(), 1)),
-                         std::get<std::string>(cell(t.get(), 2)), sqlite3_column_int64(t.get(), 3)});
+      topics_.push_back(
+          {std::get<std::string>(cell(t.get(), 0)), std::get<std::string>(cell(t.get(), 1)),
+           std::get<std::string>(cell(t.get(), 2)), sqlite3_column_int64(t.get(), 3)});
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -96,7 +96,8 @@ std::vector<std::string> Recording::columns(const std::string& table) const {
   topic(table);  // only recorded topics may be named, so `table` is safe in SQL
   Statement s = prepare(db_, path_, "SELECT * FROM " + table + " LIMIT 0");
   std::vector<std::string> out;
-  for (int c = 0; c < sqlite3_column_count(s.get()); ++c) out.emplace_back(sqlite3_column_name(s.get(), c));
+  for (int c = 0; c < sqlite3_column_count(s.get()); ++c)
+    out.emplace_back(sqlite3_column_name(s.get(), c));
   return out;
 }
 
@@ -104,7 +105,8 @@ TableStats Recording::stats(const std::string& table) const {
   topic(table);
   Statement s = prepare(db_, path_,
                         "SELECT COUNT(*), MIN(step), MAX(step), MIN(sim_time_ns), "
-                        "MAX(sim_time_ns) FROM " + table);
+                        "MAX(sim_time_ns) FROM " +
+                            table);
   TableStats out;
   if (sqlite3_step(s.get()) == SQLITE_ROW && sqlite3_column_int64(s.get(), 0) > 0) {
     out.rows = sqlite3_column_int64(s.get(), 0);

@@ -333,25 +333,23 @@ class Section {
 // ---------------------------------------------------------------------------------------
 // Keys of each section.
 
-const std::vector<std::string> kTopKeys{"scenario", "description", "vehicles", "drivetrain",
-                                        "motor",    "vehicle",     "terrain",  "logger",
-                                        "drive",    "end",         "analysis", "timeouts",
-                                        "reference", "faults"};
+const std::vector<std::string> kTopKeys{
+    "scenario", "description", "vehicles", "drivetrain", "motor",    "vehicle",   "terrain",
+    "logger",   "drive",       "end",      "analysis",   "timeouts", "reference", "faults"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 // Published values that the results table puts beside ours (keys of the table's rows).
-const std::vector<std::string> kReferenceKeys{
-    "source",
-    "top_speed_mps",
-    "distance_acceleration_m",
-    "distance_cruising_m",
-    "distance_powered_m",
-    "distance_deceleration_m",
-    "distance_total_m",
-    "deceleration_time_s",
-    "deceleration_time_paper_convention_s",
-    "tractive_force_n",
-    "rolling_resistance_n",
-    "grade_resistance_n"};
+const std::vector<std::string> kReferenceKeys{"source",
+                                              "top_speed_mps",
+                                              "distance_acceleration_m",
+                                              "distance_cruising_m",
+                                              "distance_powered_m",
+                                              "distance_deceleration_m",
+                                              "distance_total_m",
+                                              "deceleration_time_s",
+                                              "deceleration_time_paper_convention_s",
+                                              "tractive_force_n",
+                                              "rolling_resistance_n",
+                                              "grade_resistance_n"};
 const std::vector<std::string> kIdentityKeys{"implementation", "name"};
 const std::vector<std::pair<std::string, double>> kPeriodUnits{
     {"period_ns", 1.0}, {"period_us", 1e3}, {"period_ms", 1e6}, {"period_s", 1e9}};
@@ -362,12 +360,13 @@ const std::vector<std::string> kWheelForm{"max_tractive_force_n", "wheel_torque_
 const std::vector<std::string> kShaftForm{"stall_torque_nm", "torque_slope_nm_per_radps"};
 const std::vector<std::string> kElectricalKeys{
     "armature_resistance_ohm", "torque_constant_nm_per_a", "back_emf_constant_v_per_radps"};
-const std::vector<std::string> kMotorKeys = concat({kIdentityKeys,
-                                                    kPeriodKeys,
-                                                    {"model", "armature_inductance_h", "replay", "exec"},
-                                                    kWheelForm,
-                                                    kShaftForm,
-                                                    kElectricalKeys});
+const std::vector<std::string> kMotorKeys =
+    concat({kIdentityKeys,
+            kPeriodKeys,
+            {"model", "armature_inductance_h", "replay", "exec"},
+            kWheelForm,
+            kShaftForm,
+            kElectricalKeys});
 const std::vector<std::string> kVehicleKeys =
     concat({kIdentityKeys,
             kPeriodKeys,
@@ -429,7 +428,7 @@ Implementation read_implementation(const Section& s, RoleAbilities can) {
     options.emplace_back("external", Implementation::external);
     options.emplace_back("exec", Implementation::exec);
   }
-  const Implementation fallback = s.has("replay")  ? Implementation::replay
+  const Implementation fallback = s.has("replay") ? Implementation::replay
                                   : s.has("exec") ? Implementation::exec
                                                   : Implementation::builtin;
   const Implementation chosen = s.choice<Implementation>("implementation", fallback, options);
@@ -442,7 +441,8 @@ Implementation read_implementation(const Section& s, RoleAbilities can) {
 Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbilities can = {}) {
   config.implementation = read_implementation(s, can);
   if (config.implementation == Implementation::replay) {
-    if (!s.has("replay")) s.fail("implementation", "`replay` needs " + ticked(s.path("replay")) + ": PATH");
+    if (!s.has("replay"))
+      s.fail("implementation", "`replay` needs " + ticked(s.path("replay")) + ": PATH");
     const std::filesystem::path given = s.get("replay").text();
     const std::filesystem::path resolved =
         given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
@@ -451,7 +451,8 @@ Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbili
     config.replay_path = resolved.string();
   }
   if (config.implementation == Implementation::exec) {
-    if (!s.has("exec")) s.fail("implementation", "`exec` needs " + ticked(s.path("exec")) + ": COMMAND");
+    if (!s.has("exec"))
+      s.fail("implementation", "`exec` needs " + ticked(s.path("exec")) + ": COMMAND");
     config.exec_command = s.get("exec").text();
     if (config.exec_command.find_first_not_of(" \t") == std::string::npos)
       s.fail("exec", "must be a command line");
@@ -740,9 +741,9 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section timeouts = top.child("timeouts", kTimeoutKeys);
   sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
   sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
-  sc.faults.abort_on_bad_sample = top.child("faults", kFaultKeys)
-                                      .choice<bool>("bad_sample", true,
-                                                    {{"abort", true}, {"ignore", false}});
+  sc.faults.abort_on_bad_sample =
+      top.child("faults", kFaultKeys)
+          .choice<bool>("bad_sample", true, {{"abort", true}, {"ignore", false}});
   const Section reference = top.child("reference", kReferenceKeys);
   for (const std::string& key : reference.present(kReferenceKeys)) {
     if (key == "source") {

@@ -18,14 +18,14 @@ struct Row {
 
 /// Reads the named columns of `table` for one vehicle, in step order.
 std::vector<std::vector<double>> numeric_columns(const Recording& recording,
-                                                 const std::string& table,
-                                                 const std::string& where,
+                                                 const std::string& table, const std::string& where,
                                                  const std::vector<std::string>& wanted) {
   const std::vector<std::string> columns = recording.columns(table);
   std::vector<std::size_t> index;
   for (const std::string& name : wanted) {
     const auto it = std::find(columns.begin(), columns.end(), name);
-    if (it == columns.end()) throw RecordingError(recording.path() + ": " + table + " has no " + name);
+    if (it == columns.end())
+      throw RecordingError(recording.path() + ": " + table + " has no " + name);
     index.push_back(static_cast<std::size_t>(it - columns.begin()));
   }
   std::vector<std::vector<double>> rows;
@@ -46,10 +46,10 @@ std::vector<std::vector<double>> numeric_columns(const Recording& recording,
 
 std::vector<Row> vehicle_rows(const Recording& recording, const std::string& vehicle_id) {
   std::vector<Row> rows;
-  for (const auto& r : numeric_columns(recording, "vehicle_state", "vehicle_id = '" + vehicle_id + "'",
-                                       {"sim_time_ns", "position_m", "velocity_mps",
-                                        "acceleration_mps2", "tractive_force_n",
-                                        "rolling_resistance_n", "grade_resistance_n"})) {
+  for (const auto& r :
+       numeric_columns(recording, "vehicle_state", "vehicle_id = '" + vehicle_id + "'",
+                       {"sim_time_ns", "position_m", "velocity_mps", "acceleration_mps2",
+                        "tractive_force_n", "rolling_resistance_n", "grade_resistance_n"})) {
     rows.push_back({static_cast<SimTimeNs>(r[0]), r[1], r[2], r[3], r[4], r[5], r[6]});
   }
   return rows;
@@ -120,7 +120,8 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
   for (std::size_t k = 0; k + 1 < rows.size(); ++k) {
     const Row& r = rows[k];
     if (r.time_ns < cutoff || r.velocity_mps <= 0.0 || rows[k + 1].velocity_mps != 0.0) continue;
-    const double into_step_s = r.acceleration_mps2 < 0.0 ? r.velocity_mps / -r.acceleration_mps2 : 0.0;
+    const double into_step_s =
+        r.acceleration_mps2 < 0.0 ? r.velocity_mps / -r.acceleration_mps2 : 0.0;
     out.deceleration_time_s = to_seconds(r.time_ns - cutoff) + into_step_s;
     rest_position_m = rows[k + 1].position_m;
     break;
@@ -177,8 +178,12 @@ nlohmann::json to_json(const RunSummary& s) {
           {"grade", v.steady_state_forces_n.grade}}},
     };
   }
-  return {{"scenario", s.scenario}, {"mode", s.mode},         {"steps", s.steps},
-          {"sim_time_s", s.sim_time_s}, {"wall_time_s", s.wall_time_s}, {"vehicles", vehicles}};
+  return {{"scenario", s.scenario},
+          {"mode", s.mode},
+          {"steps", s.steps},
+          {"sim_time_s", s.sim_time_s},
+          {"wall_time_s", s.wall_time_s},
+          {"vehicles", vehicles}};
 }
 
 }  // namespace cosim

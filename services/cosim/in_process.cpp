@@ -41,7 +41,8 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
                          double realtime_factor,
                          const std::function<void(SimTimeNs)>& on_progress) {
   std::unique_ptr<Recorder> recorder;
-  if (scenario.logger.enabled) recorder = std::make_unique<Recorder>(db_path, scenario, "in-process");
+  if (scenario.logger.enabled)
+    recorder = std::make_unique<Recorder>(db_path, scenario, "in-process");
   LocalTopic<VehicleKinematics> kinematics(recorder.get());
   LocalTopic<VehicleState> vehicle_state(recorder.get());
   LocalTopic<MotorState> motor_state(recorder.get());
@@ -77,7 +78,8 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
       if (realtime_factor > 0.0) {
         const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
         limit = static_cast<Step>(elapsed_s * realtime_factor * 1e9 /
-                                  static_cast<double>(runner.participant().period_ns())) + 1;
+                                  static_cast<double>(runner.participant().period_ns())) +
+                1;
       }
       progressed = runner.advance(limit) == LockstepRunner::Progress::advanced || progressed;
       all_done = all_done && runner.done();
@@ -92,7 +94,8 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
       }
       std::string waits;
       for (LockstepRunner& r : runners) {
-        if (!r.done()) waits += " " + r.participant().name() + " waits for " + r.waiting_for() + ";";
+        if (!r.done())
+          waits += " " + r.participant().name() + " waits for " + r.waiting_for() + ";";
       }
       throw std::runtime_error("deadlock:" + waits);
     }

@@ -103,7 +103,9 @@ int print_recording_info(const std::string& db_path) {
     std::cout << "  participants  " << recording.metadata("participants") << "\n\n";
     std::cout << "  " << std::left << std::setw(20) << "topic" << std::setw(26) << "type"
               << std::right << std::setw(9) << "samples" << std::setw(8) << "first" << std::setw(8)
-              << "last" << "  " << std::left << std::setw(12) << "writer" << "period\n";
+              << "last"
+              << "  " << std::left << std::setw(12) << "writer"
+              << "period\n";
     for (const TopicInfo& t : recording.topics()) {
       const TableStats s = recording.stats(t.topic);
       std::cout << "  " << std::left << std::setw(20) << t.topic << std::setw(26) << t.type_name
@@ -185,9 +187,12 @@ class TypedPlayer final : public TopicPlayer {
 std::unique_ptr<TopicPlayer> make_player(const std::string& topic, const Recording& recording,
                                          DdsParticipant& dds) {
   recording.topic(topic);  // names the recorded topics if this one is not
-  if (topic == TopicTraits<MotorState>::topic) return std::make_unique<TypedPlayer<MotorState>>(recording, dds);
-  if (topic == TopicTraits<TerrainState>::topic) return std::make_unique<TypedPlayer<TerrainState>>(recording, dds);
-  if (topic == TopicTraits<VehicleState>::topic) return std::make_unique<TypedPlayer<VehicleState>>(recording, dds);
+  if (topic == TopicTraits<MotorState>::topic)
+    return std::make_unique<TypedPlayer<MotorState>>(recording, dds);
+  if (topic == TopicTraits<TerrainState>::topic)
+    return std::make_unique<TypedPlayer<TerrainState>>(recording, dds);
+  if (topic == TopicTraits<VehicleState>::topic)
+    return std::make_unique<TypedPlayer<VehicleState>>(recording, dds);
   if (topic == TopicTraits<VehicleKinematics>::topic) {
     return std::make_unique<TypedPlayer<VehicleKinematics>>(recording, dds);
   }
@@ -208,7 +213,8 @@ int replay_to_domain(const ReplayOptions& options) {
     for (const std::string& topic : topics) players.push_back(make_player(topic, recording, dds));
 
     using Clock = std::chrono::steady_clock;
-    const auto wait_until = Clock::now() + std::chrono::duration<double>(options.wait_for_readers_s);
+    const auto wait_until =
+        Clock::now() + std::chrono::duration<double>(options.wait_for_readers_s);
     for (auto& p : players) {
       while (p->writer().matched_readers() == 0 && Clock::now() < wait_until) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery, not a sync
@@ -223,7 +229,8 @@ int replay_to_domain(const ReplayOptions& options) {
     while (!interrupt_requested()) {
       TopicPlayer* next = nullptr;
       for (auto& p : players) {
-        if (!p->done() && (next == nullptr || p->next_time_ns() < next->next_time_ns())) next = p.get();
+        if (!p->done() && (next == nullptr || p->next_time_ns() < next->next_time_ns()))
+          next = p.get();
       }
       if (next == nullptr) break;
       if (options.realtime_factor > 0.0) {
@@ -235,8 +242,8 @@ int replay_to_domain(const ReplayOptions& options) {
       ++published;
     }
     for (auto& p : players) p->writer().wait_for_acknowledgments(std::chrono::seconds(5));
-    std::cout << "published " << published << " samples of " << topics.size() << " topic(s) into domain "
-              << options.domain_id << "\n";
+    std::cout << "published " << published << " samples of " << topics.size()
+              << " topic(s) into domain " << options.domain_id << "\n";
     return interrupt_requested() ? kExitInterrupted : kExitOk;
   });
 }

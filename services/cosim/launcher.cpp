@@ -17,8 +17,8 @@
 #include <sstream>
 #include <thread>
 
-#include "cosim/host.hpp"
 #include "cosim/dds.hpp"
+#include "cosim/host.hpp"
 #include "cosim/in_process.hpp"
 #include "cosim/progress.hpp"
 #include "cosim/results.hpp"
@@ -145,7 +145,8 @@ std::vector<std::string> exec_words(const std::string& command,
   std::string text = command;
   for (const auto& [key, value] : values) {
     const std::string placeholder = "{" + key + "}";
-    for (auto at = text.find(placeholder); at != std::string::npos; at = text.find(placeholder, at)) {
+    for (auto at = text.find(placeholder); at != std::string::npos;
+         at = text.find(placeholder, at)) {
       text.replace(at, placeholder.size(), value);
       at += value.size();
     }
@@ -165,13 +166,15 @@ std::vector<std::string> exec_words(const std::string& command,
 
 }  // namespace
 
-int run_distributed(const Scenario& scenario, const std::string& db_path,
-                    const RunOptions& options, int domain_id) {
+int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
+                    int domain_id) {
   const std::string run_id = options.run_id.empty() ? make_run_id(scenario) : options.run_id;
-  const std::vector<std::string> common{"--scenario", scenario.file,    "--domain",
-                                        std::to_string(domain_id), "--run-id", run_id,
-                                        "--log-level", options.service_log_level,
-                                        "--realtime-factor", std::to_string(options.realtime_factor)};
+  const std::vector<std::string> common{
+      "--scenario",        scenario.file,
+      "--domain",          std::to_string(domain_id),
+      "--run-id",          run_id,
+      "--log-level",       options.service_log_level,
+      "--realtime-factor", std::to_string(options.realtime_factor)};
   std::vector<Child> children;
   auto start = [&](const std::string& role, const std::string& name,
                    std::vector<std::string> extra = {}) {
@@ -200,14 +203,19 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
       start(role, config.name);
       return;
     }
-    const std::vector<std::string> words = exec_words(
-        config.exec_command,
-        {{"domain", std::to_string(domain_id)}, {"run_id", run_id}, {"name", config.name},
-         {"role", role}, {"scenario", scenario.file}, {"period_ns", std::to_string(period_ns)},
-         {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
-         {"max_time_ns", std::to_string(scenario.end.max_time_ns)}, {"vehicles", vehicles},
-         {"bindir", service_binary(role).parent_path().string()}},
-        scenario.file);
+    const std::vector<std::string> words =
+        exec_words(config.exec_command,
+                   {{"domain", std::to_string(domain_id)},
+                    {"run_id", run_id},
+                    {"name", config.name},
+                    {"role", role},
+                    {"scenario", scenario.file},
+                    {"period_ns", std::to_string(period_ns)},
+                    {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
+                    {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
+                    {"vehicles", vehicles},
+                    {"bindir", service_binary(role).parent_path().string()}},
+                   scenario.file);
     Child child;
     child.role = role;
     child.name = config.name;
@@ -261,8 +269,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path,
     }
     if (failed != nullptr) {
       progress.finish();
-      spdlog::error("participant {} (role {}, pid {}) {}", failed->name, failed->role,
-                    failed->pid, failed->how);
+      spdlog::error("participant {} (role {}, pid {}) {}", failed->name, failed->role, failed->pid,
+                    failed->how);
       const int code = failed->exit_code == kExitUsage ? kExitFailed : failed->exit_code;
       stop_all(children, std::chrono::milliseconds(2000));
       clean_shared_memory_after(children);
@@ -292,8 +300,8 @@ int run_scenarios(const RunOptions& options) {
                      [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;
     } else {
-      exit_code = run_distributed(scenario, db_path, options,
-                                  (base_domain + static_cast<int>(i)) % 233);
+      exit_code =
+          run_distributed(scenario, db_path, options, (base_domain + static_cast<int>(i)) % 233);
     }
     if (exit_code != kExitOk) {
       spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",
@@ -302,7 +310,8 @@ int run_scenarios(const RunOptions& options) {
     }
     const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
     if (!scenario.logger.enabled) {
-      std::cout << "\n" << scenario.name << ": completed in " << wall_s
+      std::cout << "\n"
+                << scenario.name << ": completed in " << wall_s
                 << " s; not recorded (logger.enabled is false), so no results table\n";
       continue;
     }

@@ -23,7 +23,7 @@ struct RunOptions {
 int run_scenarios(const RunOptions& options);
 
 /// Runs one scenario as separate processes over DDS; returns the exit code.
-int run_distributed(const Scenario& scenario, const std::string& db_path,
-                    const RunOptions& options, int domain_id);
+int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
+                    int domain_id);
 
 }  // namespace cosim

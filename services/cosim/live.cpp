@@ -51,16 +51,20 @@ int guarded(const std::function<int()>& body) {
   }
 }
 
+/// Refuses a watch duration that is negative, not a number or beyond a lifetime.
+void check_seconds(const char* command, double seconds) {
+  if (!(seconds >= 0.0) || seconds > 1e9) {
+    throw std::invalid_argument(std::string(command) + ": --seconds must be >= 0");
+  }
+}
+
 /// The end of a watch: `seconds` from now, or never for 0; also ends on SIGINT/SIGTERM.
 class Deadline {
  public:
-  Deadline(const char* command, double seconds) : unlimited_(seconds == 0.0) {
-    if (!(seconds >= 0.0) || seconds > 1e9) {
-      throw std::invalid_argument(std::string(command) + ": --seconds must be >= 0");
-    }
-    end_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(seconds));
-  }
+  explicit Deadline(double seconds)
+      : unlimited_(seconds == 0.0),
+        end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(seconds))) {}
   bool over() const { return interrupt_requested() || (!unlimited_ && Clock::now() >= end_); }
   /// How long the next wait may block: one slice, or less near the end.
   std::chrono::milliseconds slice() const {
@@ -256,13 +260,14 @@ ordered_json sample_json(const RunControl& c) {
   return j;
 }
 
-/// Prints samples of T from `topic` until `count` are printed or the deadline passes.
+/// Prints samples of T from `topic` until `count` are printed or `seconds` have passed.
 template <class T>
 int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, long long count,
-                 const Deadline& deadline) {
+                 double seconds) {
   auto reader = dds.reader<T>(kind, topic);
   WaitSet waitset;
   waitset.attach(*reader);
+  const Deadline deadline(seconds);
   long long printed = 0;
   const auto enough = [&] { return count > 0 && printed >= count; };
   while (!enough() && !deadline.over()) {
@@ -277,24 +282,24 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
 }
 
 int echo_known_topic(const std::string& topic, DdsParticipant& dds, long long count,
-                     const Deadline& deadline) {
+                     double seconds) {
   const QosKind step = QosKind::step_data;
   if (topic == TopicTraits<VehicleKinematics>::topic) {
-    return echo_samples<VehicleKinematics>(dds, step, topic, count, deadline);
+    return echo_samples<VehicleKinematics>(dds, step, topic, count, seconds);
   }
   if (topic == TopicTraits<MotorState>::topic) {
-    return echo_samples<MotorState>(dds, step, topic, count, deadline);
+    return echo_samples<MotorState>(dds, step, topic, count, seconds);
   }
   if (topic == TopicTraits<TerrainState>::topic) {
-    return echo_samples<TerrainState>(dds, step, topic, count, deadline);
+    return echo_samples<TerrainState>(dds, step, topic, count, seconds);
   }
   if (topic == TopicTraits<VehicleState>::topic) {
-    return echo_samples<VehicleState>(dds, step, topic, count, deadline);
+    return echo_samples<VehicleState>(dds, step, topic, count, seconds);
   }
   if (topic == kParticipantStatusTopic) {
-    return echo_samples<ParticipantStatus>(dds, QosKind::status, topic, count, deadline);
+    return echo_samples<ParticipantStatus>(dds, QosKind::status, topic, count, seconds);
   }
-  return echo_samples<RunControl>(dds, QosKind::status, topic, count, deadline);
+  return echo_samples<RunControl>(dds, QosKind::status, topic, count, seconds);
 }
 
 }  // namespace
@@ -309,8 +314,9 @@ const std::vector<std::string>& echo_topics() {
 
 int list_topics(int domain, double seconds) {
   return guarded([&] {
-    const Deadline deadline("topics", seconds);
+    check_seconds("topics", seconds);
     const DomainObserver observer(domain, "cosim-topics");
+    const Deadline deadline(seconds);
     while (!deadline.over()) observer.wait_for_change(deadline.slice());
     print_topics(std::cout, domain, observer.participants(), observer.endpoints());
     return kExitOk;
@@ -319,12 +325,13 @@ int list_topics(int domain, double seconds) {
 
 int list_participants(int domain, double seconds, const std::string& run_id) {
   return guarded([&] {
-    const Deadline deadline("participants", seconds);
+    check_seconds("participants", seconds);
     DdsParticipant dds(domain, "cosim-participants");
     const DiscoveryNudge nudge(domain, "cosim-participants/nudge");  // see discovery.hpp
     auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     WaitSet waitset;
     waitset.attach(*reader);
+    const Deadline deadline(seconds);
     StatusTable statuses;
     while (!deadline.over()) {
       waitset.wait(deadline.slice());
@@ -346,10 +353,10 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
                                   join(known, ", ") + ")");
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
-    const Deadline deadline("echo", seconds);
+    check_seconds("echo", seconds);
     DdsParticipant dds(domain, "cosim-echo");
     const DiscoveryNudge nudge(domain, "cosim-echo/nudge");  // see discovery.hpp
-    return echo_known_topic(topic, dds, count, deadline);
+    return echo_known_topic(topic, dds, count, seconds);
   });
 }
 

@@ -6,10 +6,10 @@
 
 #include "cosim/host.hpp"
 #include "cosim/inspect.hpp"
-#include "cosim/plot.hpp"
-#include "cosim/report.hpp"
 #include "cosim/launcher.hpp"
 #include "cosim/logging.hpp"
+#include "cosim/plot.hpp"
+#include "cosim/report.hpp"
 #include "cosim/service_main.hpp"
 #include "cosim/version.hpp"
 
@@ -23,13 +23,16 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "run scenarios and print their results");
   run_cmd->add_option("scenarios", run.scenario_paths, "scenario files (YAML)")->required();
   run_cmd->add_option("--out", run.out_dir, "output folder (run.db, summary.json)")->required();
-  run_cmd->add_option("--mode", run.mode, "distributed: a process per participant; "
-                                          "in-process: the reference, in one process")
+  run_cmd
+      ->add_option("--mode", run.mode,
+                   "distributed: a process per participant; "
+                   "in-process: the reference, in one process")
       ->check(CLI::IsMember({"distributed", "in-process"}));
   run_cmd->add_option("--domain", run.domain_id, "DDS domain id (default: from the pid)")
       ->check(CLI::Range(0, 232));
-  run_cmd->add_option("--realtime-factor", run.realtime_factor,
-                      "pace against the wall clock: 1 = real time (default: as fast as possible)")
+  run_cmd
+      ->add_option("--realtime-factor", run.realtime_factor,
+                   "pace against the wall clock: 1 = real time (default: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--log-level", run.log_level, kLogLevels);
   run_cmd->add_option("--run-id", run.run_id,
@@ -42,7 +45,8 @@ int main(int argc, char** argv) {
   info_cmd->add_option("recording", info_db, "run.db")->required();
 
   ExportOptions export_options;
-  CLI::App* export_cmd = app.add_subcommand("export", "write one recorded topic as CSV or JSON lines");
+  CLI::App* export_cmd =
+      app.add_subcommand("export", "write one recorded topic as CSV or JSON lines");
   export_cmd->add_option("recording", export_options.db_path, "run.db")->required();
   export_cmd->add_option("--topic", export_options.topic, "topic (table) to export")->required();
   export_cmd->add_option("--format", export_options.format, "csv (default) or json (JSON lines)");
@@ -56,11 +60,13 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   replay_cmd->add_option("--domain", replay_options.domain_id, "DDS domain id")
       ->check(CLI::Range(0, 232));
-  replay_cmd->add_option("--realtime-factor", replay_options.realtime_factor,
-                         "pace against the wall clock (default: as fast as possible)")
+  replay_cmd
+      ->add_option("--realtime-factor", replay_options.realtime_factor,
+                   "pace against the wall clock (default: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
-  replay_cmd->add_option("--wait-for-readers", replay_options.wait_for_readers_s,
-                         "seconds to wait for a reader of each topic")
+  replay_cmd
+      ->add_option("--wait-for-readers", replay_options.wait_for_readers_s,
+                   "seconds to wait for a reader of each topic")
       ->check(CLI::NonNegativeNumber);
 
   std::vector<std::string> plot_dbs;

@@ -34,7 +34,7 @@ constexpr int kPlotFailed = 1;
 constexpr int kPlotBadInput = 2;
 
 constexpr int kWidthPx = 1000;
-constexpr int kChartHeightPx = 650;   ///< one panel
+constexpr int kChartHeightPx = 650;    ///< one panel
 constexpr int kStackedHeightPx = 900;  ///< three panels sharing the time axis
 constexpr double kPi = 3.14159265358979323846;
 
@@ -76,9 +76,9 @@ struct PlotRun {
 };
 
 const std::vector<std::string> kStateColumns{
-    "sim_time_ns",      "vehicle_id",       "position_m",           "velocity_mps",
-    "acceleration_mps2", "tractive_force_n", "rolling_resistance_n", "grade_resistance_n",
-    "inertia_force_n"};
+    "sim_time_ns",          "vehicle_id",         "position_m",
+    "velocity_mps",         "acceleration_mps2",  "tractive_force_n",
+    "rolling_resistance_n", "grade_resistance_n", "inertia_force_n"};
 
 std::vector<std::size_t> column_indices(const Recording& recording, const std::string& table,
                                         const std::vector<std::string>& names) {
@@ -145,7 +145,9 @@ std::vector<VehicleSeries> read_vehicle_state(const Recording& recording,
   const std::vector<std::size_t> at = column_indices(recording, "vehicle_state", kStateColumns);
   std::map<std::string, VehicleSeries> by_id;
   recording.for_each_row("vehicle_state", [&](const std::vector<CellValue>& row) {
-    const auto value = [&](std::size_t k) { return number(row[at[k]], recording, kStateColumns[k]); };
+    const auto value = [&](std::size_t k) {
+      return number(row[at[k]], recording, kStateColumns[k]);
+    };
     const double time_ns = value(0);
     Sample s;
     s.time_s = time_ns * 1e-9;
@@ -188,7 +190,8 @@ PlotRun load_run(const std::string& db_path) {
 std::string file_stem(const std::string& name) {
   std::string stem;
   for (const char c : name) {
-    const bool safe = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+    const bool safe =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
     stem += safe ? c : '_';
   }
   if (stem.empty() || stem.front() == '.') stem = "run" + stem;
@@ -257,9 +260,8 @@ std::string data_file_text(const PlotRun& run) {
     out << "# vehicle " << run.vehicles[v].id << " (index " << v << ")\n";
     for (const Sample& s : run.vehicles[v].samples) {
       out << num(s.time_s) << ' ' << num(s.position_m) << ' ' << num(s.velocity_mps) << ' '
-          << num(s.acceleration_mps2) << ' ' << num(s.tractive_n) << ' ' << num(s.rolling_n)
-          << ' ' << num(s.grade_n) << ' ' << num(s.inertia_n) << ' ' << (s.powered ? 1 : 0)
-          << '\n';
+          << num(s.acceleration_mps2) << ' ' << num(s.tractive_n) << ' ' << num(s.rolling_n) << ' '
+          << num(s.grade_n) << ' ' << num(s.inertia_n) << ' ' << (s.powered ? 1 : 0) << '\n';
     }
   }
   return out.str();
@@ -367,8 +369,8 @@ std::string curve_title(const PlotRun& run, std::size_t vehicle, bool several_ru
 std::string motion_script(const std::string& png, const std::string& title,
                           const std::vector<const PlotRun*>& runs) {
   std::ostringstream gp;
-  gp << preamble(png, kStackedHeightPx)
-     << "set multiplot layout 3,1 title " << quoted(title) << " font ',14'\n"
+  gp << preamble(png, kStackedHeightPx) << "set multiplot layout 3,1 title " << quoted(title)
+     << " font ',14'\n"
      << "set lmargin 11\nset rmargin 4\n"
      << "set xrange [0:" << num(axis_end_s(runs)) << "]\n";
   const std::optional<double> cutoff = common_cutoff_s(runs);
@@ -381,8 +383,7 @@ std::string motion_script(const std::string& png, const std::string& title,
     std::vector<Curve> curves;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       for (std::size_t v = 0; v < runs[r]->vehicles.size(); ++v) {
-        curves.push_back({data_path(*runs[r]), v,
-                          "1:" + std::to_string(kMotionPanels[p].column),
+        curves.push_back({data_path(*runs[r]), v, "1:" + std::to_string(kMotionPanels[p].column),
                           std::string("with ") + kMotionPanels[p].style + " lw 2 dt " +
                               std::to_string(v + 1) + " lc rgb '" +
                               run_color(runs.size() > 1 ? r : v) + "'",
@@ -402,11 +403,10 @@ struct ForceColumn {
   double Sample::*field;
 };
 
-const std::vector<ForceColumn> kForces{
-    {"tractive force", 5, "#1f77b4", &Sample::tractive_n},
-    {"rolling resistance", 6, "#d62728", &Sample::rolling_n},
-    {"grade resistance", 7, "#2ca02c", &Sample::grade_n},
-    {"inertia force", 8, "#ff7f0e", &Sample::inertia_n}};
+const std::vector<ForceColumn> kForces{{"tractive force", 5, "#1f77b4", &Sample::tractive_n},
+                                       {"rolling resistance", 6, "#d62728", &Sample::rolling_n},
+                                       {"grade resistance", 7, "#2ca02c", &Sample::grade_n},
+                                       {"inertia force", 8, "#ff7f0e", &Sample::inertia_n}};
 
 /// The last sample with the supply on (the steady state the paper quotes), if any.
 const Sample* last_powered(const VehicleSeries& vehicle) {
@@ -439,14 +439,15 @@ std::string forces_script(const std::string& png, const std::string& title, cons
      << "set xrange [0:" << num(axis_end_s({&run})) << "]\n"
      << "set offsets 0, 0, graph 0.05, graph 0.05\n"
      << "set xzeroaxis lt -1 lw 1\n"
-     << "set key below horizontal maxcols 4 width 1 title " << quoted(forces_key_title(run))
-     << "\n" << cutoff_marker(run.cutoff_s, true);
+     << "set key below horizontal maxcols 4 width 1 title " << quoted(forces_key_title(run)) << "\n"
+     << cutoff_marker(run.cutoff_s, true);
   std::vector<Curve> curves;
   for (std::size_t v = 0; v < run.vehicles.size(); ++v) {
     for (const ForceColumn& force : kForces) {
-      curves.push_back({data_path(run), v, "1:" + std::to_string(force.column),
-                        "with steps lw 2 dt " + std::to_string(v + 1) + " lc rgb '" + force.color + "'",
-                        force_title(force, run.vehicles[v], run.vehicles.size() > 1)});
+      curves.push_back(
+          {data_path(run), v, "1:" + std::to_string(force.column),
+           "with steps lw 2 dt " + std::to_string(v + 1) + " lc rgb '" + force.color + "'",
+           force_title(force, run.vehicles[v], run.vehicles.size() > 1)});
     }
   }
   gp << plot_command(curves);
@@ -467,15 +468,15 @@ std::string tractive_script(const std::string& png, const std::vector<PlotRun>& 
   for (std::size_t r = 0; r < runs.size(); ++r) {
     for (std::size_t v = 0; v < runs[r].vehicles.size(); ++v) {
       const VehicleSeries& vehicle = runs[r].vehicles[v];
-      const std::string who =
-          runs[r].label + (runs[r].vehicles.size() > 1 ? " " + vehicle.id : "");
+      const std::string who = runs[r].label + (runs[r].vehicles.size() > 1 ? " " + vehicle.id : "");
       curves.push_back({data_path(runs[r]), v, "3:($9 > 0 ? $5 : NaN)",
-                        "with linespoints lw 2 pt " + std::to_string(5 + 2 * static_cast<int>(r % 4)) +
-                            " ps 1.1 dt " + std::to_string(v + 1) + " lc rgb '" + run_color(r) + "'",
+                        "with linespoints lw 2 pt " +
+                            std::to_string(5 + 2 * static_cast<int>(r % 4)) + " ps 1.1 dt " +
+                            std::to_string(v + 1) + " lc rgb '" + run_color(r) + "'",
                         who});
       if (const Sample* s = last_powered(vehicle)) {
-        gp << "set label " << label++ << " " << quoted(fixed(s->velocity_mps, 3) + " m/s, " +
-                                                      fixed(s->tractive_n, 3) + " N")
+        gp << "set label " << label++ << " "
+           << quoted(fixed(s->velocity_mps, 3) + " m/s, " + fixed(s->tractive_n, 3) + " N")
            << " at " << num(s->velocity_mps) << "," << num(s->tractive_n)
            << " right offset -1,-1.2 textcolor rgb '" << run_color(r) << "'\n";
       }
@@ -549,7 +550,8 @@ void run_gnuplot(const std::string& gnuplot, const fs::path& dir, const std::str
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw PlotError(std::string("waiting for gnuplot: ") + std::strerror(errno));
+    if (errno != EINTR)
+      throw PlotError(std::string("waiting for gnuplot: ") + std::strerror(errno));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw PlotError((dir / script).string() + ": gnuplot " + describe_status(status) + ": " +
@@ -586,14 +588,14 @@ std::string floor_suffix(const PlotRun& run) {
 
 void draw_run(const Canvas& canvas, const PlotRun& run, int run_index, PlotOutput& output) {
   write_file(canvas.dir / data_path(run), data_file_text(run), output);
-  const std::string motion_title = run.scenario + ": distance, velocity and acceleration (" +
-                                   figure_ref(run.floor.motion_figure, "as the paper's Figs. 2, 4, 6") +
-                                   floor_suffix(run) + ")";
+  const std::string motion_title =
+      run.scenario + ": distance, velocity and acceleration (" +
+      figure_ref(run.floor.motion_figure, "as the paper's Figs. 2, 4, 6") + floor_suffix(run) + ")";
   draw(canvas, run.stem + "_motion", motion_title, run_index,
        motion_script(run.stem + "_motion.png", motion_title, {&run}), output);
-  const std::string forces_title = run.scenario + ": forces against time (" +
-                                   figure_ref(run.floor.forces_figure, "as the paper's Figs. 3, 5, 7") +
-                                   floor_suffix(run) + ")";
+  const std::string forces_title =
+      run.scenario + ": forces against time (" +
+      figure_ref(run.floor.forces_figure, "as the paper's Figs. 3, 5, 7") + floor_suffix(run) + ")";
   draw(canvas, run.stem + "_forces", forces_title, run_index,
        forces_script(run.stem + "_forces.png", forces_title, run), output);
 }
@@ -608,13 +610,16 @@ PlotOutput draw_figures(const std::vector<std::string>& db_paths, const std::str
   const Canvas canvas{fs::path(out_dir), gnuplot_program()};
   fs::create_directories(canvas.dir / "data");
   PlotOutput output;
-  for (std::size_t r = 0; r < runs.size(); ++r) draw_run(canvas, runs[r], static_cast<int>(r), output);
-  draw(canvas, "tractive_vs_velocity", "Tractive force against velocity while powered (cf. paper Fig. 8)",
-       -1, tractive_script("tractive_vs_velocity.png", runs), output);
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    draw_run(canvas, runs[r], static_cast<int>(r), output);
+  draw(canvas, "tractive_vs_velocity",
+       "Tractive force against velocity while powered (cf. paper Fig. 8)", -1,
+       tractive_script("tractive_vs_velocity.png", runs), output);
   if (runs.size() > 1) {
     std::vector<const PlotRun*> all;
     for (const PlotRun& run : runs) all.push_back(&run);
-    const std::string title = "Distance, velocity and acceleration of every run (cf. paper Figs. 2, 4, 6)";
+    const std::string title =
+        "Distance, velocity and acceleration of every run (cf. paper Figs. 2, 4, 6)";
     draw(canvas, "motion_comparison", title, -1, motion_script("motion_comparison.png", title, all),
          output);
   }

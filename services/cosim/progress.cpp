@@ -26,7 +26,8 @@ void ProgressDisplay::update(SimTimeNs reached_ns) {
   const double steps_per_s = wall_s > 0 ? sim_s / to_seconds(step_ns_) / wall_s : 0.0;
   const double sim_per_wall = wall_s > 0 ? sim_s / wall_s : 0.0;
   const double left_s = sim_per_wall > 0 ? (to_seconds(end_ns_) - sim_s) / sim_per_wall : 0.0;
-  std::fprintf(stderr, "\r\033[K%s: t = %.2f s of at most %.2f s, %.0f steps/s, at most %.0f s left",
+  std::fprintf(stderr,
+               "\r\033[K%s: t = %.2f s of at most %.2f s, %.0f steps/s, at most %.0f s left",
                label_.c_str(), sim_s, to_seconds(end_ns_), steps_per_s, left_s);
   std::fflush(stderr);
   drawn_ = true;

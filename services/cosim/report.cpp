@@ -63,7 +63,8 @@ VehicleSummary vehicle_from_json(const json& v) {
   out.power_off_time_s = v.at("power_off_time_s").get<double>();
   const json& stop = v.at("deceleration_time_s");
   if (!stop.is_null()) out.deceleration_time_s = stop.get<double>();
-  out.deceleration_time_paper_convention_s = v.at("deceleration_time_paper_convention_s").get<double>();
+  out.deceleration_time_paper_convention_s =
+      v.at("deceleration_time_paper_convention_s").get<double>();
   const json& f = v.at("steady_state_forces_n");
   out.steady_state_forces_n.tractive = f.at("tractive").get<double>();
   out.steady_state_forces_n.rolling = f.at("rolling").get<double>();
@@ -238,7 +239,9 @@ std::string combined_markdown(const std::vector<ReportRun>& runs) {
 }
 
 std::string relative_link(const std::string& file, const fs::path& report_dir) {
-  return fs::weakly_canonical(file).lexically_relative(fs::weakly_canonical(report_dir)).generic_string();
+  return fs::weakly_canonical(file)
+      .lexically_relative(fs::weakly_canonical(report_dir))
+      .generic_string();
 }
 
 std::string figures_markdown(const PlotOutput& plots, int run_index, const fs::path& report_dir) {
@@ -356,7 +359,8 @@ int write_report(const std::vector<std::string>& run_dirs, const std::string& ou
     if (run_dirs.empty()) throw RecordingError("cosim report: no run folder given");
     std::vector<ReportRun> runs;
     for (const std::string& dir : run_dirs) runs.push_back(load_run_dir(dir));
-    const fs::path report = out_file.empty() ? fs::path(default_report_path(run_dirs)) : fs::path(out_file);
+    const fs::path report =
+        out_file.empty() ? fs::path(default_report_path(run_dirs)) : fs::path(out_file);
     const fs::path report_dir = fs::absolute(report).parent_path();
     std::vector<std::string> db_paths;
     for (const ReportRun& run : runs) db_paths.push_back(run.db_path);

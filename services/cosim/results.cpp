@@ -19,8 +19,9 @@ std::string fixed(double value, int digits) {
 std::string results_table(const Scenario& scenario, const RunSummary& summary) {
   std::ostringstream out;
   for (const auto& [id, v] : summary.vehicles) {
-    out << "\n" << scenario.name << " / " << id << " (" << summary.mode << ", "
-        << summary.steps << " steps, " << fixed(summary.sim_time_s, 3) << " s simulated in "
+    out << "\n"
+        << scenario.name << " / " << id << " (" << summary.mode << ", " << summary.steps
+        << " steps, " << fixed(summary.sim_time_s, 3) << " s simulated in "
         << fixed(summary.wall_time_s, 3) << " s)\n";
     struct Line {
       const char* label;
@@ -43,15 +44,17 @@ std::string results_table(const Scenario& scenario, const RunSummary& summary) {
         {"steady rolling resistance [N]", v.steady_state_forces_n.rolling, "rolling_resistance_n"},
         {"steady grade resistance [N]", v.steady_state_forces_n.grade, "grade_resistance_n"},
     };
-    out << "  " << std::left << std::setw(42) << "quantity" << std::right << std::setw(10)
-        << "ours" << std::setw(10) << "paper" << std::setw(10) << "diff" << "\n";
+    out << "  " << std::left << std::setw(42) << "quantity" << std::right << std::setw(10) << "ours"
+        << std::setw(10) << "paper" << std::setw(10) << "diff"
+        << "\n";
     for (const Line& l : lines) {
       out << "  " << std::left << std::setw(42) << l.label << std::right << std::setw(10)
           << fixed(l.ours, 4);
       auto ref = scenario.reference.find(l.reference_key);
       if (ref != scenario.reference.end()) {
-        const double diff = ref->second != 0.0 ? (l.ours - ref->second) / std::abs(ref->second) * 100.0
-                                               : l.ours - ref->second;
+        const double diff = ref->second != 0.0
+                                ? (l.ours - ref->second) / std::abs(ref->second) * 100.0
+                                : l.ours - ref->second;
         out << std::setw(10) << fixed(ref->second, 4) << std::setw(9)
             << (ref->second != 0.0 ? fixed(diff, 1) + "%" : fixed(diff, 3) + " ");
       }

@@ -82,7 +82,8 @@ class LoggerService {
       if (interrupt_requested()) return finish_interrupted();
       if (Clock::now() > deadline) {
         spdlog::error("not admitted: a step topic has no writer");
-        control_.publish(ParticipantState::failed, -1, -1, "not admitted: a step topic has no writer");
+        control_.publish(ParticipantState::failed, -1, -1,
+                         "not admitted: a step topic has no writer");
         return kExitTimeout;
       }
       waitset_.wait(std::chrono::milliseconds(2));
@@ -123,7 +124,8 @@ class LoggerService {
     auto reader = dds_.reader<T>(QosKind::step_data);
     DdsReader<T>* raw = reader.get();
     waitset_.attach(*reader);
-    completeness_.emplace_back(TopicTraits<T>::topic, Completeness(period_ns, scenario_.vehicle_ids));
+    completeness_.emplace_back(TopicTraits<T>::topic,
+                               Completeness(period_ns, scenario_.vehicle_ids));
     Completeness* done = &completeness_.back().second;
     drains_.push_back([this, raw, done, period_ns] {
       raw->take_all([&](const T& s, const SampleOrigin& origin) {
@@ -173,7 +175,8 @@ class LoggerService {
   /// complete and has no gaps.
   SimTimeNs complete_through_ns() const {
     SimTimeNs through = std::numeric_limits<SimTimeNs>::max();
-    for (const auto& entry : completeness_) through = std::min(through, entry.second.complete_through_ns());
+    for (const auto& entry : completeness_)
+      through = std::min(through, entry.second.complete_through_ns());
     return through;
   }
 

@@ -30,13 +30,14 @@ struct MotorConfig : ParticipantConfig {
   MotorConfig() : ParticipantConfig("motor") {}
   MotorModelKind model = MotorModelKind::quasi_static;
   SimTimeNs period_ns = 200'000'000;
-  double stall_torque_nm = 0.0;             ///< T_stall at the rated supply voltage
-  double torque_slope_nm_per_radps = 0.0;   ///< K
-  double armature_resistance_ohm = 0.0;     ///< R (dynamic)
-  double armature_inductance_h = 0.0;       ///< L (dynamic)
-  double torque_constant_nm_per_a = 0.0;    ///< k_t (dynamic)
+  double stall_torque_nm = 0.0;                ///< T_stall at the rated supply voltage
+  double torque_slope_nm_per_radps = 0.0;      ///< K
+  double armature_resistance_ohm = 0.0;        ///< R (dynamic)
+  double armature_inductance_h = 0.0;          ///< L (dynamic)
+  double torque_constant_nm_per_a = 0.0;       ///< k_t (dynamic)
   double back_emf_constant_v_per_radps = 0.0;  ///< k_e (dynamic)
-  double rated_voltage_v = 6.0;  ///< supply voltage at which stall_torque_nm holds (= drive.supply_voltage_v)
+  double rated_voltage_v =
+      6.0;  ///< supply voltage at which stall_torque_nm holds (= drive.supply_voltage_v)
 };
 
 }  // namespace cosim

@@ -42,7 +42,7 @@ StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
 std::unique_ptr<SteppedParticipant> make_motor_participant(
     const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics) {
   return make_kinematics_driven<MotorParticipant>(scenario, scenario.motor, "motor",
-                                       scenario.motor.period_ns, out, kinematics);
+                                                  scenario.motor.period_ns, out, kinematics);
 }
 
 }  // namespace cosim

@@ -48,9 +48,11 @@ class Orchestrator {
   }
 
   int run() {
-    if (!admit()) return interrupt_requested() ? abort("interrupted", kExitInterrupted) : kExitTimeout;
+    if (!admit())
+      return interrupt_requested() ? abort("interrupted", kExitInterrupted) : kExitTimeout;
     std::string admitted;
-    for (const auto& entry : expected_) admitted += (admitted.empty() ? "" : ",") + entry.second.guid_prefix;
+    for (const auto& entry : expected_)
+      admitted += (admitted.empty() ? "" : ",") + entry.second.guid_prefix;
     command(RunCommand::start, -1, "", admitted);
     spdlog::info("all {} participants ready; run started", expected_.size());
     const SimTimeNs final_time_ns = await_end();
@@ -155,8 +157,8 @@ class Orchestrator {
         continue;
       }
       if (Clock::now() > deadline) {
-        const std::string why = missing->second.seen ? "joined but never matched its peers"
-                                                     : "never joined";
+        const std::string why =
+            missing->second.seen ? "joined but never matched its peers" : "never joined";
         spdlog::error("participant {} (role {}) {} within {} s", missing->first,
                       missing->second.role, why, to_seconds(scenario_.join_timeout_ns));
         abort("participant " + missing->first + " (role " + missing->second.role + ") " + why,
@@ -180,8 +182,10 @@ class Orchestrator {
           const auto it = side.matched.find(link.topic);
           return it != side.matched.end() && it->second.count(peer.guid_prefix) > 0;
         };
-        if (!has(writer, reader)) return link.writer + "'s " + link.topic + " writer has not matched " + reader_name;
-        if (!has(reader, writer)) return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
+        if (!has(writer, reader))
+          return link.writer + "'s " + link.topic + " writer has not matched " + reader_name;
+        if (!has(reader, writer))
+          return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
       }
     }
     return {};
@@ -203,9 +207,8 @@ class Orchestrator {
         abort(stuck, kExitTimeout);
         return -1;
       }
-      const auto* running = first_not([](const Expected& e) {
-        return !e.steps || e.state == ParticipantState::finished;
-      });
+      const auto* running = first_not(
+          [](const Expected& e) { return !e.steps || e.state == ParticipantState::finished; });
       // Everyone reached the end time: each has computed every step up to it.
       if (running == nullptr) return scenario_.end.max_time_ns;
       waitset_.wait(std::chrono::milliseconds(50));
@@ -243,8 +246,8 @@ class Orchestrator {
       // A silent participant's last report of what it waited for is stale: it is itself
       // the suspect, named by those who wait for it.
       if (!e.steps || e.waiting.topic.empty() || silent_for(e) > 1.0) continue;
-      waits += "; " + name + " waits for " + e.waiting.topic + " step " +
-               std::to_string(e.waiting.step);
+      waits +=
+          "; " + name + " waits for " + e.waiting.topic + " step " + std::to_string(e.waiting.step);
       const std::string& culprit = producer[e.waiting.topic];
       if (!named.insert(culprit).second) continue;
       const Expected& c = expected_.at(culprit);
@@ -255,9 +258,8 @@ class Orchestrator {
                   std::to_string(c.last_step) +
                   (silent_s > 1.0 ? ", silent for " + fixed_seconds(silent_s) + ")" : ")");
     }
-    return "run stuck for " + fixed_seconds(std::chrono::duration<double>(timeout).count()) +
-           ": " + (blocking.empty() ? "no participant reports what it waits for" : blocking) +
-           waits;
+    return "run stuck for " + fixed_seconds(std::chrono::duration<double>(timeout).count()) + ": " +
+           (blocking.empty() ? "no participant reports what it waits for" : blocking) + waits;
   }
 
   static std::string fixed_seconds(double s) {

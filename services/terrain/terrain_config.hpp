@@ -11,7 +11,7 @@ namespace cosim {
 /// One stretch of floor, from start_m (along the travelled distance) to the next segment.
 struct FloorSegment {
   double start_m = 0.0;
-  double slope_rad = 0.0;           ///< given in the file as slope_deg or slope_rad
+  double slope_rad = 0.0;  ///< given in the file as slope_deg or slope_rad
   double rolling_coefficient = 0.136;
 };
 

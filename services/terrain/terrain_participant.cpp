@@ -34,7 +34,7 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
 std::unique_ptr<SteppedParticipant> make_terrain_participant(
     const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
   return make_kinematics_driven<TerrainParticipant>(scenario, scenario.terrain, "terrain",
-                                       scenario.terrain.period_ns, out, kinematics);
+                                                    scenario.terrain.period_ns, out, kinematics);
 }
 
 }  // namespace cosim

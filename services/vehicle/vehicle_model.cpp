@@ -28,11 +28,11 @@ VehicleForces VehicleModel::forces(const VehicleInputs& inputs) const {
   const double g = config_.gravity_mps2;
   const double v = velocity_mps();
   VehicleForces f;
-  f.tractive_force_n = tractive_force_n(drivetrain_, inputs.shaft_torque_nm);   // eq. 3
-  f.grade_resistance_n = m * g * std::sin(inputs.slope_rad);                    // eq. 9
-  f.aero_drag_n = drag_n(v);                                                    // eq. 8
+  f.tractive_force_n = tractive_force_n(drivetrain_, inputs.shaft_torque_nm);  // eq. 3
+  f.grade_resistance_n = m * g * std::sin(inputs.slope_rad);                   // eq. 9
+  f.aero_drag_n = drag_n(v);                                                   // eq. 8
   const double rolling_max_n =
-      inputs.rolling_coefficient * m * g * std::cos(inputs.slope_rad);         // eq. 7
+      inputs.rolling_coefficient * m * g * std::cos(inputs.slope_rad);  // eq. 7
   const double driving_n = f.tractive_force_n - f.grade_resistance_n;
   const bool held = v == 0.0 && std::abs(driving_n) <= rolling_max_n;
   if (v != 0.0) {
@@ -51,15 +51,13 @@ VehicleForces VehicleModel::forces(const VehicleInputs& inputs) const {
   return f;
 }
 
-VehicleModel::State VehicleModel::advance(const State& from, double h,
-                                          const VehicleInputs& inputs, double friction_n,
-                                          double tractive_n) const {
+VehicleModel::State VehicleModel::advance(const State& from, double h, const VehicleInputs& inputs,
+                                          double friction_n, double tractive_n) const {
   const double m = config_.mass_kg;
   const double v0 = from(1);
   // dF_t/dv = eta G^2 / r^2 * dT/domega: the motor's line, continued inside the step.
-  const double tractive_slope =
-      tractive_force_n(drivetrain_, shaft_speed_radps(drivetrain_, 1.0) *
-                                        inputs.torque_speed_slope_nm_per_radps);
+  const double tractive_slope = tractive_force_n(
+      drivetrain_, shaft_speed_radps(drivetrain_, 1.0) * inputs.torque_speed_slope_nm_per_radps);
   const double grade_n = m * config_.gravity_mps2 * std::sin(inputs.slope_rad);
   auto derivative = [&](const State& x) {
     const double v = x(1);
@@ -78,8 +76,8 @@ VehicleStepOutputs VehicleModel::step(const VehicleInputs& inputs, double step_s
   const double v0 = velocity_mps();
   if (v0 == 0.0 && out.forces.acceleration_mps2 == 0.0) return out;  // held at rest
 
-  State next = advance(state_, step_s, inputs, out.forces.rolling_resistance_n,
-                       out.forces.tractive_force_n);
+  State next =
+      advance(state_, step_s, inputs, out.forces.rolling_resistance_n, out.forces.tractive_force_n);
   // The direction the vehicle moves in during this step (at rest: where it breaks away to).
   const double direction = v0 != 0.0 ? sign(v0) : sign(out.forces.acceleration_mps2);
   if (sign(next(1)) == -direction) {
@@ -92,8 +90,8 @@ VehicleStepOutputs VehicleModel::step(const VehicleInputs& inputs, double step_s
       double lo = 0.0, hi = 1.0;
       for (int i = 0; i < 60; ++i) {
         const double mid = 0.5 * (lo + hi);
-        const State probe = advance(state_, mid * step_s, inputs,
-                                    out.forces.rolling_resistance_n, out.forces.tractive_force_n);
+        const State probe = advance(state_, mid * step_s, inputs, out.forces.rolling_resistance_n,
+                                    out.forces.tractive_force_n);
         (sign(probe(1)) == -direction ? hi : lo) = mid;
       }
       fraction = 0.5 * (lo + hi);

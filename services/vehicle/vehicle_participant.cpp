@@ -9,8 +9,8 @@ VehicleParticipant::VehicleParticipant(const Scenario& scenario,
                                        Sink<VehicleState>& state_out)
     : motor(TopicTraits<MotorState>::topic, scenario.motor.period_ns, scenario.vehicle_ids,
             scenario.vehicle.period_ns),
-      terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns,
-              scenario.vehicle_ids, scenario.vehicle.period_ns),
+      terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns, scenario.vehicle_ids,
+              scenario.vehicle.period_ns),
       config_(scenario.vehicle),
       drivetrain_(scenario.drivetrain),
       drive_(scenario.drive),
@@ -18,7 +18,8 @@ VehicleParticipant::VehicleParticipant(const Scenario& scenario,
       vehicle_ids_(scenario.vehicle_ids),
       kinematics_out_(kinematics_out),
       state_out_(state_out) {
-  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) vehicles_.emplace_back(config_, drivetrain_);
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i)
+    vehicles_.emplace_back(config_, drivetrain_);
 }
 
 void VehicleParticipant::publish_state_outputs(Step n, SimTimeNs time_ns) {
@@ -61,14 +62,14 @@ StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
     sample.aero_drag_n(o.forces.aero_drag_n);
     sample.inertia_force_n(o.forces.inertia_force_n);
     state_out_.write(sample);
-    all_held_at_rest = all_held_at_rest && o.velocity_mps == 0.0 &&
-                       o.forces.acceleration_mps2 == 0.0;
+    all_held_at_rest =
+        all_held_at_rest && o.velocity_mps == 0.0 && o.forces.acceleration_mps2 == 0.0;
   }
   motor.release_before(time_ns + config_.period_ns);
   terrain.release_before(time_ns + config_.period_ns);
   const bool after_cutoff = time_ns >= drive_.cutoff_ns;
   return end_.stop_when_at_rest && after_cutoff && all_held_at_rest ? StepResult::finished
-                                                                     : StepResult::running;
+                                                                    : StepResult::running;
 }
 
 }  // namespace cosim

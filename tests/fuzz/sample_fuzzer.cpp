@@ -5,18 +5,21 @@
 // it on the wire (4-byte encapsulation header 00 01 00 00 for CDR little endian, then the
 // CDR body) and go to the fastddsgen-generated <Type>PubSubType::deserialize. A sample that
 // deserializes then goes through what a participant does with it (ParticipantHost::input):
-//   - ParticipantHost::validate_step_sample(sample, period) for periods 1 ns, 1 ms, 200 ms;
-//   - InputPort<T>::deliver into a port for vehicles {ev1, ev2} (unknown ids refused),
-//     InputPort::at, missing_at and release_before around the sample's stamp;
+//   - ParticipantHost::validate_step_sample(sample, period) for producer periods 1 ns, 1 ms,
+//     200 ms; a sample it passes goes, as in ParticipantHost::accept, to InputPort<T>::deliver
+//     (ports for vehicles {ev1, ev2}, consumer period = producer's and 10x it; an unknown
+//     vehicle must be refused), then InputPort::at, missing_at and release_before at the
+//     consumer's own times around the sample's stamp, and deliver again (late/repeated);
 //   - getKey (the key hash a reader computes) and a serialize/deserialize round trip,
 //     which must reproduce the same bytes.
 // Nothing may crash, hang or trip ASan/UBSan.
 //
 // deserialize is called as Fast DDS calls it. The generated code catches only
-// NotEnoughMemoryException; Fast DDS 2.9 does not catch around deserialize either, so any
-// other exception escaping it would end a subscriber process. That is reported as a bug
-// (abort). Set COSIM_FUZZ_ALLOW_CDR_EXCEPTIONS=1 to count such inputs as rejected instead
-// (e.g. to keep fuzzing the code behind it once the problem is known).
+// NotEnoughMemoryException; Fast DDS 2.9 does not catch around deserialize, so any other
+// exception (e.g. fastcdr's BadParamException for an unknown encapsulation) comes out of
+// DataReader::take_next_sample into the participant: one malformed sample from anyone on
+// the domain ends it. That is reported as a bug (abort). COSIM_FUZZ_ALLOW_CDR_EXCEPTIONS=1
+// counts such inputs as rejected instead, to keep fuzzing the code behind it.
 //
 // Seed corpus: COSIM_SAMPLE_FUZZER_WRITE_SEEDS=DIR ./sample_fuzzer writes the files of
 // tests/fuzz/corpus/sample/ (valid samples of each topic) into DIR and exits.
@@ -100,37 +103,55 @@ bool stored(const R& result) {
   }
 }
 
-/// The participant's own times stay within what the loader accepts (0 .. 9e18 ns).
-cosim::SimTimeNs own_time(cosim::SimTimeNs t) {
+/// The participant's own times stay within what the loader accepts (0 .. 9e18 ns) and are
+/// multiples of its period.
+cosim::SimTimeNs own_time(cosim::SimTimeNs t, cosim::SimTimeNs period_ns) {
   constexpr cosim::SimTimeNs kMaxTimeNs = 9'000'000'000'000'000'000;
-  return t < 0 ? 0 : (t > kMaxTimeNs ? kMaxTimeNs : t);
+  t = t < 0 ? 0 : (t > kMaxTimeNs ? kMaxTimeNs : t);
+  return t / period_ns * period_ns;
 }
 
-/// What ParticipantHost::input and a participant's step do with a sample: deliver it
-/// (the step as the host casts it), look it up at the participant's times, release.
+/// An input port; with a consumer period when InputPort takes one (multi-rate lockstep).
 template <class T>
-void exercise_port(const T& sample, cosim::SimTimeNs period_ns) {
+cosim::InputPort<T> make_port(cosim::SimTimeNs producer_ns, cosim::SimTimeNs consumer_ns,
+                              const std::vector<std::string>& vehicles) {
+  if constexpr (std::is_constructible_v<cosim::InputPort<T>, std::string, cosim::SimTimeNs,
+                                        const std::vector<std::string>&, cosim::SimTimeNs>) {
+    return cosim::InputPort<T>(cosim::TopicTraits<T>::topic, producer_ns, vehicles, consumer_ns);
+  } else {
+    (void)consumer_ns;
+    return cosim::InputPort<T>(cosim::TopicTraits<T>::topic, producer_ns, vehicles);
+  }
+}
+
+/// What ParticipantHost::input does with a sample that passed validate_step_sample (deliver
+/// it, the step cast as the host casts it) and what a consumer's steps then do (look it up
+/// at the consumer's own times, release what is done), in one port per consumer period.
+template <class T>
+void exercise_port(const T& sample, cosim::SimTimeNs producer_ns) {
   static const std::vector<std::string> kVehicles{"ev1", "ev2"};
-  cosim::InputPort<T> port(cosim::TopicTraits<T>::topic, period_ns, kVehicles);
   const std::string id = sample.vehicle_id().c_str();
   const auto step = static_cast<cosim::Step>(sample.step());
   const bool known = id == kVehicles[0] || id == kVehicles[1];
-  if (stored(port.deliver(id, step, sample)) && !known)
-    bug(port.topic(), "InputPort::deliver stored a sample of unknown vehicle " + id);
-  const cosim::SimTimeNs t = own_time(sample.sim_time_ns());
-  for (std::size_t v = 0; v < kVehicles.size(); ++v) {
-    const T* held = port.at(v, t);
-    if (held != nullptr && std::string(held->vehicle_id().c_str()) != kVehicles[v])
-      bug(port.topic(), "InputPort::at returned another vehicle's sample");
+  for (const cosim::SimTimeNs consumer_ns : {producer_ns, 10 * producer_ns}) {
+    cosim::InputPort<T> port = make_port<T>(producer_ns, consumer_ns, kVehicles);
+    if (stored(port.deliver(id, step, sample)) && !known)
+      bug(port.topic(), "InputPort::deliver accepted a sample of unknown vehicle " + id);
+    const cosim::SimTimeNs t = own_time(sample.sim_time_ns(), consumer_ns);
+    for (std::size_t v = 0; v < kVehicles.size(); ++v) {
+      const T* held = port.at(v, t);
+      if (held != nullptr && std::string(held->vehicle_id().c_str()) != kVehicles[v])
+        bug(port.topic(), "InputPort::at returned another vehicle's sample");
+    }
+    (void)port.missing_at(t, kVehicles);
+    port.release_before(t);
+    // The same sample again once the consumer moved on (a late or repeated sample).
+    (void)port.deliver(id, step, sample);
+    (void)port.at(0, t);
+    port.release_before(own_time(t + consumer_ns, consumer_ns));
+    (void)port.deliver(id, step, sample);
+    (void)port.missing_at(t, kVehicles);
   }
-  (void)port.missing_at(t, kVehicles);
-  port.release_before(t);
-  // The same sample again, after the port moved on (a late or repeated sample).
-  (void)port.deliver(id, step, sample);
-  (void)port.at(0, t);
-  (void)port.missing_at(t, kVehicles);
-  port.release_before(own_time(t + period_ns));
-  (void)port.at(1, t);
 }
 
 template <class T, class PubSub>
@@ -144,7 +165,7 @@ void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
     const std::string problem = cosim::ParticipantHost::validate_step_sample(sample, period_ns);
     if (problem.find('\n') != std::string::npos)
       bug(topic, "validate_step_sample's reason is not one line: " + problem);
-    exercise_port(sample, period_ns);
+    if (problem.empty()) exercise_port(sample, period_ns);  // as ParticipantHost::accept
   }
 
   InstanceHandle_t handle;

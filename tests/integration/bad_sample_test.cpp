@@ -26,8 +26,8 @@ std::string read_file(const std::string& path) {
 /// The paper's flat floor with the terrain replayed from a recording whose terrain_state
 /// step 7 carries a wrong time stamp; `extra` is appended to the scenario.
 std::string corrupted_replay(const std::string& dir, const std::string& extra) {
-  const ProcessResult original = run_cosim(
-      {"run", source_path("configs/paper/flat.yaml"), "--out", dir + "/original", "--mode", "in-process"});
+  const ProcessResult original = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
+                                            dir + "/original", "--mode", "in-process"});
   EXPECT_EQ(original.exit_code, 0) << original.err;
   sqlite3* db = nullptr;
   sqlite3_open((dir + "/original/run.db").c_str(), &db);
@@ -68,17 +68,17 @@ TEST(BadSample, IgnoredBadStampsLeaveTheRunWaitingUntilTheOrchestratorNamesTheWr
 TEST(BadSample, AWriterThatWasNotAdmittedIsIgnoredAndTheRunIsUndisturbed) {
   const std::string dir = fresh_dir("intruder");
   const std::string reference = fresh_dir("intruder-reference");
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", reference,
-                       "--mode", "in-process"})
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", reference, "--mode",
+                       "in-process"})
                 .exit_code,
             0);
   // An intruder in the run's domain floods terrain_state with NaN, unknown vehicles and
   // stamps from the future before and during the run.
   DdsParticipant intruder(142, "intruder");
   auto writer = intruder.writer<TerrainState>(QosKind::step_data);
-  BackgroundProcess run = start_process(
-      COSIM_BINARY, {"run", source_path("configs/paper/flat.yaml"), "--out", dir, "--domain",
-                     "142", "--service-log-level", "warn"});
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", source_path("configs/paper/flat.yaml"), "--out", dir,
+                                   "--domain", "142", "--service-log-level", "warn"});
   TerrainState bad;
   for (int i = 0; i < 400 && writer->matched_readers() < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));  // wait for readers, bounded
@@ -93,8 +93,10 @@ TEST(BadSample, AWriterThatWasNotAdmittedIsIgnoredAndTheRunIsUndisturbed) {
   }
   const ProcessResult r = run.wait();
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(reference + "/run.db", "vehicle_state"));
-  EXPECT_EQ(table_bits(dir + "/run.db", "terrain_state"), table_bits(reference + "/run.db", "terrain_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
+            table_bits(reference + "/run.db", "vehicle_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "terrain_state"),
+            table_bits(reference + "/run.db", "terrain_state"));
   if (writer->matched_readers() >= 2) {
     EXPECT_NE(r.err.find("from writer"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("not an admitted participant"), std::string::npos) << r.err;

@@ -42,14 +42,15 @@ logger: { commit_interval_s: 0.1 }
 drive: { cutoff_s: 500 }
 end: { max_time_s: 600, stop_when_at_rest: false }
 )";
-  BackgroundProcess run = start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
-                                                       std::to_string(victim.domain),
-                                                       "--realtime-factor", "2"});
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
+                                   std::to_string(victim.domain), "--realtime-factor", "2"});
   // A random step between 20 and 120 (printed, so a failure can be replayed).
   std::random_device seed;
   const long long at_step = 20 + static_cast<long long>(seed() % 100);
   SCOPED_TRACE("killed after step " + std::to_string(at_step));
-  const int pid = wait_until_under_way(run, scenario, "cosim-" + victim.role, dir + "/run.db", at_step);
+  const int pid =
+      wait_until_under_way(run, scenario, "cosim-" + victim.role, dir + "/run.db", at_step);
   ASSERT_GT(pid, 0);
   const auto killed_at = std::chrono::steady_clock::now();
   ASSERT_EQ(kill(pid, SIGKILL), 0);
@@ -89,9 +90,10 @@ terrain: { period_ms: 10 }
 drive: { cutoff_s: 500 }
 end: { max_time_s: 600, stop_when_at_rest: false }
 )";
-  BackgroundProcess run = start_process(
-      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
-                     std::to_string(signal_number == SIGINT ? 138 : 139), "--realtime-factor", "2"});
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
+                                   std::to_string(signal_number == SIGINT ? 138 : 139),
+                                   "--realtime-factor", "2"});
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/run.db", 1), 0);
   const auto sent_at = std::chrono::steady_clock::now();
   ASSERT_EQ(kill(run.pid, signal_number), 0);
@@ -108,7 +110,9 @@ end: { max_time_s: 600, stop_when_at_rest: false }
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
-                         [](const auto& test) { return test.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+                         [](const auto& test) {
+                           return test.param == SIGINT ? "SIGINT" : "SIGTERM";
+                         });
 
 }  // namespace
 }  // namespace cosim::testing

@@ -46,11 +46,13 @@ std::vector<std::string> terrain_args(int domain, const std::string& run_id,
 TEST(ExecParticipant, ACommandLineStartedBySupervisedLauncherPlaysTheRole) {
   const std::string dir = fresh_dir("exec-terrain");
   const std::string scenario = flat_with_terrain(
-      dir, "  exec: \"{bindir}/cosim-terrain --scenario {scenario} --domain {domain} --run-id "
-           "{run_id}\"\n");
+      dir,
+      "  exec: \"{bindir}/cosim-terrain --scenario {scenario} --domain {domain} --run-id "
+      "{run_id}\"\n");
   const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "124"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
+            table_bits(builtin_reference(), "vehicle_state"));
 }
 
 TEST(ExecParticipant, ACommandThatCannotStartFailsTheRunNamingIt) {
@@ -83,7 +85,8 @@ TEST(ExternalParticipant, ThatJoinsIsAdmittedAndGivesTheBuiltInResult) {
   const ProcessResult t = terrain.wait();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
+            table_bits(builtin_reference(), "vehicle_state"));
 }
 
 TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {
@@ -108,7 +111,8 @@ TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {
   EXPECT_NE(refused.err.find("refused by the orchestrator: role terrain is already taken"),
             std::string::npos)
       << refused.err;
-  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(builtin_reference(), "vehicle_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
+            table_bits(builtin_reference(), "vehicle_state"));
 }
 
 }  // namespace

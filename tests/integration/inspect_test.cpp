@@ -73,7 +73,8 @@ TEST(Export, CsvOfEveryTableEqualsTheDatabaseBitForBit) {
 
 TEST(Export, JsonLinesOfEveryTableEqualTheDatabaseBitForBit) {
   for (const std::string& table : kTables) {
-    const ProcessResult r = run_cosim({"export", recording(), "--topic", table, "--format", "json"});
+    const ProcessResult r =
+        run_cosim({"export", recording(), "--topic", table, "--format", "json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::vector<std::vector<std::string>> rows;
     for (const std::string& line : split(r.out, '\n')) {
@@ -152,13 +153,12 @@ namespace {
 TEST(ReplayCommand, PublishesEveryRecordedSampleIntoALiveDomain) {
   DdsParticipant dds(123, "replay-test-reader");
   auto reader = dds.reader<MotorState>(QosKind::step_data);
-  const ProcessResult r = run_cosim(
-      {"replay", recording(), "--topics", "motor_state", "--domain", "123"});
+  const ProcessResult r =
+      run_cosim({"replay", recording(), "--topics", "motor_state", "--domain", "123"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> steps;
-  reader->take_all([&](const MotorState& s, const SampleOrigin&) {
-    steps.push_back(std::to_string(s.step()));
-  });
+  reader->take_all(
+      [&](const MotorState& s, const SampleOrigin&) { steps.push_back(std::to_string(s.step())); });
   const auto rows = table_bits(recording(), "motor_state");
   ASSERT_EQ(steps.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(steps[i], rows[i][0]);

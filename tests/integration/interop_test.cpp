@@ -42,11 +42,13 @@ TEST_P(CycloneTerrain, GivesTheSameVehicleStateAsTheBuiltInTerrain) {
   std::string scenario = text.str();
   const std::string section = "terrain:\n";
   scenario.replace(scenario.find(section), section.size(),
-                   section + "  exec: \"" COSIM_CYCLONE_TERRAIN
-                             " --domain {domain} --run-id {run_id} --name {name}"
-                             " --period-ns {period_ns} --vehicle-period-ns {vehicle_period_ns}"
-                             " --max-time-ns {max_time_ns} --vehicles {vehicles} --readers 2"
-                             " --segment 0:" + slope_rad_text(floor.slope_deg) + ":0.136\"\n");
+                   section +
+                       "  exec: \"" COSIM_CYCLONE_TERRAIN
+                       " --domain {domain} --run-id {run_id} --name {name}"
+                       " --period-ns {period_ns} --vehicle-period-ns {vehicle_period_ns}"
+                       " --max-time-ns {max_time_ns} --vehicles {vehicles} --readers 2"
+                       " --segment 0:" +
+                       slope_rad_text(floor.slope_deg) + ":0.136\"\n");
   const std::string dir = fresh_dir("cyclone-" + name);
   const std::string path = dir + "/cyclone.yaml";
   std::ofstream(path) << scenario;

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
-#include <future>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -236,32 +235,24 @@ void check_status_echo(const ProcessResult& r, const std::string& run_id) {
   EXPECT_EQ(names, (std::set<std::string>{"logger", "motor", "terrain", "vehicle"})) << r.out;
 }
 
-/// Runs `cosim args...` on another thread.
-std::future<ProcessResult> in_background(std::vector<std::string> args) {
-  return std::async(std::launch::async, [args] { return run_cosim(args); });
-}
-
 TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
   LiveRun run("live-commands", 150);
-  const ProcessResult participants = participants_once_stepping(150);
-  check_participants(participants, run.run_id());
-
-  auto topics = in_background({"topics", "--domain", "150", "--seconds", "2"});
-  auto echo = in_background({"echo", "vehicle_state", "--domain", "150", "--count", "5",
-                             "--seconds", "30"});
-  auto statuses =
-      in_background({"echo", "participant_status", "--domain", "150", "--seconds", "1.5"});
-  auto this_run = in_background({"participants", "--domain", "150", "--seconds", "1",
-                                 "--run-id", run.run_id()});
-  auto other_run = in_background({"participants", "--domain", "150", "--seconds", "1",
-                                  "--run-id", "another-run"});
-  const ProcessResult echoed = echo.get();
-  check_topics(topics.get());
+  check_participants(participants_once_stepping(150), run.run_id());
+  // One command at a time: Fast DDS 2.9 discovers slowly (seconds) when many participants
+  // join a domain at the same instant, and each of these joins with two (discovery.hpp).
+  check_topics(run_cosim({"topics", "--domain", "150", "--seconds", "2"}));
+  const ProcessResult echoed =
+      run_cosim({"echo", "vehicle_state", "--domain", "150", "--count", "5", "--seconds", "30"});
   check_echo(echoed);
-  check_status_echo(statuses.get(), run.run_id());
-  const ProcessResult filtered = this_run.get();
-  EXPECT_EQ(rows_by(filtered.out, kName).count("vehicle"), 1u) << filtered.out;
-  EXPECT_EQ(other_run.get().out, "domain 150: no participant status\n");
+  check_status_echo(
+      run_cosim({"echo", "participant_status", "--domain", "150", "--seconds", "1.5"}),
+      run.run_id());
+  const ProcessResult this_run = run_cosim(
+      {"participants", "--domain", "150", "--seconds", "1", "--run-id", run.run_id()});
+  EXPECT_EQ(rows_by(this_run.out, kName).count("vehicle"), 1u) << this_run.out;
+  const ProcessResult other_run = run_cosim(
+      {"participants", "--domain", "150", "--seconds", "0.5", "--run-id", "another-run"});
+  EXPECT_EQ(other_run.out, "domain 150: no participant status\n");
 
   const ProcessResult r = run.interrupt();
   EXPECT_EQ(r.exit_code, 130) << r.err;

@@ -84,7 +84,8 @@ std::string newer_schema_copy(const std::string& db_path, const std::string& cop
   EXPECT_EQ(sqlite3_open(copy_path.c_str(), &db), SQLITE_OK);
   const std::string sql =
       "UPDATE metadata SET value = '" + std::to_string(version) + "' WHERE key = 'schema_version'";
-  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
   EXPECT_EQ(sqlite3_changes(db), 1);
   sqlite3_close(db);
   return copy_path;
@@ -217,12 +218,15 @@ TEST(Report, OnePageWithTablesAgainstThePaperAndEveryFigure) {
   const fs::path report = fs::path(dirs[0]).parent_path() / "report.md";
   ASSERT_TRUE(fs::is_regular_file(report)) << r.out;
   const std::string md = read_text(report.string());
-  EXPECT_NE(md.find("# cosim report: paper-flat, paper-upslope, paper-downslope"), std::string::npos);
+  EXPECT_NE(md.find("# cosim report: paper-flat, paper-upslope, paper-downslope"),
+            std::string::npos);
   EXPECT_NE(md.find("| quantity | ours | paper | difference |"), std::string::npos) << md;
   EXPECT_NE(md.find("| quantity | paper-flat: paper | ours | paper-upslope: paper | ours |"),
-            std::string::npos) << md;
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| top speed [m/s] | " + summary_value(dirs[0], "top_speed_mps") + " | 1 |"),
-            std::string::npos) << md;
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("in-process"), std::string::npos);
 
   const std::vector<std::string> links = image_links(md);

@@ -49,7 +49,8 @@ long long recorded_rows(const std::string& db_path, const std::string& table = "
 /// `scenario` is running and `db_path` holds at least `steps` vehicle steps; returns the
 /// service's pid. On failure it interrupts `run` and returns -1 after reporting why.
 int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,
-                         const std::string& binary_name, const std::string& db_path, long long steps);
+                         const std::string& binary_name, const std::string& db_path,
+                         long long steps);
 
 /// `PRAGMA integrity_check` of a database: "ok" when sound.
 std::string integrity_check(const std::string& db_path);

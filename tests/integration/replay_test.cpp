@@ -38,8 +38,8 @@ void exec_sql(const std::string& db_path, const std::string& sql) {
 TEST(Replay, RecordedMotorGivesABitIdenticalVehicleState) {
   const std::string original = fresh_dir("replay-original");
   const std::string replayed = fresh_dir("replay-replayed");
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", original,
-                       "--domain", "120"})
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", original, "--domain",
+                       "120"})
                 .exit_code,
             0);
   const std::string scenario = write_replay_scenario(replayed, original + "/run.db");
@@ -54,8 +54,8 @@ TEST(Replay, RecordedMotorGivesABitIdenticalVehicleState) {
 TEST(Replay, AMissingRecordedStepFailsTheRunNamingTopicAndStep) {
   const std::string original = fresh_dir("replay-gap-original");
   const std::string replayed = fresh_dir("replay-gap-replayed");
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", original,
-                       "--mode", "in-process"})
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", original, "--mode",
+                       "in-process"})
                 .exit_code,
             0);
   exec_sql(original + "/run.db", "DELETE FROM motor_state WHERE step = 17");

@@ -77,7 +77,8 @@ TEST_P(PaperFloorRun, DistributedRunMatchesInProcessBitForBitAndThePaper) {
   EXPECT_NEAR(v["steady_state_forces_n"]["grade"].get<double>(), floor.grade_n, 0.05);
   if (floor.paper_convention_deceleration_s > 0) {
     EXPECT_NEAR(v["deceleration_time_paper_convention_s"].get<double>(),
-                floor.paper_convention_deceleration_s, 0.01 * floor.paper_convention_deceleration_s);
+                floor.paper_convention_deceleration_s,
+                0.01 * floor.paper_convention_deceleration_s);
   }
   EXPECT_NE(d.out.find("top speed"), std::string::npos) << "no results table printed";
 }

@@ -216,7 +216,7 @@ TEST(InputPort, RefusesDuplicatePastAndFarFutureSteps) {
   InputPort<double> port("terrain_state", 10 * kMs, {"ev1"});
   EXPECT_EQ(port.deliver("ev1", 4, 1.0), "");
   EXPECT_EQ(port.deliver("ev1", 4, 2.0), "step 4 for ev1 was already received");
-  EXPECT_EQ(*port.at(0, 40 * kMs), 1.0);  // the first one stands
+  EXPECT_EQ(*port.at(0, 40 * kMs), 1.0);       // the first one stands
   EXPECT_EQ(port.deliver("ev1", 2, 1.0), "");  // any order, while still ahead
   port.release_before(50 * kMs);               // steps 0..4 are done
   EXPECT_EQ(port.deliver("ev1", 3, 1.0), "step 3 for ev1 is in the past (steps before 5 are done)");
@@ -233,7 +233,8 @@ TEST(InputPort, AcceptsAndDropsAFasterProducersIntermediateSteps) {
   EXPECT_EQ(port.deliver("ev1", 0, 0.0), "");
   port.release_before(10 * kMs);
   for (Step n = 1; n < 10; ++n) EXPECT_EQ(port.deliver("ev1", n, 1.0), "") << n;
-  EXPECT_EQ(port.deliver("ev1", 0, 0.0), "step 0 for ev1 is in the past (steps before 10 are done)");
+  EXPECT_EQ(port.deliver("ev1", 0, 0.0),
+            "step 0 for ev1 is in the past (steps before 10 are done)");
   EXPECT_EQ(port.deliver("ev1", 10, 10.0), "");
   EXPECT_EQ(*port.at(0, 10 * kMs), 10.0);
 }
@@ -269,8 +270,8 @@ const VehicleState* sample_at(const std::vector<VehicleState>& samples, SimTimeN
 TEST(InMemoryCoSimulation, RealParticipantsReproduceTheFlatFloorRun) {
   const Scenario scenario = paper_scenario("flat");
   CoSimulation sim(scenario);
-  const SimTimeNs end = sim.run({CoSimulation::kVehicle, CoSimulation::kMotor,
-                                 CoSimulation::kTerrain});
+  const SimTimeNs end =
+      sim.run({CoSimulation::kVehicle, CoSimulation::kMotor, CoSimulation::kTerrain});
   EXPECT_TRUE(sim.runners[CoSimulation::kVehicle].finished_early());
   const auto& samples = sim.vehicle_state.written;
   ASSERT_FALSE(samples.empty());
@@ -293,10 +294,10 @@ TEST(InMemoryCoSimulation, ResultDoesNotDependOnTheOrderRunnersAreAdvanced) {
   const Scenario scenario = paper_scenario("flat");
   CoSimulation forwards(scenario);
   CoSimulation backwards(scenario);
-  const SimTimeNs end_forwards = forwards.run(
-      {CoSimulation::kVehicle, CoSimulation::kMotor, CoSimulation::kTerrain});
-  const SimTimeNs end_backwards = backwards.run(
-      {CoSimulation::kTerrain, CoSimulation::kMotor, CoSimulation::kVehicle});
+  const SimTimeNs end_forwards =
+      forwards.run({CoSimulation::kVehicle, CoSimulation::kMotor, CoSimulation::kTerrain});
+  const SimTimeNs end_backwards =
+      backwards.run({CoSimulation::kTerrain, CoSimulation::kMotor, CoSimulation::kVehicle});
   EXPECT_EQ(end_forwards, end_backwards);
   const std::vector<double> a = doubles_of(forwards.vehicle_state.written);
   const std::vector<double> b = doubles_of(backwards.vehicle_state.written);

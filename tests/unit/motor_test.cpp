@@ -1,11 +1,10 @@
 // PMDC motor models: the quasi-static torque line (eq. 4), its wheel form (eq. 3, 5, 6),
 // cut-off, and the dynamic armature model that relaxes to the same line.
-#include "motor/motor_model.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "motor/motor_model.hpp"
 #include "test_helpers.hpp"
 
 namespace cosim {
@@ -20,11 +19,15 @@ constexpr double kVolts = 6.0;
 MotorConfig motor_from_text(const std::string& model, double efficiency = 1.0) {
   const Scenario sc = parse_scenario(
       "scenario: motor-test\n"
-      "drivetrain: { efficiency: " + std::to_string(efficiency) + " }\n"
-      "motor:\n"
-      "  model: " + model + "\n"
-      "  max_tractive_force_n: 2.8\n"
-      "  wheel_torque_slope_nm_per_mps: 0.0284\n",
+      "drivetrain: { efficiency: " +
+          std::to_string(efficiency) +
+          " }\n"
+          "motor:\n"
+          "  model: " +
+          model +
+          "\n"
+          "  max_tractive_force_n: 2.8\n"
+          "  wheel_torque_slope_nm_per_mps: 0.0284\n",
       "motor-test.yaml");
   return sc.motor;
 }

@@ -40,7 +40,8 @@ long long row_count(const std::string& db_path, const std::string& table,
   long long count = 0;
   if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
     sqlite3_stmt* s = nullptr;
-    const std::string sql = "SELECT COUNT(*) FROM " + table + (where.empty() ? "" : " WHERE " + where);
+    const std::string sql =
+        "SELECT COUNT(*) FROM " + table + (where.empty() ? "" : " WHERE " + where);
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
         sqlite3_step(s) == SQLITE_ROW) {
       count = sqlite3_column_int64(s, 0);
@@ -191,8 +192,7 @@ TEST(RunSummary, JsonHasTheContractKeys) {
   EXPECT_EQ(keys_of(v["steady_state_forces_n"]),
             (std::set<std::string>{"tractive", "rolling", "grade"}));
   for (const auto& item : v["distance_m"].items()) EXPECT_TRUE(item.value().is_number());
-  for (const auto& item : v["steady_state_forces_n"].items())
-    EXPECT_TRUE(item.value().is_number());
+  for (const auto& item : v["steady_state_forces_n"].items()) EXPECT_TRUE(item.value().is_number());
 }
 
 }  // namespace

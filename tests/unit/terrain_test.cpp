@@ -1,8 +1,7 @@
 // The floor profile: piecewise-constant slope (eq. 7, 9 take phi and mu_r from it).
-#include "terrain/terrain_model.hpp"
-
 #include <gtest/gtest.h>
 
+#include "terrain/terrain_model.hpp"
 #include "test_helpers.hpp"
 
 namespace cosim {

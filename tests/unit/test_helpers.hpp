@@ -2,7 +2,6 @@
 // Shared by the unit tests: the paper's Table 1, its closed-form solution, a temporary
 // directory, and the three real participants wired together in memory.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <atomic>
@@ -121,8 +120,8 @@ class MemoryTopic final : public Sink<T> {
   void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
   void write(const T& sample) override {
     for (InputPort<T>* port : ports_) {
-      EXPECT_EQ(port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample),
-                "");
+      EXPECT_EQ(
+          port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample), "");
     }
     written.push_back(sample);
     if (recorder != nullptr) {

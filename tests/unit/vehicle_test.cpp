@@ -1,8 +1,6 @@
 // Longitudinal vehicle dynamics: the forces (eq. 7-10), the acceleration (eq. 16, 22, 23),
 // the Euler scheme (eq. 19-20) and RK4 against the closed-form solution, the stop after
 // cut-off and static friction at rest.
-#include "vehicle/vehicle_model.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 
 #include "motor/motor_model.hpp"
 #include "test_helpers.hpp"
+#include "vehicle/vehicle_model.hpp"
 
 namespace cosim {
 namespace {
@@ -90,7 +89,7 @@ TEST(VehicleForces, AccelerationFollowsEquations22And16And23) {
   const VehicleModel vehicle(paper_vehicle(Integrator::euler, v), paper_drivetrain());
   const double motor_part = (kMaxTractiveForceN - kForceSlope * v) / kMassKg;
   const double c = std::cos(kSlopeRad), s = std::sin(kSlopeRad);
-  const double flat = motor_part - kRolling * kGravity;                   // eq. 22
+  const double flat = motor_part - kRolling * kGravity;                     // eq. 22
   const double up = motor_part - kRolling * kGravity * c - kGravity * s;    // eq. 16
   const double down = motor_part - kRolling * kGravity * c + kGravity * s;  // eq. 23
   const struct {
@@ -133,8 +132,8 @@ TEST(EulerVehicle, NStepsAreTheClosedFormGeometricSequence) {
       const double previous = vehicle.velocity_mps();
       vehicle.step(powered_inputs(vehicle, slope), h);
       position += previous * h;  // eq. 20
-      EXPECT_NEAR(vehicle.velocity_mps(),
-                  top_speed(slope) * (1.0 - std::pow(1.0 - h / kTau, n)), 1e-12)
+      EXPECT_NEAR(vehicle.velocity_mps(), top_speed(slope) * (1.0 - std::pow(1.0 - h / kTau, n)),
+                  1e-12)
           << "slope " << slope << " step " << n;
       EXPECT_NEAR(vehicle.position_m(), position, 1e-12);
     }
@@ -265,10 +264,9 @@ TEST(VehicleAtRest, WithStallTorqueBreaksAwayForwards) {
     for (double slope : {0.0, kSlopeRad, -kSlopeRad}) {
       VehicleModel vehicle(paper_vehicle(integrator), paper_drivetrain());
       const VehicleStepOutputs out = vehicle.step(powered_inputs(vehicle, slope), 0.2);
-      EXPECT_NEAR(out.forces.rolling_resistance_n,
-                  kRolling * kMassKg * kGravity * std::cos(slope), 1e-12);
-      EXPECT_NEAR(out.forces.acceleration_mps2,
-                  kForceSlope * top_speed(slope) / kMassKg, 1e-12);
+      EXPECT_NEAR(out.forces.rolling_resistance_n, kRolling * kMassKg * kGravity * std::cos(slope),
+                  1e-12);
+      EXPECT_NEAR(out.forces.acceleration_mps2, kForceSlope * top_speed(slope) / kMassKg, 1e-12);
       EXPECT_LT(out.stop_fraction, 0.0);
       EXPECT_GT(vehicle.velocity_mps(), 0.0);
       EXPECT_GE(vehicle.position_m(), 0.0);  // Euler: S_1 = S_0 + V_0 dt = 0 (eq. 20)

@@ -4,13 +4,13 @@
 // Fast DDS type, so the rest of the code base stays transport-agnostic.
 #include <array>
 #include <atomic>
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,8 +56,7 @@ using TypeFactory = fdds::TopicDataType* (*)();
 /// Untyped writer; typed access through DdsWriter<T>.
 class WriterBase {
  public:
-  WriterBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
-             QosKind kind);
+  WriterBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type, QosKind kind);
   virtual ~WriterBase();
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;
@@ -93,8 +92,7 @@ class DdsWriter final : public WriterBase, public Sink<T> {
 /// Untyped reader; typed access through DdsReader<T>.
 class ReaderBase {
  public:
-  ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type,
-             QosKind kind);
+  ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFactory make_type, QosKind kind);
   virtual ~ReaderBase();
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
@@ -162,11 +160,13 @@ class DdsParticipant {
   std::string compare_with_qos_profiles(const std::string& xml_path);
 
   template <class T>
-  std::unique_ptr<DdsWriter<T>> writer(QosKind kind, const std::string& topic = TopicTraits<T>::topic) {
+  std::unique_ptr<DdsWriter<T>> writer(QosKind kind,
+                                       const std::string& topic = TopicTraits<T>::topic) {
     return std::make_unique<DdsWriter<T>>(*this, topic, kind);
   }
   template <class T>
-  std::unique_ptr<DdsReader<T>> reader(QosKind kind, const std::string& topic = TopicTraits<T>::topic) {
+  std::unique_ptr<DdsReader<T>> reader(QosKind kind,
+                                       const std::string& topic = TopicTraits<T>::topic) {
     return std::make_unique<DdsReader<T>>(*this, topic, kind);
   }
 

@@ -3,13 +3,13 @@
 // entities, admits itself to the run (match, READY, wait for START), drives the
 // LockstepRunner as inputs arrive, reports progress, and leaves on STOP with every sample
 // it wrote acknowledged.
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
-#include <memory>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,10 +30,10 @@ struct HostOptions {
 enum ExitCode : int {
   kExitOk = 0,
   kExitFailed = 1,
-  kExitUsage = 2,        ///< bad command line or scenario
-  kExitTimeout = 3,      ///< a step or the admission timed out
-  kExitAborted = 4,      ///< the orchestrator aborted the run
-  kExitRefused = 5,      ///< the orchestrator did not admit this participant (role taken)
+  kExitUsage = 2,    ///< bad command line or scenario
+  kExitTimeout = 3,  ///< a step or the admission timed out
+  kExitAborted = 4,  ///< the orchestrator aborted the run
+  kExitRefused = 5,  ///< the orchestrator did not admit this participant (role taken)
   kExitInterrupted = 130,
 };
 
@@ -53,7 +53,8 @@ std::vector<TopicLink> topology(const Scenario& scenario);
 int expected_readers(const Scenario& scenario, const std::string& topic);
 
 /// Text for ParticipantStatus.matched from each endpoint's matched participants.
-std::string matched_text(const std::vector<std::pair<std::string, std::map<std::string, int>>>& endpoints);
+std::string matched_text(
+    const std::vector<std::pair<std::string, std::map<std::string, int>>>& endpoints);
 /// The reverse: topic -> matched participant prefixes.
 std::map<std::string, std::set<std::string>> parse_matched(const std::string& text);
 
@@ -121,10 +122,10 @@ class ParticipantHost {
     expected_.push_back({nullptr, raw, 1});
     drains_.push_back([this, raw, &port] {
       raw->take_all([&](const T& sample, const SampleOrigin& origin) {
-        accept(port.topic(), origin,
-               validate_step_sample(sample, port.producer_period_ns()) ,
-               [&] { return port.deliver(sample.vehicle_id().c_str(),
-                                         static_cast<Step>(sample.step()), sample); });
+        accept(port.topic(), origin, validate_step_sample(sample, port.producer_period_ns()), [&] {
+          return port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()),
+                              sample);
+        });
       });
     });
     readers_.push_back(std::move(reader));
@@ -179,7 +180,8 @@ std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs pro
     void operator()(const char*, std::int64_t) {}
     void operator()(const char*, std::string_view) {}
     void operator()(const char* column, double value) {
-      if (problem.empty() && !std::isfinite(value)) problem = std::string(column) + " is not finite";
+      if (problem.empty() && !std::isfinite(value))
+        problem = std::string(column) + " is not finite";
     }
   };
   visit_sample(sample, Check{problem});

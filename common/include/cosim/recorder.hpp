@@ -111,12 +111,20 @@ class Recorder {
 };
 
 template <>
-constexpr std::size_t Recorder::index_of<VehicleKinematics>() { return 0; }
+constexpr std::size_t Recorder::index_of<VehicleKinematics>() {
+  return 0;
+}
 template <>
-constexpr std::size_t Recorder::index_of<MotorState>() { return 1; }
+constexpr std::size_t Recorder::index_of<MotorState>() {
+  return 1;
+}
 template <>
-constexpr std::size_t Recorder::index_of<TerrainState>() { return 2; }
+constexpr std::size_t Recorder::index_of<TerrainState>() {
+  return 2;
+}
 template <>
-constexpr std::size_t Recorder::index_of<VehicleState>() { return 3; }
+constexpr std::size_t Recorder::index_of<VehicleState>() {
+  return 3;
+}
 
 }  // namespace cosim

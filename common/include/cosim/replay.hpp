@@ -28,9 +28,8 @@ T sample_from_row(const std::vector<std::string>& columns, const std::vector<Cel
   sample.step(static_cast<std::uint64_t>(std::get<std::int64_t>(value("step"))));
   sample.sim_time_ns(std::get<std::int64_t>(value("sim_time_ns")));
   sample.vehicle_id(std::get<std::string>(value("vehicle_id")));
-  TopicTraits<T>::fields(sample, [&](const char* column, double& field) {
-    field = std::get<double>(value(column));
-  });
+  TopicTraits<T>::fields(
+      sample, [&](const char* column, double& field) { field = std::get<double>(value(column)); });
   return sample;
 }
 
@@ -85,9 +84,10 @@ class ReplayParticipant final : public SteppedParticipant {
         recorded_(Recording(recording_path), vehicle_ids),
         out_(out) {
     if (recorded_.period_ns() != period_ns) {
-      throw RecordingError(recording_path + ": " + TopicTraits<Output>::topic + " was recorded every " +
-                           std::to_string(recorded_.period_ns()) + " ns, but the scenario's " +
-                           role_ + " period is " + std::to_string(period_ns) + " ns");
+      throw RecordingError(recording_path + ": " + TopicTraits<Output>::topic +
+                           " was recorded every " + std::to_string(recorded_.period_ns()) +
+                           " ns, but the scenario's " + role_ + " period is " +
+                           std::to_string(period_ns) + " ns");
     }
     period_ns_ = period_ns;
   }

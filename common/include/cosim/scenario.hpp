@@ -57,9 +57,9 @@ struct AnalysisConfig {
 };
 
 struct Scenario {
-  std::string file;         ///< path it was loaded from
-  std::string text;         ///< the file's text, recorded in run.db
-  std::string name;         ///< `scenario:` key
+  std::string file;  ///< path it was loaded from
+  std::string text;  ///< the file's text, recorded in run.db
+  std::string name;  ///< `scenario:` key
   std::string description;
   std::vector<std::string> vehicle_ids{"ev1"};
   DrivetrainConfig drivetrain;

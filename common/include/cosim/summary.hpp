@@ -3,18 +3,17 @@
 // summarised by the same code from the same kind of data). Field names are the
 // summary.json contract.
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "cosim/scenario.hpp"
 
 namespace cosim {
 
 struct VehicleSummary {
-  double top_speed_mps = 0.0;  ///< highest speed while powered
-  double cruise_start_s = 0.0; ///< first instant at cruise_speed_fraction of the top speed
+  double top_speed_mps = 0.0;   ///< highest speed while powered
+  double cruise_start_s = 0.0;  ///< first instant at cruise_speed_fraction of the top speed
   struct {
     double acceleration = 0.0;  ///< from the start to cruise_start_s
     double cruising = 0.0;      ///< from cruise_start_s to the cut-off

@@ -90,10 +90,10 @@ inline constexpr const char* kRunControlTopic = "run_control";
 
 /// States a participant reports in ParticipantStatus.state.
 enum class ParticipantState : std::int32_t {
-  joining = 0,   ///< endpoints created, waiting for its peers to match
-  ready = 1,     ///< matched, waiting for START
+  joining = 0,  ///< endpoints created, waiting for its peers to match
+  ready = 1,    ///< matched, waiting for START
   running = 2,
-  finished = 3,  ///< completed its last step (last_step), waiting for STOP
+  finished = 3,        ///< completed its last step (last_step), waiting for STOP
   finished_early = 4,  ///< its model ended the run at last_step
   committed = 5,       ///< logger: everything up to the final time is in run.db
   failed = 6,          ///< message says why

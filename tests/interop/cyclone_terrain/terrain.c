@@ -31,11 +31,24 @@
 
 #define PROGRAM "cosim-cyclone-terrain"
 
-enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_ABORTED = 4,
-       EXIT_REFUSED = 5, EXIT_INTERRUPTED = 130 };
+enum {
+  EXIT_OK = 0,
+  EXIT_FAILED = 1,
+  EXIT_USAGE = 2,
+  EXIT_TIMEOUT = 3,
+  EXIT_ABORTED = 4,
+  EXIT_REFUSED = 5,
+  EXIT_INTERRUPTED = 130
+};
 /* cosim::ParticipantState and cosim::RunCommand (common/include/cosim/topics.hpp) */
-enum { ST_JOINING = 0, ST_READY = 1, ST_RUNNING = 2, ST_FINISHED = 3, ST_FAILED = 6,
-       ST_EXITED = 7 };
+enum {
+  ST_JOINING = 0,
+  ST_READY = 1,
+  ST_RUNNING = 2,
+  ST_FINISHED = 3,
+  ST_FAILED = 6,
+  ST_EXITED = 7
+};
 enum { CMD_START = 1, CMD_STOP = 2, CMD_ABORT = 3 };
 
 static const dds_duration_t kWaitSlice = DDS_MSECS(50);
@@ -102,8 +115,21 @@ static void parse_vehicles(const char *text, options *o) {
 }
 
 static void parse_options(int argc, char **argv, options *o) {
-  enum { O_DOMAIN = 1, O_RUN_ID, O_NAME, O_PERIOD, O_VPERIOD, O_MAXTIME, O_VEHICLES, O_READERS,
-         O_SEGMENT, O_JOIN_TIMEOUT, O_STEP_TIMEOUT, O_VERBOSE, O_HELP };
+  enum {
+    O_DOMAIN = 1,
+    O_RUN_ID,
+    O_NAME,
+    O_PERIOD,
+    O_VPERIOD,
+    O_MAXTIME,
+    O_VEHICLES,
+    O_READERS,
+    O_SEGMENT,
+    O_JOIN_TIMEOUT,
+    O_STEP_TIMEOUT,
+    O_VERBOSE,
+    O_HELP
+  };
   static const struct option longopts[] = {
       {"domain", required_argument, NULL, O_DOMAIN},
       {"run-id", required_argument, NULL, O_RUN_ID},
@@ -129,24 +155,33 @@ static void parse_options(int argc, char **argv, options *o) {
   int c;
   while ((c = getopt_long(argc, argv, ":", longopts, NULL)) != -1) {
     switch (c) {
-      case O_DOMAIN: o->domain = (int)parse_int("domain", optarg, 0, 232); break;
+      case O_DOMAIN:
+        o->domain = (int)parse_int("domain", optarg, 0, 232);
+        break;
       case O_RUN_ID:
         if (*optarg == '\0' || strlen(optarg) > 64)
           usage_error("--run-id: give 1 to 64 characters");
         o->run_id = optarg;
         break;
       case O_NAME:
-        if (*optarg == '\0' || strlen(optarg) > 64)
-          usage_error("--name: give 1 to 64 characters");
+        if (*optarg == '\0' || strlen(optarg) > 64) usage_error("--name: give 1 to 64 characters");
         o->name = optarg;
         break;
-      case O_PERIOD: o->period_ns = parse_int("period-ns", optarg, 1, INT64_MAX); break;
+      case O_PERIOD:
+        o->period_ns = parse_int("period-ns", optarg, 1, INT64_MAX);
+        break;
       case O_VPERIOD:
         o->vehicle_period_ns = parse_int("vehicle-period-ns", optarg, 1, INT64_MAX);
         break;
-      case O_MAXTIME: o->max_time_ns = parse_int("max-time-ns", optarg, 0, INT64_MAX); break;
-      case O_VEHICLES: parse_vehicles(optarg, o); break;
-      case O_READERS: o->readers = (int)parse_int("readers", optarg, 0, 1000); break;
+      case O_MAXTIME:
+        o->max_time_ns = parse_int("max-time-ns", optarg, 0, INT64_MAX);
+        break;
+      case O_VEHICLES:
+        parse_vehicles(optarg, o);
+        break;
+      case O_READERS:
+        o->readers = (int)parse_int("readers", optarg, 0, 1000);
+        break;
       case O_SEGMENT: {
         floor_segment s;
         const char *problem = floor_parse_segment(optarg, &s);
@@ -165,15 +200,20 @@ static void parse_options(int argc, char **argv, options *o) {
       case O_STEP_TIMEOUT:
         o->step_timeout_ns = parse_int("step-timeout-ns", optarg, 1, INT64_MAX / 2);
         break;
-      case O_VERBOSE: o->verbose = true; break;
+      case O_VERBOSE:
+        o->verbose = true;
+        break;
       case O_HELP:
-        printf("usage: " PROGRAM " --domain D --run-id ID --name NAME --period-ns P\n"
+        printf("usage: " PROGRAM
+               " --domain D --run-id ID --name NAME --period-ns P\n"
                "         --vehicle-period-ns PV --max-time-ns T --vehicles ev1[,ev2...]\n"
                "         [--readers K (2)] --segment START_M:SLOPE_RAD:MU [--segment ...]\n"
                "         [--join-timeout-ns N (30 s)] [--step-timeout-ns N (30 s)] [--verbose]\n");
         exit(EXIT_OK);
-      case ':': usage_error("%s needs a value", argv[optind - 1]);
-      default: usage_error("unknown option '%s'", argv[optind - 1]);
+      case ':':
+        usage_error("%s needs a value", argv[optind - 1]);
+      default:
+        usage_error("unknown option '%s'", argv[optind - 1]);
     }
   }
   if (optind < argc) usage_error("unexpected argument '%s'", argv[optind]);
@@ -189,7 +229,10 @@ static void parse_options(int argc, char **argv, options *o) {
 /* ------------------------------------------------------------------ time, signals */
 
 static volatile sig_atomic_t interrupted = 0;
-static void on_signal(int signo) { (void)signo; interrupted = 1; }
+static void on_signal(int signo) {
+  (void)signo;
+  interrupted = 1;
+}
 
 static dds_time_t now_mono(void) {
   struct timespec ts;
@@ -222,7 +265,10 @@ static void kin_store(kin_buffer *b, uint64_t step, double position_m) {
   if (b->count == b->capacity) {
     b->capacity = b->capacity ? 2 * b->capacity : 16;
     b->entries = realloc(b->entries, b->capacity * sizeof *b->entries);
-    if (!b->entries) { fputs(PROGRAM ": out of memory\n", stderr); exit(EXIT_FAILED); }
+    if (!b->entries) {
+      fputs(PROGRAM ": out of memory\n", stderr);
+      exit(EXIT_FAILED);
+    }
   }
   b->entries[b->count++] = (kin_entry){step, position_m};
 }
@@ -254,9 +300,12 @@ typedef struct terrain {
   char abort_reason[257];
   /* START names the admitted participants (24-hex-digit GUID prefixes, comma-separated;
    * empty: everyone). Samples from any other participant are ignored. */
-  char admitted[sizeof ((cosim_RunControl *)0)->admitted];
+  char admitted[sizeof((cosim_RunControl *)0)->admitted];
   char own_prefix[25];
-  struct writer_verdict { dds_instance_handle_t handle; bool admitted; } *verdicts;
+  struct writer_verdict {
+    dds_instance_handle_t handle;
+    bool admitted;
+  } * verdicts;
   size_t verdict_count;
 } terrain;
 
@@ -325,14 +374,14 @@ static void create_entities(terrain *t) {
   dds_entity_t kin_topic = dds_create_topic(t->participant, &cosim_VehicleKinematics_desc,
                                             "vehicle_kinematics", NULL, NULL);
   dds_check(kin_topic, "create topic vehicle_kinematics");
-  dds_entity_t terrain_topic = dds_create_topic(t->participant, &cosim_TerrainState_desc,
-                                                "terrain_state", NULL, NULL);
+  dds_entity_t terrain_topic =
+      dds_create_topic(t->participant, &cosim_TerrainState_desc, "terrain_state", NULL, NULL);
   dds_check(terrain_topic, "create topic terrain_state");
   dds_entity_t status_topic = dds_create_topic(t->participant, &cosim_ParticipantStatus_desc,
                                                "participant_status", NULL, NULL);
   dds_check(status_topic, "create topic participant_status");
-  dds_entity_t control_topic = dds_create_topic(t->participant, &cosim_RunControl_desc,
-                                                "run_control", NULL, NULL);
+  dds_entity_t control_topic =
+      dds_create_topic(t->participant, &cosim_RunControl_desc, "run_control", NULL, NULL);
   dds_check(control_topic, "create topic run_control");
 
   dds_qos_t *step = step_qos(), *control_w = control_qos(1), *control_r = control_qos(32);
@@ -401,12 +450,16 @@ static void poll_control(terrain *t) {
           t->started = true;
           snprintf(t->admitted, sizeof t->admitted, "%s", c->admitted);
           break;
-        case CMD_STOP: t->stop = true; t->final_time_ns = c->final_time_ns; break;
+        case CMD_STOP:
+          t->stop = true;
+          t->final_time_ns = c->final_time_ns;
+          break;
         case CMD_ABORT:
           t->abort = true;
           snprintf(t->abort_reason, sizeof t->abort_reason, "%s", c->reason);
           break;
-        default: break;
+        default:
+          break;
       }
     }
   }
@@ -439,18 +492,24 @@ static bool writer_admitted(terrain *t, dds_instance_handle_t publication) {
     if (t->verdicts[i].handle == publication) return t->verdicts[i].admitted;
   char prefix[25] = "(unknown)";
   bool ok = t->admitted[0] == '\0';
-  dds_builtintopic_endpoint_t *w = dds_get_matched_publication_data(t->kinematics_reader,
-                                                                    publication);
+  dds_builtintopic_endpoint_t *w =
+      dds_get_matched_publication_data(t->kinematics_reader, publication);
   if (w) {
     guid_prefix_hex(&w->key, prefix);
     ok = in_admitted(t->admitted, prefix);
     dds_builtintopic_free_endpoint(w);
   }
   if (!ok)
-    fprintf(stderr, PROGRAM ": rejected samples on vehicle_kinematics from participant %s: "
-            "not an admitted participant\n", prefix);
+    fprintf(stderr,
+            PROGRAM
+            ": rejected samples on vehicle_kinematics from participant %s: "
+            "not an admitted participant\n",
+            prefix);
   t->verdicts = realloc(t->verdicts, (t->verdict_count + 1) * sizeof *t->verdicts);
-  if (!t->verdicts) { fputs(PROGRAM ": out of memory\n", stderr); exit(EXIT_FAILED); }
+  if (!t->verdicts) {
+    fputs(PROGRAM ": out of memory\n", stderr);
+    exit(EXIT_FAILED);
+  }
   t->verdicts[t->verdict_count++] = (struct writer_verdict){publication, ok};
   return ok;
 }
@@ -529,8 +588,8 @@ static int leave(terrain *t, int code, int32_t state, int64_t last_step, const c
   if (rc != DDS_RETCODE_OK)
     fprintf(stderr, PROGRAM ": terrain_state: not every sample was acknowledged (%s)\n",
             dds_strretcode(rc));
-  publish_status(t, state, last_step, last_step >= 0 ? last_step * o->period_ns : -1, message,
-                 "", -1);
+  publish_status(t, state, last_step, last_step >= 0 ? last_step * o->period_ns : -1, message, "",
+                 -1);
   (void)dds_wait_for_acks(t->status_writer, DDS_SECS(2));
   dds_delete(t->participant);
   return code;
@@ -624,8 +683,10 @@ static int run(terrain *t) {
   }
   if (o->verbose)
     fprintf(stderr, PROGRAM ": %s after step %" PRId64 " (%.3f s of wall time)\n",
-            interrupted ? "interrupted" : t->abort ? "aborted" : "stopped", next - 1,
-            (double)(now_mono() - wall_start) / 1e9);
+            interrupted ? "interrupted"
+            : t->abort  ? "aborted"
+                        : "stopped",
+            next - 1, (double)(now_mono() - wall_start) / 1e9);
   if (interrupted) return leave(t, EXIT_INTERRUPTED, ST_EXITED, next - 1, "interrupted");
   if (t->abort) {
     fprintf(stderr, PROGRAM ": run aborted by the orchestrator: %s\n", t->abort_reason);
