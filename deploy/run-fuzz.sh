@@ -4,7 +4,7 @@
 # executions and whether it crashed; exits 1 if any target crashed (the reproducer's path
 # is printed). Installs the Debian packages that are missing (clang-14, libclang-rt-14-dev, ...).
 # Usage: deploy/run-fuzz.sh [SECONDS_PER_TARGET]    (default 30)
-# Environment passed to the fuzzers as is, e.g. COSIM_FUZZ_SKIP_YAMLCPP_LOADALL_LOOP=1,
+# Environment passed to the fuzzers as is, e.g.
 # COSIM_FUZZ_ALLOW_CDR_EXCEPTIONS=1, UBSAN_OPTIONS=suppressions=FILE (tests/fuzz/README.md).
 set -euo pipefail
 

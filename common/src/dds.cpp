@@ -13,9 +13,11 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
 #include <sstream>
 
 #include "controlPubSubTypes.h"
+#include "cosim/robust_type.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
@@ -77,27 +79,27 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
 
 template <>
 fdds::TopicDataType* make_type_support<MotorState>() {
-  return new MotorStatePubSubType();
+  return new RobustType<MotorStatePubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<TerrainState>() {
-  return new TerrainStatePubSubType();
+  return new RobustType<TerrainStatePubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<VehicleKinematics>() {
-  return new VehicleKinematicsPubSubType();
+  return new RobustType<VehicleKinematicsPubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<VehicleState>() {
-  return new VehicleStatePubSubType();
+  return new RobustType<VehicleStatePubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<ParticipantStatus>() {
-  return new ParticipantStatusPubSubType();
+  return new RobustType<ParticipantStatusPubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<RunControl>() {
-  return new RunControlPubSubType();
+  return new RobustType<RunControlPubSubType>();
 }
 
 namespace {

@@ -1,14 +1,14 @@
 #include "cosim/discovery.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 
 #include <algorithm>
 #include <condition_variable>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <map>
 #include <mutex>
 #include <set>
@@ -137,8 +137,7 @@ class DiscoveryListener final : public fdds::DomainParticipantListener {
     state_.endpoint(EndpointSeen::Kind::reader, info.info,
                     info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
-  void on_publisher_discovery(fdds::DomainParticipant*,
-                              rtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
     state_.endpoint(EndpointSeen::Kind::writer, info.info,
                     info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }

@@ -6,6 +6,7 @@
 // file, the dotted key and, where yaml-cpp knows it, the line.
 #include "cosim/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -446,8 +447,10 @@ Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbili
     const std::filesystem::path given = s.get("replay").text();
     const std::filesystem::path resolved =
         given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
-    if (!std::filesystem::is_regular_file(resolved))
-      s.fail("replay", "no such recording: " + resolved.string());
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(resolved, error))
+      s.fail("replay", "no such recording: " + resolved.string() +
+                           (error ? " (" + error.message() + ")" : ""));
     config.replay_path = resolved.string();
   }
   if (config.implementation == Implementation::exec) {
@@ -756,27 +759,60 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
 }
 
 /// The one YAML document of the text; syntax errors, no document or several are errors.
+/// Counts the documents of a YAML text and where each starts, without building nodes.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  std::vector<YAML::Mark> starts;
+};
+
+[[noreturn]] void yaml_syntax_error(const std::string& file, const YAML::Mark& mark,
+                                    const std::string& message) {
+  throw ScenarioError(
+      file, "line " + std::to_string(mark.line + 1) + ", column " + std::to_string(mark.column + 1),
+      "YAML syntax error: " + message);
+}
+
+/// The one YAML document of the text; syntax errors, no document or several are errors.
+/// Documents are counted first with an event handler that stops at the second one or when
+/// the parser stops advancing: yaml-cpp 0.7's LoadAll never returns on some inputs (e.g.
+/// a lone ","; upstream issue 1040, found by tests/fuzz).
 YAML::Node parse_document(const std::string& text, const std::string& file) {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    while (counter.starts.size() < 2 && parser.HandleNextDocument(counter)) {
+      const auto& s = counter.starts;
+      if (s.size() == 2 && s[1].pos == s[0].pos) yaml_syntax_error(file, s[1], "unexpected text");
+    }
+    if (counter.starts.size() > 1) {
+      fail(file, "-", "the file holds more than one YAML document, expected one",
+           counter.starts[1].line + 1);
+    }
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(
-        file,
-        "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1),
-        "YAML syntax error: " + e.msg);
+    yaml_syntax_error(file, e.mark, e.msg);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(file, "-", std::string("YAML error: ") + e.what());
   }
-  if (docs.empty() || (docs.size() == 1 && docs[0].IsNull()))
+  if (!root.IsDefined() || root.IsNull())
     throw ScenarioError(file, "-", "the file is empty (expected a map of scenario keys)");
-  if (docs.size() > 1)
-    fail(file, "-",
-         "the file holds " + std::to_string(docs.size()) + " YAML documents, expected one",
-         line_of(docs[1]));
-  if (!docs[0].IsMap())
-    fail(file, "-", "expected a map of scenario keys, got " + kind_of(docs[0]), line_of(docs[0]));
-  return docs[0];
+  if (!root.IsMap())
+    fail(file, "-", "expected a map of scenario keys, got " + kind_of(root), line_of(root));
+  return root;
 }
 
 }  // namespace

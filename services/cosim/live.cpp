@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -20,14 +19,22 @@ namespace cosim {
 
 std::string_view to_string(ParticipantState state) {
   switch (state) {
-    case ParticipantState::joining: return "joining";
-    case ParticipantState::ready: return "ready";
-    case ParticipantState::running: return "running";
-    case ParticipantState::finished: return "finished";
-    case ParticipantState::finished_early: return "finished_early";
-    case ParticipantState::committed: return "committed";
-    case ParticipantState::failed: return "failed";
-    case ParticipantState::exited: return "exited";
+    case ParticipantState::joining:
+      return "joining";
+    case ParticipantState::ready:
+      return "ready";
+    case ParticipantState::running:
+      return "running";
+    case ParticipantState::finished:
+      return "finished";
+    case ParticipantState::finished_early:
+      return "finished_early";
+    case ParticipantState::committed:
+      return "committed";
+    case ParticipantState::failed:
+      return "failed";
+    case ParticipantState::exited:
+      return "exited";
   }
   return "unknown";
 }
@@ -63,8 +70,8 @@ class Deadline {
  public:
   explicit Deadline(double seconds)
       : unlimited_(seconds == 0.0),
-        end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>(seconds))) {}
+        end_(Clock::now() +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds))) {}
   bool over() const { return interrupt_requested() || (!unlimited_ && Clock::now() >= end_); }
   /// How long the next wait may block: one slice, or less near the end.
   std::chrono::milliseconds slice() const {
@@ -78,24 +85,12 @@ class Deadline {
   Clock::time_point end_;
 };
 
-/// `value / unit` written exactly, without trailing zeros: decimal(1'250'000'000, 1e9) = "1.25".
+/// A non-negative `value / unit` (unit a power of ten) written exactly, without trailing
+/// zeros: decimal(1'250'000'000, 1'000'000'000) is "1.25".
 std::string decimal(long long value, long long unit) {
-  std::ostringstream out;
-  if (value < 0) out << '-';
-  const unsigned long long magnitude = value < 0 ? 0ULL - static_cast<unsigned long long>(value)
-                                                 : static_cast<unsigned long long>(value);
-  const auto whole = magnitude / static_cast<unsigned long long>(unit);
-  auto fraction = magnitude % static_cast<unsigned long long>(unit);
-  out << whole;
-  if (fraction == 0) return out.str();
-  std::string digits;
-  for (long long u = unit / 10; u > 0; u /= 10) {
-    digits += static_cast<char>('0' + fraction / static_cast<unsigned long long>(u));
-    fraction %= static_cast<unsigned long long>(u);
-  }
-  digits.erase(digits.find_last_not_of('0') + 1);
-  out << '.' << digits;
-  return out.str();
+  std::string fraction = std::to_string(unit + value % unit).substr(1);  // zero-padded
+  fraction.erase(fraction.find_last_not_of('0') + 1);
+  return std::to_string(value / unit) + (fraction.empty() ? "" : "." + fraction);
 }
 
 /// Prints rows as left-aligned columns two spaces apart (the last column unpadded).
@@ -117,7 +112,7 @@ void print_columns(std::ostream& out, const std::vector<std::vector<std::string>
 
 std::string join(const std::vector<std::string>& items, const std::string& separator) {
   std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? separator : "") + items[i];
   return out;
 }
 
@@ -226,7 +221,6 @@ ordered_json sample_json(const T& sample) {
 }
 
 /// Every IDL field in order; the state as text (its number when it has no name).
-template <>
 ordered_json sample_json(const ParticipantStatus& s) {
   const std::string_view state = to_string(static_cast<ParticipantState>(s.state()));
   ordered_json j = ordered_json::object();
@@ -244,7 +238,6 @@ ordered_json sample_json(const ParticipantStatus& s) {
 }
 
 /// Every IDL field in order; the command as text (its number when it has no name).
-template <>
 ordered_json sample_json(const RunControl& c) {
   static const std::map<std::int32_t, std::string> names{
       {static_cast<std::int32_t>(RunCommand::start), "start"},
@@ -305,10 +298,12 @@ int echo_known_topic(const std::string& topic, DdsParticipant& dds, long long co
 }  // namespace
 
 const std::vector<std::string>& echo_topics() {
-  static const std::vector<std::string> topics{
-      TopicTraits<VehicleKinematics>::topic, TopicTraits<MotorState>::topic,
-      TopicTraits<TerrainState>::topic,      TopicTraits<VehicleState>::topic,
-      kParticipantStatusTopic,               kRunControlTopic};
+  static const std::vector<std::string> topics{TopicTraits<VehicleKinematics>::topic,
+                                               TopicTraits<MotorState>::topic,
+                                               TopicTraits<TerrainState>::topic,
+                                               TopicTraits<VehicleState>::topic,
+                                               kParticipantStatusTopic,
+                                               kRunControlTopic};
   return topics;
 }
 
@@ -349,8 +344,8 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
   return guarded([&] {
     const auto& known = echo_topics();
     if (std::find(known.begin(), known.end(), topic) == known.end()) {
-      throw std::invalid_argument("echo: unknown topic '" + topic + "' (known: " +
-                                  join(known, ", ") + ")");
+      throw std::invalid_argument("echo: unknown topic '" + topic +
+                                  "' (known: " + join(known, ", ") + ")");
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     check_seconds("echo", seconds);

@@ -14,12 +14,11 @@
 //     which must reproduce the same bytes.
 // Nothing may crash, hang or trip ASan/UBSan.
 //
-// deserialize is called as Fast DDS calls it. The generated code catches only
-// NotEnoughMemoryException; Fast DDS 2.9 does not catch around deserialize, so any other
-// exception (e.g. fastcdr's BadParamException for an unknown encapsulation) comes out of
-// DataReader::take_next_sample into the participant: one malformed sample from anyone on
-// the domain ends it. That is reported as a bug (abort). COSIM_FUZZ_ALLOW_CDR_EXCEPTIONS=1
-// counts such inputs as rejected instead, to keep fuzzing the code behind it.
+// deserialize is called as Fast DDS calls it, through cosim::RobustType, the type support
+// the participants register. Any exception escaping it is a bug (abort): Fast DDS 2.9 does
+// not catch around deserialize, so it would end the participant. (This target found that
+// the generated code lets fastcdr's BadParamException through; RobustType is the fix.)
+// COSIM_FUZZ_ALLOW_CDR_EXCEPTIONS=1 counts such inputs as rejected instead.
 //
 // Seed corpus: COSIM_SAMPLE_FUZZER_WRITE_SEEDS=DIR ./sample_fuzzer writes the files of
 // tests/fuzz/corpus/sample/ (valid samples of each topic) into DIR and exits.
@@ -42,6 +41,7 @@
 #include "cosim/host.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/topics.hpp"
+#include "cosim/robust_type.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
@@ -180,20 +180,20 @@ void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
   if (serialize(type, again) != once) bug(topic, "serialize/deserialize round trip differs");
 }
 
-cosim::VehicleKinematicsPubSubType& kinematics_type() {
-  static cosim::VehicleKinematicsPubSubType type;
+cosim::RobustType<cosim::VehicleKinematicsPubSubType>& kinematics_type() {
+  static cosim::RobustType<cosim::VehicleKinematicsPubSubType> type;
   return type;
 }
-cosim::MotorStatePubSubType& motor_type() {
-  static cosim::MotorStatePubSubType type;
+cosim::RobustType<cosim::MotorStatePubSubType>& motor_type() {
+  static cosim::RobustType<cosim::MotorStatePubSubType> type;
   return type;
 }
-cosim::TerrainStatePubSubType& terrain_type() {
-  static cosim::TerrainStatePubSubType type;
+cosim::RobustType<cosim::TerrainStatePubSubType>& terrain_type() {
+  static cosim::RobustType<cosim::TerrainStatePubSubType> type;
   return type;
 }
-cosim::VehicleStatePubSubType& vehicle_state_type() {
-  static cosim::VehicleStatePubSubType type;
+cosim::RobustType<cosim::VehicleStatePubSubType>& vehicle_state_type() {
+  static cosim::RobustType<cosim::VehicleStatePubSubType> type;
   return type;
 }
 

@@ -40,9 +40,9 @@ class LiveRun {
  public:
   LiveRun(const std::string& name, int domain)
       : dir_(fresh_dir(name)), scenario_(write_long_scenario(dir_)), run_id_(name) {
-    process_ = start_process(COSIM_BINARY, {"run", scenario_, "--out", dir_, "--domain",
-                                            std::to_string(domain), "--realtime-factor", "5",
-                                            "--run-id", run_id_});
+    process_ = start_process(COSIM_BINARY,
+                             {"run", scenario_, "--out", dir_, "--domain", std::to_string(domain),
+                              "--realtime-factor", "5", "--run-id", run_id_});
   }
   ~LiveRun() {
     if (!reaped_) interrupt();
@@ -137,7 +137,9 @@ void expect_topic(const std::map<std::string, std::vector<std::string>>& rows,
   EXPECT_EQ(writer_names, writers) << topic;
   EXPECT_EQ(writer_count, static_cast<int>(writers.size())) << topic;
   const auto [reader_count, reader_names] = endpoint_cell(row->second[3]);
-  for (const std::string& reader : readers) EXPECT_EQ(reader_names.count(reader), 1u) << topic << " " << reader;
+  for (const std::string& reader : readers) {
+    EXPECT_EQ(reader_names.count(reader), 1u) << topic << " " << reader;
+  }
   EXPECT_GE(reader_count, static_cast<int>(readers.size())) << topic;
 }
 
@@ -247,11 +249,11 @@ TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
   check_status_echo(
       run_cosim({"echo", "participant_status", "--domain", "150", "--seconds", "1.5"}),
       run.run_id());
-  const ProcessResult this_run = run_cosim(
-      {"participants", "--domain", "150", "--seconds", "1", "--run-id", run.run_id()});
+  const ProcessResult this_run =
+      run_cosim({"participants", "--domain", "150", "--seconds", "1", "--run-id", run.run_id()});
   EXPECT_EQ(rows_by(this_run.out, kName).count("vehicle"), 1u) << this_run.out;
-  const ProcessResult other_run = run_cosim(
-      {"participants", "--domain", "150", "--seconds", "0.5", "--run-id", "another-run"});
+  const ProcessResult other_run =
+      run_cosim({"participants", "--domain", "150", "--seconds", "0.5", "--run-id", "another-run"});
   EXPECT_EQ(other_run.out, "domain 150: no participant status\n");
 
   const ProcessResult r = run.interrupt();

@@ -22,9 +22,9 @@ struct EndpointSeen {
   Kind kind = Kind::writer;
   std::string topic;
   std::string type_name;
-  std::string guid;                   ///< the endpoint's GUID as 32 hex digits
+  std::string guid;  ///< the endpoint's GUID as 32 hex digits
   std::string participant_guid_prefix;
-  std::string participant_name;       ///< "" while its participant has not been seen
+  std::string participant_name;  ///< "" while its participant has not been seen
 };
 
 /// Makes the participants already in `domain` announce themselves again, at once, by joining

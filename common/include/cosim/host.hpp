@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -170,7 +171,13 @@ class ParticipantHost {
 /// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.
 template <class T>
 std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs producer_period_ns) {
-  if (sample.sim_time_ns() != static_cast<SimTimeNs>(sample.step()) * producer_period_ns) {
+  // A step from the wire may be any 64-bit value: the product must not overflow.
+  SimTimeNs stamp_ns = 0;
+  if (sample.step() > static_cast<std::uint64_t>(std::numeric_limits<SimTimeNs>::max()) ||
+      __builtin_mul_overflow(static_cast<SimTimeNs>(sample.step()), producer_period_ns, &stamp_ns)) {
+    return "step " + std::to_string(sample.step()) + " is out of range";
+  }
+  if (sample.sim_time_ns() != stamp_ns) {
     return "stamp sim_time_ns " + std::to_string(sample.sim_time_ns()) + " is not step " +
            std::to_string(sample.step()) + " x period " + std::to_string(producer_period_ns);
   }

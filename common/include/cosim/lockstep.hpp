@@ -78,7 +78,11 @@ class InputPort {
 
   /// Whether some consumer step reads producer step `step` (zero-order hold).
   bool needed(Step step) const {
-    const SimTimeNs from_ns = step * producer_period_ns_;
+    SimTimeNs from_ns = 0;
+    if (step < 0 || __builtin_mul_overflow(step, producer_period_ns_, &from_ns) ||
+        from_ns > std::numeric_limits<SimTimeNs>::max() - producer_period_ns_ - consumer_period_ns_) {
+      return false;  // not a step of any run
+    }
     const SimTimeNs first_consumer_ns =
         (from_ns + consumer_period_ns_ - 1) / consumer_period_ns_ * consumer_period_ns_;
     return first_consumer_ns < from_ns + producer_period_ns_;
