@@ -7,6 +7,7 @@ add_library(cosim_core STATIC
   src/summary.cpp
   src/recording.cpp
   src/lockstep.cpp
+  src/topics.cpp
 )
 target_include_directories(cosim_core PUBLIC include ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(cosim_core PUBLIC cosim_idl Eigen3::Eigen spdlog::spdlog yaml-cpp
@@ -17,6 +18,7 @@ add_library(cosim_dds STATIC
   src/dds.cpp
   src/host.cpp
   src/service_main.cpp
+  src/discovery.cpp
 )
 target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
 target_compile_options(cosim_dds PRIVATE ${COSIM_WARNINGS})

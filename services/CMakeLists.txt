@@ -31,7 +31,7 @@ cosim_service(logger logger/main.cpp)
 cosim_service(orchestrator orchestrator/main.cpp)
 
 add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosim/results.cpp
-  cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp)
+  cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp cosim/live.cpp)
 target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim PRIVATE cosim_participants cosim_dds)
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})

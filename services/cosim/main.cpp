@@ -7,6 +7,7 @@
 #include "cosim/host.hpp"
 #include "cosim/inspect.hpp"
 #include "cosim/launcher.hpp"
+#include "cosim/live.hpp"
 #include "cosim/logging.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/report.hpp"
@@ -87,6 +88,39 @@ int main(int argc, char** argv) {
                          "the page (default: report.md in the folder common to the runs; "
                          "figures go to figures/ beside it)");
 
+  int live_domain = 0;
+  double live_seconds = 2.0;
+  CLI::App* topics_cmd = app.add_subcommand(
+      "topics", "list the topics of a live DDS domain with their writers and readers");
+  topics_cmd->add_option("--domain", live_domain, "DDS domain id (default 0)")
+      ->check(CLI::Range(0, 232));
+  topics_cmd->add_option("--seconds", live_seconds, "how long to watch (default 2; 0: until ^C)")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string live_run_id;
+  CLI::App* participants_cmd = app.add_subcommand(
+      "participants", "list the participants of the runs in a live DDS domain and their state");
+  participants_cmd->add_option("--domain", live_domain, "DDS domain id (default 0)")
+      ->check(CLI::Range(0, 232));
+  participants_cmd
+      ->add_option("--seconds", live_seconds, "how long to watch (default 2; 0: until ^C)")
+      ->check(CLI::NonNegativeNumber);
+  participants_cmd->add_option("--run-id", live_run_id, "only this run's participants");
+
+  std::string echo_topic_name;
+  long long echo_count = 0;
+  double echo_seconds = 0.0;
+  CLI::App* echo_cmd =
+      app.add_subcommand("echo", "print the samples of a live topic as JSON lines");
+  echo_cmd->add_option("topic", echo_topic_name, "a step topic, participant_status or run_control")
+      ->required();
+  echo_cmd->add_option("--domain", live_domain, "DDS domain id (default 0)")
+      ->check(CLI::Range(0, 232));
+  echo_cmd->add_option("--count", echo_count, "stop after this many samples (default 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
+      ->check(CLI::NonNegativeNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,6 +134,9 @@ int main(int argc, char** argv) {
     if (*replay_cmd) return replay_to_domain(replay_options);
     if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
     if (*report_cmd) return write_report(report_dirs, report_out_file);
+    if (*topics_cmd) return list_topics(live_domain, live_seconds);
+    if (*participants_cmd) return list_participants(live_domain, live_seconds, live_run_id);
+    if (*echo_cmd) return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds);
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });
 }
