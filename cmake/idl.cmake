@@ -1,6 +1,11 @@
 # Generates C++ types from every IDL file under idl/ with fastddsgen, into the build tree,
 # and builds them as the library cosim_idl (SYSTEM includes, no project warnings).
-file(GLOB COSIM_IDL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+# COSIM_IDL_SOURCE_DIR: where the IDL files are (default: this project's idl/; the
+# standalone fuzz build in tests/fuzz sets it).
+if(NOT COSIM_IDL_SOURCE_DIR)
+  set(COSIM_IDL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/idl)
+endif()
+file(GLOB COSIM_IDL_FILES CONFIGURE_DEPENDS ${COSIM_IDL_SOURCE_DIR}/*.idl)
 set(COSIM_IDL_OUT ${PROJECT_BINARY_DIR}/generated/idl)
 set(COSIM_IDL_SOURCES)
 set(COSIM_IDL_HEADERS)
@@ -12,7 +17,7 @@ endforeach()
 add_custom_command(
   OUTPUT ${COSIM_IDL_SOURCES} ${COSIM_IDL_HEADERS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${COSIM_IDL_OUT}
-  COMMAND ${FASTDDSGEN} -cs -replace -d ${COSIM_IDL_OUT} -I ${PROJECT_SOURCE_DIR}/idl ${COSIM_IDL_FILES}
+  COMMAND ${FASTDDSGEN} -cs -replace -d ${COSIM_IDL_OUT} -I ${COSIM_IDL_SOURCE_DIR} ${COSIM_IDL_FILES}
   DEPENDS ${COSIM_IDL_FILES}
   COMMENT "fastddsgen: generating types from idl/"
   VERBATIM)

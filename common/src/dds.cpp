@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "controlPubSubTypes.h"
+#include "hex.hpp"
 #include "cosim/robust_type.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
@@ -103,7 +104,7 @@ fdds::TopicDataType* make_type_support<RunControl>() {
 }
 
 namespace {
-std::string hex(const std::uint8_t* bytes, std::size_t count);
+using detail::hex;
 
 /// Keeps the per-participant count of matched peers from a matched-status change.
 void track_peer(std::mutex& mutex, std::map<std::string, int>& peers,
@@ -258,17 +259,6 @@ std::string SampleOrigin::writer() const {
   return out.str();
 }
 
-namespace {
-std::string hex(const std::uint8_t* bytes, std::size_t count) {
-  static const char* digits = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < count; ++i) {
-    out += digits[bytes[i] >> 4];
-    out += digits[bytes[i] & 0xf];
-  }
-  return out;
-}
-}  // namespace
 
 namespace {
 

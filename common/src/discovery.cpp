@@ -1,5 +1,7 @@
 #include "cosim/discovery.hpp"
 
+#include "hex.hpp"
+
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
@@ -21,15 +23,7 @@ namespace {
 
 namespace rtps = eprosima::fastrtps::rtps;
 
-std::string hex(const rtps::octet* bytes, std::size_t count) {
-  static const char* digits = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < count; ++i) {
-    out += digits[bytes[i] >> 4];
-    out += digits[bytes[i] & 0xf];
-  }
-  return out;
-}
+using detail::hex;
 
 std::string prefix_text(const rtps::GuidPrefix_t& prefix) {
   return hex(prefix.value, rtps::GuidPrefix_t::size);

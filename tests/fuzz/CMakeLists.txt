@@ -42,28 +42,11 @@ add_compile_options(-fsanitize=fuzzer-no-link,${COSIM_FUZZ_SANITIZERS}
 add_link_options(-fsanitize=${COSIM_FUZZ_SANITIZERS})
 set(COSIM_FUZZ_WARNINGS -Wall -Wextra)
 
-# Types from idl/, generated into this build tree exactly as cmake/idl.cmake does for the
-# main build (fastddsgen -cs), and compiled instrumented; generated code gets no warnings.
-file(GLOB COSIM_IDL_FILES CONFIGURE_DEPENDS ${COSIM_ROOT}/idl/*.idl)
-set(COSIM_IDL_OUT ${PROJECT_BINARY_DIR}/generated/idl)
-set(COSIM_IDL_SOURCES)
-set(COSIM_IDL_HEADERS)
-foreach(idl ${COSIM_IDL_FILES})
-  get_filename_component(stem ${idl} NAME_WE)
-  list(APPEND COSIM_IDL_SOURCES ${COSIM_IDL_OUT}/${stem}.cxx ${COSIM_IDL_OUT}/${stem}PubSubTypes.cxx)
-  list(APPEND COSIM_IDL_HEADERS ${COSIM_IDL_OUT}/${stem}.h ${COSIM_IDL_OUT}/${stem}PubSubTypes.h)
-endforeach()
-add_custom_command(
-  OUTPUT ${COSIM_IDL_SOURCES} ${COSIM_IDL_HEADERS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${COSIM_IDL_OUT}
-  COMMAND ${FASTDDSGEN} -cs -replace -d ${COSIM_IDL_OUT} -I ${COSIM_ROOT}/idl ${COSIM_IDL_FILES}
-  DEPENDS ${COSIM_IDL_FILES}
-  COMMENT "fastddsgen: generating types from idl/ (fuzz build)"
-  VERBATIM)
-add_library(cosim_fuzz_idl STATIC ${COSIM_IDL_SOURCES})
-target_include_directories(cosim_fuzz_idl SYSTEM PUBLIC ${COSIM_IDL_OUT})
-target_link_libraries(cosim_fuzz_idl PUBLIC fastcdr fastrtps)
-target_compile_options(cosim_fuzz_idl PRIVATE -w)
+# Types from idl/, generated into this build tree by the main build's own rule
+# (cmake/idl.cmake), compiled instrumented; generated code gets no warnings.
+set(COSIM_IDL_SOURCE_DIR ${COSIM_ROOT}/idl)
+include(${COSIM_ROOT}/cmake/idl.cmake)
+target_compile_options(cosim_idl PRIVATE -w)
 
 # The project sources under test, compiled here with the sanitizers.
 add_library(cosim_fuzz_scenario STATIC ${COSIM_ROOT}/common/src/scenario.cpp)
@@ -75,7 +58,7 @@ target_compile_options(cosim_fuzz_scenario PRIVATE ${COSIM_FUZZ_WARNINGS})
 add_library(cosim_fuzz_lockstep STATIC ${COSIM_ROOT}/common/src/lockstep.cpp)
 target_include_directories(cosim_fuzz_lockstep PUBLIC ${COSIM_ROOT}/common/include
                                                       ${COSIM_ROOT}/services)
-target_link_libraries(cosim_fuzz_lockstep PUBLIC cosim_fuzz_idl)
+target_link_libraries(cosim_fuzz_lockstep PUBLIC cosim_idl)
 target_compile_options(cosim_fuzz_lockstep PRIVATE ${COSIM_FUZZ_WARNINGS})
 
 add_executable(scenario_fuzzer scenario_fuzzer.cpp)
@@ -86,6 +69,6 @@ target_link_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)
 # host.hpp (validate_step_sample is a header template) includes scenario.hpp and dds.hpp;
 # nothing of host.cpp or dds.cpp is linked, so no DDS participant is ever created.
 add_executable(sample_fuzzer sample_fuzzer.cpp)
-target_link_libraries(sample_fuzzer PRIVATE cosim_fuzz_lockstep cosim_fuzz_idl fastcdr fastrtps)
+target_link_libraries(sample_fuzzer PRIVATE cosim_fuzz_lockstep cosim_idl fastcdr fastrtps)
 target_compile_options(sample_fuzzer PRIVATE ${COSIM_FUZZ_WARNINGS})
 target_link_options(sample_fuzzer PRIVATE -fsanitize=fuzzer)
