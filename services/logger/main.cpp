@@ -95,6 +95,10 @@ class LoggerService {
       // Nothing is taken before START: only then is it known whose samples belong to the
       // run (they wait in the readers' histories meanwhile).
       if (control_.started()) {
+        if (!reported_running_) {
+          control_.publish(ParticipantState::running);
+          reported_running_ = true;
+        }
         for (auto& drain : drains_) drain();
       }
       control_.poll();
@@ -201,6 +205,7 @@ class LoggerService {
   std::vector<std::function<void()>> drains_;
   std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
   std::size_t rejected_ = 0;
+  bool reported_running_ = false;
   std::set<std::string> refused_writers_;
 };
 

@@ -170,7 +170,7 @@ void check_participants(const ProcessResult& r, const std::string& run_id) {
   }
   ASSERT_EQ(rows.count("logger"), 1u) << r.out;
   EXPECT_EQ(rows.at("logger")[kRole], "logger") << r.out;
-  // The logger records rather than steps: it stays ready until it commits.
+  // The logger records rather than steps: running from START until it commits.
   EXPECT_TRUE(rows.at("logger")[kState] == "ready" || rows.at("logger")[kState] == "running")
       << r.out;
 }
