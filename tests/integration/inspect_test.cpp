@@ -42,10 +42,7 @@ std::vector<std::string> split(const std::string& text, char separator) {
 /// A CSV cell as table_bits() writes it: doubles as their bit pattern.
 std::string as_bits(const std::string& cell, bool is_double) {
   if (!is_double) return cell;
-  const double value = std::strtod(cell.c_str(), nullptr);
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  return "f:" + std::to_string(bits);
+  return double_bits(std::strtod(cell.c_str(), nullptr));
 }
 
 TEST(Export, CsvOfEveryTableEqualsTheDatabaseBitForBit) {
@@ -80,16 +77,7 @@ TEST(Export, JsonLinesOfEveryTableEqualTheDatabaseBitForBit) {
     for (const std::string& line : split(r.out, '\n')) {
       const auto object = nlohmann::ordered_json::parse(line);
       std::vector<std::string> row;
-      for (const auto& [column, value] : object.items()) {
-        if (value.is_number_float()) {
-          const double d = value.get<double>();
-          std::uint64_t bits = 0;
-          std::memcpy(&bits, &d, sizeof bits);
-          row.push_back("f:" + std::to_string(bits));
-        } else {
-          row.push_back(value.is_string() ? value.get<std::string>() : value.dump());
-        }
-      }
+      for (const auto& item : object.items()) row.push_back(json_cell_bits(item.value()));
       rows.push_back(row);
     }
     EXPECT_EQ(rows, table_bits(recording(), table)) << table;

@@ -195,14 +195,7 @@ std::vector<std::vector<std::string>> echoed_rows(const ProcessResult& r) {
     std::vector<std::string> row, order;
     for (const auto& [key, value] : object.items()) {
       order.push_back(key);
-      if (value.is_number_float()) {
-        const double d = value.get<double>();
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &d, sizeof bits);
-        row.push_back("f:" + std::to_string(bits));
-      } else {
-        row.push_back(value.is_string() ? value.get<std::string>() : value.dump());
-      }
+      row.push_back(json_cell_bits(value));
     }
     EXPECT_EQ(order, keys) << line;
     rows.push_back(row);

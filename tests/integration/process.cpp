@@ -99,6 +99,17 @@ ProcessResult run_cosim(const std::vector<std::string>& args) {
   return result;
 }
 
+std::string double_bits(double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  return "f:" + std::to_string(bits);
+}
+
+std::string json_cell_bits(const nlohmann::ordered_json& value) {
+  if (value.is_number_float()) return double_bits(value.get<double>());
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
 std::vector<std::vector<std::string>> table_bits(const std::string& db_path,
                                                  const std::string& table) {
   sqlite3* db = nullptr;
@@ -118,10 +129,7 @@ std::vector<std::vector<std::string>> table_bits(const std::string& db_path,
     std::vector<std::string> row;
     for (int c = 0; c < sqlite3_column_count(s); ++c) {
       if (sqlite3_column_type(s, c) == SQLITE_FLOAT) {
-        const double value = sqlite3_column_double(s, c);
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &value, sizeof bits);
-        row.push_back("f:" + std::to_string(bits));
+        row.push_back(double_bits(sqlite3_column_double(s, c)));
       } else {
         row.push_back(reinterpret_cast<const char*>(sqlite3_column_text(s, c)));
       }

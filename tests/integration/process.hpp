@@ -1,6 +1,7 @@
 #pragma once
 // Running the cosim binary from a test, and reading what it recorded.
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,14 @@ BackgroundProcess start_process(const std::string& binary, const std::vector<std
 
 /// Path of a service binary beside COSIM_BINARY (e.g. "cosim-terrain").
 std::string service_binary(const std::string& name);
+
+/// A double as table_bits() writes it: "f:" and its bit pattern, so equal text means
+/// bit-identical values.
+std::string double_bits(double value);
+
+/// A JSON value (from `cosim export --format json` or `cosim echo`) as table_bits() writes
+/// the same cell: doubles by bit pattern, strings as they are, integers as digits.
+std::string json_cell_bits(const nlohmann::ordered_json& value);
 
 /// Every row of `table`, ordered by (step, vehicle_id), as exact bit patterns: two tables
 /// compare equal only if every double is bit-identical.
