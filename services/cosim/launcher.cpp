@@ -100,6 +100,8 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
   for (Child& c : children) {
     if (c.running) {
+      spdlog::warn("{} (role {}) did not stop within {} ms of SIGTERM; killing it", c.name, c.role,
+                   grace.count());
       kill(c.pid, SIGKILL);
       waitpid(c.pid, nullptr, 0);
       c.running = false;
