@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "cosim/host.hpp"
 #include "cosim/recorder.hpp"
@@ -58,6 +59,8 @@ class Completeness {
   std::map<std::string, Step> next_;
   std::map<std::string, std::set<Step>> ahead_;
 };
+
+constexpr auto kBatch = std::chrono::milliseconds(2);
 
 class LoggerService {
  public:
@@ -113,6 +116,9 @@ class LoggerService {
       if (interrupt_requested()) return finish_interrupted();
       if (control_.stop_requested() && missing().empty()) break;
       waitset_.wait(std::chrono::milliseconds(50));
+      // The logger is on nobody's critical path: take what arrived in batches, so that it
+      // wakes once per batch rather than once per sample and leaves the CPU to the models.
+      if (control_.started() && !control_.stop_requested()) std::this_thread::sleep_for(kBatch);
     }
     recorder_.finish(control_.final_time_ns(), "completed");
     spdlog::info("committed every step up to t = {} s ({} rejected samples)",

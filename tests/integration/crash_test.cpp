@@ -64,7 +64,7 @@ end: { max_time_s: 600, stop_when_at_rest: false }
             std::string::npos)
       << r.err;
   // The launcher sees the death at once (waitpid), stops the others with SIGTERM.
-  EXPECT_LT(ended_after_s, 2.0) << "the run took too long to end";
+  EXPECT_LT(ended_after_s, 2.0) << "the run took too long to end:\n" << r.err;
   std::cout << "run ended " << ended_after_s << " s after the kill\n";
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
   EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
