@@ -121,10 +121,17 @@ struct DdsParticipant::TopicEntry {
   fdds::Topic* topic;
 };
 
-DdsParticipant::DdsParticipant(int domain_id, const std::string& name) {
+DdsParticipant::DdsParticipant(int domain_id, const std::string& name,
+                               std::chrono::nanoseconds lease) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  // Peers notice a dead participant after `lease`, not Fast DDS's default 20 s; five
+  // announcements per lease make one lost or late announcement harmless.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  const auto lease_us = std::chrono::duration_cast<std::chrono::microseconds>(lease);
+  discovery.leaseDuration = to_duration(lease_us);
+  discovery.leaseDuration_announcementperiod = to_duration(lease_us / 5);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
@@ -283,6 +290,17 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(xml_path) != ReturnCode_t::RETCODE_OK) {
     return xml_path + ": cannot be loaded";
+  }
+  fdds::DomainParticipantQos xml_participant;
+  if (factory->get_participant_qos_from_profile("cosim_participant", xml_participant) !=
+      ReturnCode_t::RETCODE_OK) {
+    return xml_path + ": no profile cosim_participant";
+  }
+  const auto& ours = participant_->get_qos().wire_protocol().builtin.discovery_config;
+  const auto& xml = xml_participant.wire_protocol().builtin.discovery_config;
+  if (ours.leaseDuration != xml.leaseDuration ||
+      ours.leaseDuration_announcementperiod != xml.leaseDuration_announcementperiod) {
+    return "cosim_participant: lease duration/announcement period differ";
   }
   for (QosKind kind : {QosKind::step_data, QosKind::status}) {
     const std::string stem = kind == QosKind::step_data ? "cosim_step_data" : "cosim_status";

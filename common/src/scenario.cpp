@@ -382,7 +382,7 @@ const std::vector<std::string> kLoggerKeys =
 const std::vector<std::string> kDriveKeys{"power_on_s", "cutoff_s", "supply_voltage_v"};
 const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest"};
 const std::vector<std::string> kAnalysisKeys{"cruise_speed_fraction"};
-const std::vector<std::string> kTimeoutKeys{"step_s", "join_s"};
+const std::vector<std::string> kTimeoutKeys{"step_s", "join_s", "liveliness_s"};
 
 constexpr double kDefaultInductanceH = 0.005;
 
@@ -744,6 +744,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section timeouts = top.child("timeouts", kTimeoutKeys);
   sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
   sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
+  sc.liveliness_ns = timeouts.seconds("liveliness_s", sc.liveliness_ns, kPositive);
   sc.faults.abort_on_bad_sample =
       top.child("faults", kFaultKeys)
           .choice<bool>("bad_sample", true, {{"abort", true}, {"ignore", false}});

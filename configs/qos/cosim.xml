@@ -8,6 +8,19 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- Every participant: peers drop one that is silent for 0.6 s (the orchestrator then
+         ends the run naming it), announcing itself every 0.12 s. Matches the scenario's
+         default timeouts.liveliness_s. -->
+    <participant profile_name="cosim_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>0</sec><nanosec>600000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>120000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
     <!-- Step topics (vehicle_kinematics, motor_state, terrain_state, vehicle_state). -->
     <data_writer profile_name="cosim_step_data_writer">
       <qos>

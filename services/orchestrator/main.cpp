@@ -32,12 +32,20 @@ struct Expected {
   std::map<std::string, std::set<std::string>> matched;  ///< topic -> matched prefixes
   Clock::time_point last_report{};
   Clock::time_point last_progress{};
+  Clock::time_point absent_since{};  ///< when its status writer was last seen to vanish
+  bool absent = false;
 };
+
+/// How long an admitted participant's status writer must stay unmatched before the
+/// participant counts as lost: long enough for a last status (`failed`, with its reason)
+/// sent before leaving to be taken first.
+constexpr auto kLossConfirmation = std::chrono::milliseconds(100);
 
 class Orchestrator {
  public:
   Orchestrator(const Scenario& scenario, const ServiceArgs& args)
-      : scenario_(scenario), args_(args), dds_(args.host.domain_id, "orchestrator") {
+      : scenario_(scenario), args_(args), dds_(args.host.domain_id, "orchestrator",
+             std::chrono::nanoseconds(scenario.liveliness_ns)) {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
@@ -134,6 +142,37 @@ class Orchestrator {
     return false;
   }
 
+  /// Ends the run when an admitted participant has left the domain without finishing: its
+  /// DDS participant was dropped by everyone when its lease ran out (killed, frozen, cut
+  /// off from the network), or it left. This is what names a dead external participant,
+  /// which no launcher supervises.
+  bool check_lost(bool logger_only) {
+    const std::map<std::string, int> present = status_->matched_participants();
+    const auto now = Clock::now();
+    for (auto& [name, e] : expected_) {
+      if (logger_only && e.steps) continue;
+      if (present.count(e.guid_prefix) > 0) {
+        e.absent = false;
+        continue;
+      }
+      if (!e.absent) {
+        e.absent = true;
+        e.absent_since = now;
+        continue;
+      }
+      if (now - e.absent_since < kLossConfirmation) continue;
+      const std::string reason =
+          "participant " + name + " (role " + e.role + ") was lost after step " +
+          std::to_string(e.last_step) + ": no sign of life for " +
+          fixed_seconds(to_seconds(scenario_.liveliness_ns)) +
+          " (its process ended, froze, or lost the network)";
+      spdlog::error("{}", reason);
+      abort(reason, kExitFailed);
+      return true;
+    }
+    return false;
+  }
+
   bool admit() {
     const auto deadline = Clock::now() + std::chrono::nanoseconds(scenario_.join_timeout_ns);
     while (true) {
@@ -195,7 +234,7 @@ class Orchestrator {
   SimTimeNs await_end() {
     while (true) {
       poll();
-      if (check_failures()) return -1;
+      if (check_failures() || check_lost(/*logger_only=*/false)) return -1;
       for (const auto& [name, e] : expected_) {
         if (e.state == ParticipantState::finished_early) {
           spdlog::info("{} ended the run at t = {} s", name, to_seconds(e.last_time_ns));
@@ -272,7 +311,8 @@ class Orchestrator {
     if (!scenario_.logger.enabled) return true;
     const Expected& logger = expected_.at(scenario_.logger.name);
     while (logger.state != ParticipantState::committed) {
-      if (check_failures()) return false;
+      // After STOP the stepped participants leave; only the logger must stay.
+      if (check_failures() || check_lost(/*logger_only=*/true)) return false;
       waitset_.wait(std::chrono::milliseconds(50));
       poll();
     }

@@ -4,6 +4,9 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -76,6 +79,73 @@ INSTANTIATE_TEST_SUITE_P(Services, Crash,
                          ::testing::Values(Victim{"motor", 134}, Victim{"vehicle", 135},
                                            Victim{"terrain", 136}, Victim{"logger", 137}),
                          [](const auto& test) { return test.param.role; });
+
+/// Seconds since local midnight of a log line's "[HH:MM:SS.mmm]" stamp, for the first line
+/// containing `needle`; -1 if there is none.
+double log_stamp_of(const std::string& log, const std::string& needle) {
+  const std::size_t at = log.find(needle);
+  if (at == std::string::npos) return -1;
+  const std::size_t line = log.rfind('\n', at) == std::string::npos ? 0 : log.rfind('\n', at) + 1;
+  int h = 0, m = 0, sec = 0, ms = 0;
+  if (std::sscanf(log.c_str() + line, "[%d:%d:%d.%d]", &h, &m, &sec, &ms) != 4) return -1;
+  return h * 3600.0 + m * 60.0 + sec + ms / 1000.0;
+}
+
+double now_since_local_midnight() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  std::tm local{};
+  localtime_r(&t, &local);
+  const double fraction =
+      std::chrono::duration<double>(now.time_since_epoch()).count() - static_cast<double>(t);
+  return local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec + fraction;
+}
+
+// No launcher supervises an external participant: its death is seen through DDS, when its
+// participant lease (timeouts.liveliness_s, 0.6 s) runs out.
+TEST(Crash, AKilledExternalParticipantIsNamedWithinOneSecond) {
+  const std::string dir = fresh_dir("crash-external");
+  const std::string scenario = dir + "/long.yaml";
+  std::ofstream(scenario) << R"(scenario: crash-external
+motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 10 }
+terrain: { period_ms: 10, implementation: external }
+logger: { commit_interval_s: 0.1 }
+drive: { cutoff_s: 500 }
+end: { max_time_s: 600, stop_when_at_rest: false }
+)";
+  const std::string domain = "143";
+  BackgroundProcess terrain = start_process(
+      service_binary("cosim-terrain"),
+      {"--scenario", scenario, "--domain", domain, "--run-id", "ext", "--realtime-factor", "2"});
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", domain, "--run-id",
+                                   "ext", "--realtime-factor", "2"});
+  const int pid = wait_until_under_way(run, scenario, "cosim-terrain", dir + "/run.db", 20);
+  ASSERT_EQ(pid, terrain.pid);
+  const double killed_at = now_since_local_midnight();
+  const auto killed = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  terrain.wait();
+  const ProcessResult r = run.wait();
+  const double ended_after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string named = "participant terrain (role terrain) was lost after step";
+  const double named_at = log_stamp_of(r.err, named);
+  ASSERT_GE(named_at, 0) << r.err;
+  // The log stamps have millisecond resolution; allow for that and a midnight wrap.
+  const double named_after_s = std::fmod(named_at - killed_at + 86400.0, 86400.0);
+  std::cout << "named " << named_after_s << " s after the kill; run ended " << ended_after_s
+            << " s after it\n";
+  EXPECT_LT(named_after_s, 1.0) << r.err;
+  EXPECT_LT(ended_after_s, 2.5) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
+  expect_gap_free(dir + "/run.db");
+  EXPECT_GE(recorded_rows(dir + "/run.db"), 20);
+}
 
 class Interrupt : public ::testing::TestWithParam<int> {};
 

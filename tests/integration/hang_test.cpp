@@ -20,8 +20,11 @@ terrain: { period_ms: 10 }
 logger: { commit_interval_s: 0.05 }
 drive: { cutoff_s: 500 }
 end: { max_time_s: 600, stop_when_at_rest: false }
-timeouts: { step_s: 1 }
+timeouts: { step_s: 1, liveliness_s: 30 }
 )";
+  // A frozen process also stops renewing its DDS lease; with the default liveliness_s
+  // (0.6 s) it would be reported as lost. The long lease here makes this test about a
+  // participant that is alive but does not deliver (a deadlocked external model, say).
   BackgroundProcess run = start_process(
       COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "129", "--realtime-factor", "1"});
   // Once the run is under way, freeze the motor.

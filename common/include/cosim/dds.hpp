@@ -147,7 +147,9 @@ class WaitSet {
 /// A domain participant and the topics it uses. Deleting it deletes every entity.
 class DdsParticipant {
  public:
-  DdsParticipant(int domain_id, const std::string& name);
+  /// `lease`: how long peers wait for a sign of life before dropping this participant.
+  DdsParticipant(int domain_id, const std::string& name,
+                 std::chrono::nanoseconds lease = std::chrono::milliseconds(600));
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;

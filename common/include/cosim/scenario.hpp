@@ -76,6 +76,9 @@ struct Scenario {
   std::string reference_source;
   SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
   SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
+  /// DDS participant lease: a participant silent this long (dead, frozen, unreachable) is
+  /// dropped by its peers, and the orchestrator ends the run naming it.
+  SimTimeNs liveliness_ns = 600'000'000;
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.
