@@ -62,9 +62,15 @@ BackgroundProcess start_process(const std::string& binary, const std::vector<std
   return p;
 }
 
+bool BackgroundProcess::finished() {
+  if (!reaped_ && waitpid(pid, &status_, WNOHANG) == pid) reaped_ = true;
+  return reaped_;
+}
+
 ProcessResult BackgroundProcess::wait() {
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (!reaped_) waitpid(pid, &status_, 0);
+  reaped_ = true;
+  const int status = status_;
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result.err = slurp(err_path);

@@ -22,6 +22,12 @@ struct BackgroundProcess {
   std::string err_path;
   /// Waits for it to end; returns its exit code and stderr.
   ProcessResult wait();
+  /// Whether it has ended (without waiting).
+  bool finished();
+
+ private:
+  bool reaped_ = false;
+  int status_ = 0;
 };
 
 /// Starts `binary args...` without waiting (no shell).
