@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -92,7 +93,8 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
   out.steady_state_forces_n.rolling = last_powered->rolling_n;
   out.steady_state_forces_n.grade = last_powered->grade_n;
 
-  const double cutoff_position_m = position_at(rows, cutoff);
+  // A run that ends before the cut-off was powered to its end: nothing decelerated.
+  const double cutoff_position_m = position_at(rows, std::min(cutoff, rows.back().time_ns));
   const double cutoff_speed_mps = [&] {
     const Row* last = &rows.front();
     for (const Row& r : rows) {
@@ -132,7 +134,9 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
   const double rolling_deceleration =
       rolling_coefficient * scenario.vehicle.gravity_mps2 * std::cos(slope_rad);
   out.deceleration_time_paper_convention_s =
-      rolling_deceleration > 0.0 ? cutoff_speed_mps / rolling_deceleration : 0.0;
+      rows.back().time_ns < cutoff ? std::numeric_limits<double>::quiet_NaN()
+      : rolling_deceleration > 0.0 ? cutoff_speed_mps / rolling_deceleration
+                                   : 0.0;
   return out;
 }
 

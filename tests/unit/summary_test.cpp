@@ -3,6 +3,8 @@
 #include "cosim/summary.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <sqlite3.h>
 
 #include <set>
@@ -137,6 +139,26 @@ TEST(RunSummary, FlatFloorMatchesSection51AndTable2) {
   EXPECT_NEAR(s.steady_state_forces_n.tractive, 1.6, 0.05);
   EXPECT_NEAR(s.steady_state_forces_n.rolling, 1.6, 0.05);
   EXPECT_EQ(s.steady_state_forces_n.grade, 0.0);
+}
+
+TEST(RunSummary, ARunThatEndsBeforeTheCutOffWasPoweredToItsEnd) {
+  TempDir dir;
+  const std::string db = dir.file("run.db");
+  Scenario scenario = paper_scenario("flat");
+  scenario.end.max_time_ns = 4 * kNanosPerSecond;  // the cut-off is at 10 s
+  scenario.end.stop_when_at_rest = false;
+  {
+    Recorder recorder(db, scenario, "in-process");
+    CoSimulation sim(scenario, &recorder);
+    const SimTimeNs end =
+        sim.run({CoSimulation::kVehicle, CoSimulation::kMotor, CoSimulation::kTerrain});
+    recorder.finish(end, "completed");
+  }
+  const VehicleSummary s = summarize_recording(db, scenario).vehicles.at("ev1");
+  EXPECT_EQ(s.distance_m.deceleration, 0.0);
+  EXPECT_FALSE(s.deceleration_time_s.has_value());
+  EXPECT_TRUE(std::isnan(s.deceleration_time_paper_convention_s));
+  EXPECT_DOUBLE_EQ(s.distance_m.acceleration + s.distance_m.cruising, s.distance_m.total);
 }
 
 TEST(RunSummary, UpslopeSteadyStateForcesMatchSection52) {
