@@ -10,6 +10,7 @@
 #include "cosim/host.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/recorder.hpp"
+#include "cosim/step_times.hpp"
 #include "motor/motor_participant.hpp"
 #include "terrain/terrain_participant.hpp"
 #include "vehicle/vehicle_participant.hpp"
@@ -58,7 +59,9 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   motor_state.subscribe(vehicle.motor);
   terrain_state.subscribe(vehicle.terrain);
 
-  std::vector<SteppedParticipant*> participants{&vehicle, motor.get(), terrain.get()};
+  // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
+  StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, scenario.vehicle.period_ns));
+  std::vector<SteppedParticipant*> participants{&timed.participant(), motor.get(), terrain.get()};
   std::vector<LockstepRunner> runners;
   for (SteppedParticipant* p : participants) {
     runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));

@@ -1,5 +1,6 @@
 // cosim-vehicle: longitudinal vehicle dynamics as a lockstep DDS participant.
 #include "cosim/service_main.hpp"
+#include "cosim/step_times.hpp"
 #include "vehicle/vehicle_participant.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
         VehicleParticipant vehicle(s, kinematics, host.output<VehicleState>());
         host.input(vehicle.motor);
         host.input(vehicle.terrain);
-        return host.run(vehicle);
+        // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
+        StepTimes timed(vehicle, last_step_for(s.end.max_time_ns, s.vehicle.period_ns));
+        return host.run(timed.participant());
       });
 }
