@@ -35,3 +35,4 @@ add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosi
 target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim PRIVATE cosim_participants cosim_dds)
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
+add_subdirectory(bench)

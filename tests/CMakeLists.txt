@@ -13,3 +13,4 @@ gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 # interop first: the integration tests include the Cyclone DDS test when it is built.
 add_subdirectory(interop)
 add_subdirectory(integration)
+add_subdirectory(bench)

@@ -1,0 +1,430 @@
+// cosim-bench: measures, in one run on one machine, what the framework costs against the
+// raw Fast DDS round trip, and writes JSON and a Markdown table (README "Performance";
+// deploy/run-bench.sh runs it). Timing comes from the runs themselves: the vehicle (or the
+// benchmark hub) records each step's completion when COSIM_STEP_TIMES is set.
+#include <fastrtps/config.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <thread>
+
+#include "bench/bench_measures.hpp"
+#include "bench/bench_report.hpp"
+#include "cosim/host.hpp"
+
+namespace cosim::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string out = "results/bench/bench.json";
+  std::string work_dir;  ///< default: work/ beside --out
+  std::string scenario = COSIM_SOURCE_DIR "/configs/paper/flat.yaml";
+  bool quick = false;
+  int repeat = 3;
+  int domain_base = 200;
+  int round_trips = 5000;
+  int warmup = 500;
+  double flat_seconds = 10.0;
+  std::vector<int> participants{2, 4, 8, 16, 32};
+  long participant_steps = 2000;
+  std::vector<int> fleet{1, 10, 100, 1000};
+  long fleet_vehicle_steps = 200000;
+  long fleet_min_steps = 200;
+  long fleet_max_steps = 2000;
+  bool fleet_logger = false;
+  std::vector<std::string> only;  ///< "" : everything
+};
+
+const std::vector<std::string> kParts{"round_trip", "flat",         "in_process",
+                                      "startup",    "participants", "fleet"};
+
+/// The sizes --quick uses unless given explicitly: a smoke run in seconds.
+void apply_quick(Options& o, const CLI::App& app) {
+  auto unset = [&](const char* name) { return app.get_option(name)->count() == 0; };
+  if (unset("--repeat")) o.repeat = 1;
+  if (unset("--round-trips")) o.round_trips = 300;
+  if (unset("--warmup")) o.warmup = 50;
+  if (unset("--flat-seconds")) o.flat_seconds = 0.3;
+  if (unset("--participants")) o.participants = {2};
+  if (unset("--participant-steps")) o.participant_steps = 300;
+  if (unset("--fleet")) o.fleet = {1, 10};
+  if (unset("--fleet-max-steps")) o.fleet_max_steps = 200;
+  if (unset("--fleet-min-steps")) o.fleet_min_steps = 100;
+}
+
+std::string first_line_with(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(prefix, 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line
+                                        : line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+Json machine() {
+  utsname uts{};
+  uname(&uts);
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::ifstream debian("/etc/debian_version");
+  std::string debian_version = "unknown";
+  std::getline(debian, debian_version);
+  return {{"cpu_model", first_line_with("/proc/cpuinfo", "model name")},
+          {"cpus", std::thread::hardware_concurrency()},
+          {"kernel", uts.release},
+          {"debian", debian_version},
+          {"fast_dds", FASTRTPS_VERSION_STR},
+          {"date", date}};
+}
+
+Json distribution_json(const Distribution& d, const std::string& unit) {
+  return {{"median_" + unit, d.median},
+          {"p99_" + unit, d.p99},
+          {"min_" + unit, d.min},
+          {"max_" + unit, d.max}};
+}
+
+/// One object of medians over the repetitions' objects (numbers only), with the runs.
+Json combine(const Json& runs) {
+  if (runs.empty()) throw std::runtime_error("interrupted before a run completed");
+  Json out = Json::object();
+  for (const auto& [key, value] : runs.front().items()) {
+    if (!value.is_number()) continue;
+    std::vector<double> values;
+    for (const Json& run : runs) values.push_back(run[key].get<double>());
+    if (value.is_number_integer()) {
+      out[key] = static_cast<long long>(median_of(values));
+    } else {
+      out[key] = median_of(values);
+    }
+  }
+  out["runs"] = runs;
+  return out;
+}
+
+/// The figures of one run's steps.
+Json step_json(long steps, double steps_per_s, const Distribution& step_us) {
+  return {{"steps", steps},
+          {"steps_per_s", steps_per_s},
+          {"step_median_us", step_us.median},
+          {"step_p99_us", step_us.p99},
+          {"step_max_us", step_us.max}};
+}
+
+Json cosim_run_json(const CosimRun& run) {
+  Json j = step_json(run.steps, run.steps_per_s, run.step_us);
+  j["to_first_step_s"] = run.to_first_step_s;
+  j["command_s"] = run.command_s;
+  if (run.recorded_rows > 0) {
+    j["recorded_rows"] = run.recorded_rows;
+    j["recorded_rows_per_s"] = run.recorded_rows_per_s;
+  }
+  return j;
+}
+
+/// Fast DDS's default reader resource limits hold 10 instances and the project's status QoS
+/// keeps them (common/src/dds.cpp), so one participant_status reader sees at most 10
+/// participants. The federation's controller must see every member: this process, and only
+/// it, loads a default reader profile with room for 1024. The processes it starts get the
+/// variable as the benchmark found it, so what they measure is the project's own QoS.
+void allow_many_status_instances(BenchContext& context) {
+  const char* variable = "FASTRTPS_DEFAULT_PROFILES_FILE";
+  const char* inherited = std::getenv(variable);
+  context.child_env[variable] = inherited != nullptr ? inherited : "";
+  const std::string path = context.work_dir + "/bench-controller-profiles.xml";
+  std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <data_reader profile_name="cosim_bench_controller_reader" is_default_profile="true">
+      <topic>
+        <resourceLimitsQos>
+          <max_samples>65536</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+  </profiles>
+</dds>
+)";
+  setenv(variable, path.c_str(), 1);  // before this process's first DDS entity
+}
+
+class Bench {
+ public:
+  Bench(Options options, BenchContext context)
+      : o_(std::move(options)), context_(std::move(context)) {}
+
+  Json run() {
+    results_["schema"] = "cosim-bench 1";
+    results_["machine"] = machine();
+    results_["config"] = {{"quick", o_.quick},
+                          {"repeat", o_.repeat},
+                          {"domain_base", o_.domain_base},
+                          {"round_trips", o_.round_trips},
+                          {"flat_seconds", o_.flat_seconds},
+                          {"participants", o_.participants},
+                          {"participant_steps", o_.participant_steps},
+                          {"fleet", o_.fleet},
+                          {"fleet_logger", o_.fleet_logger},
+                          {"scenario", o_.scenario}};
+    if (wanted("round_trip")) attempt("round trip", [&] { round_trip(); });
+    if (wanted("flat")) attempt("flat distributed", [&] { flat_distributed(); });
+    if (wanted("in_process")) attempt("flat in-process", [&] { flat_in_process(); });
+    if (wanted("startup")) attempt("start-up", [&] { startup(); });
+    if (wanted("participants")) attempt("participants", [&] { participants(); });
+    if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
+    results_["errors"] = errors_;
+    results_["targets"] = targets(results_);
+    return results_;
+  }
+
+ private:
+  bool wanted(const std::string& part) const {
+    return o_.only.empty() || std::find(o_.only.begin(), o_.only.end(), part) != o_.only.end();
+  }
+
+  void attempt(const std::string& what, const std::function<void()>& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      errors_.push_back(what + ": " + e.what());
+      std::cerr << "[bench] " << what << " FAILED: " << e.what() << "\n";
+    }
+  }
+
+  void note(const std::string& what, int rep, const std::string& figure) const {
+    std::cerr << "[bench] " << what << " " << rep + 1 << "/" << o_.repeat << ": " << figure
+              << std::endl;
+  }
+
+  void round_trip() {
+    Json runs = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const RttRun run = measure_round_trip(context_, o_.round_trips, o_.warmup);
+      Json j = distribution_json(run.round_trip_us, "us");
+      j["round_trips"] = static_cast<long long>(run.round_trip_us.count);
+      note("round trip", rep, std::to_string(run.round_trip_us.median) + " us median");
+      runs.push_back(j);
+    }
+    results_["round_trip"] = combine(runs);
+  }
+
+  FlatScenario flat(bool logger) const {
+    FlatScenario f;
+    f.period_ms = 1.0;
+    f.max_time_s = o_.flat_seconds;
+    f.logger = logger;
+    return f;
+  }
+
+  void flat_distributed() {
+    Json on = Json::array(), off = Json::array();
+    std::map<std::string, std::vector<MemoryUse>> memory;
+    // Alternating with and without the logger, so that drift in the machine's load falls
+    // on both alike.
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const CosimRun with = run_cosim(context_, flat(true), "distributed", true, "flat");
+      note("flat distributed", rep, std::to_string(with.steps_per_s) + " steps/s");
+      on.push_back(cosim_run_json(with));
+      for (const auto& [process, use] : with.memory) memory[process].push_back(use);
+      const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");
+      note("flat distributed, no logger", rep, std::to_string(without.steps_per_s) + " steps/s");
+      off.push_back(cosim_run_json(without));
+    }
+    results_["flat_distributed"] = combine(on);
+    results_["flat_distributed_no_logger"] = combine(off);
+    const Json& a = results_["flat_distributed"];
+    const Json& b = results_["flat_distributed_no_logger"];
+    results_["logger"] = {
+        {"steps_per_s_recording", a["steps_per_s"]},
+        {"steps_per_s_not_recording", b["steps_per_s"]},
+        {"cost_fraction", 1.0 - a["steps_per_s"].get<double>() / b["steps_per_s"].get<double>()},
+        {"recorded_rows", a["recorded_rows"]},
+        {"samples_per_s", a["recorded_rows_per_s"]}};
+    Json mem = Json::object();
+    for (const auto& [process, uses] : memory) {
+      std::vector<double> steady;
+      long peak = 0;
+      for (const MemoryUse& u : uses) {
+        peak = std::max(peak, u.peak_kb);
+        steady.push_back(static_cast<double>(u.steady_kb));
+      }
+      mem[process] = {{"peak_kb", peak}, {"steady_kb", static_cast<long>(median_of(steady))}};
+    }
+    results_["memory"] = mem;
+  }
+
+  void flat_in_process() {
+    Json on = Json::array(), off = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const CosimRun with = run_cosim(context_, flat(true), "in-process", false, "flat-inproc");
+      note("flat in-process", rep, std::to_string(with.steps_per_s) + " steps/s");
+      on.push_back(cosim_run_json(with));
+      const CosimRun without =
+          run_cosim(context_, flat(false), "in-process", false, "flat-inproc-nolog");
+      note("flat in-process, no logger", rep, std::to_string(without.steps_per_s) + " steps/s");
+      off.push_back(cosim_run_json(without));
+    }
+    results_["flat_in_process"] = combine(on);
+    results_["flat_in_process_no_logger"] = combine(off);
+  }
+
+  void startup() {
+    Json runs = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      FlatScenario f = flat(true);
+      f.max_time_s = f.period_ms / 1e3;  // the shortest run: steps 0 and 1
+      const CosimRun run = run_cosim(context_, f, "distributed", false, "startup");
+      note("start-up", rep,
+           std::to_string(run.to_first_step_s) + " s to first step, " +
+               std::to_string(run.command_s) + " s in all");
+      runs.push_back({{"to_first_step_s", run.to_first_step_s}, {"one_step_run_s", run.command_s}});
+    }
+    results_["startup"] = combine(runs);
+  }
+
+  void participants() {
+    Json sizes = Json::array();
+    for (int n : o_.participants) {
+      Json runs = Json::array();
+      for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+        const FederationRun run = run_federation(context_, n, o_.participant_steps);
+        note(std::to_string(n) + " participants", rep,
+             std::to_string(run.step_us.median) + " us median step");
+        runs.push_back(step_json(run.steps, run.steps_per_s, run.step_us));
+      }
+      Json size = {{"participants", n}};
+      size.update(combine(runs));
+      sizes.push_back(size);
+      results_["participants"] = sizes;  // what was measured, should a larger size fail
+    }
+  }
+
+  void fleet() {
+    Json sizes = Json::array();
+    for (int vehicles : o_.fleet) {
+      const long steps =
+          std::clamp(o_.fleet_vehicle_steps / vehicles, o_.fleet_min_steps, o_.fleet_max_steps);
+      FlatScenario f = flat(o_.fleet_logger);
+      f.vehicles = vehicles;
+      f.max_time_s = static_cast<double>(steps - 1) * f.period_ms / 1e3;
+      Json runs = Json::array();
+      for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+        const CosimRun run =
+            run_cosim(context_, f, "distributed", false, "fleet-" + std::to_string(vehicles));
+        note(std::to_string(vehicles) + " vehicles", rep,
+             std::to_string(run.steps_per_s * vehicles) + " vehicle-steps/s");
+        Json j = step_json(run.steps, run.steps_per_s, run.step_us);
+        j["vehicle_steps_per_s"] = run.steps_per_s * vehicles;
+        runs.push_back(j);
+      }
+      Json size = {{"vehicles", vehicles}};
+      size.update(combine(runs));
+      sizes.push_back(size);
+      results_["fleet"] = sizes;
+    }
+  }
+
+  Options o_;
+  BenchContext context_;
+  Json results_;
+  std::vector<std::string> errors_;
+};
+
+}  // namespace
+}  // namespace cosim::bench
+
+int main(int argc, char** argv) {
+  using namespace cosim;
+  using namespace cosim::bench;
+  CLI::App app{"cosim-bench: the framework's costs against a raw Fast DDS round trip"};
+  Options o;
+  app.add_option("--out", o.out, "JSON to write; the Markdown table goes beside it (.md)");
+  app.add_option("--work-dir", o.work_dir,
+                 "scenarios, runs and logs (default: work/ beside --out)");
+  app.add_option("--scenario", o.scenario, "the paper's flat floor (configs/paper/flat.yaml)");
+  app.add_flag("--quick", o.quick, "tiny sizes, one repetition (CI smoke)");
+  app.add_option("--repeat", o.repeat, "repetitions of each measurement (medians are reported)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--domain-base", o.domain_base,
+                 "first of the 30 DDS domains used (default 200: domains 200-229)")
+      ->check(CLI::Range(0, 232 - kBenchDomains + 1));
+  app.add_option("--round-trips", o.round_trips, "measured ping-pong round trips")
+      ->check(CLI::Range(10, 10'000'000));
+  app.add_option("--warmup", o.warmup, "round trips before measuring")
+      ->check(CLI::Range(0, 1'000'000));
+  app.add_option("--flat-seconds", o.flat_seconds, "simulated seconds of the flat runs (1 ms step)")
+      ->check(CLI::Range(0.002, 3600.0));
+  app.add_option("--participants", o.participants, "federation sizes (processes)")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 64));
+  app.add_option("--participant-steps", o.participant_steps, "steps of each federation run")
+      ->check(CLI::Range(10L, 10'000'000L));
+  app.add_option("--fleet", o.fleet, "fleet sizes (vehicles)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--fleet-vehicle-steps", o.fleet_vehicle_steps,
+                 "vehicle-steps per fleet run (steps = this / vehicles, clamped)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--fleet-min-steps", o.fleet_min_steps, "fewest steps of a fleet run")
+      ->check(CLI::Range(10L, 10'000'000L));
+  app.add_option("--fleet-max-steps", o.fleet_max_steps, "most steps of a fleet run")
+      ->check(CLI::Range(10L, 10'000'000L));
+  app.add_flag("--fleet-logger", o.fleet_logger, "record the fleet runs (default: logger off)");
+  app.add_option("--only", o.only, "measure only these parts")
+      ->delimiter(',')
+      ->check(CLI::IsMember(kParts));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  if (o.quick) apply_quick(o, app);
+  install_interrupt_handlers();
+
+  namespace fs = std::filesystem;
+  const fs::path out = fs::absolute(o.out);
+  const fs::path bin_dir = fs::read_symlink("/proc/self/exe").parent_path();
+  BenchContext context;
+  context.cosim_binary = (bin_dir / "cosim").string();
+  context.node_binary = (bin_dir / "cosim-bench-node").string();
+  context.flat_scenario = fs::absolute(o.scenario).string();
+  context.work_dir = o.work_dir.empty() ? (out.parent_path() / "work").string()
+                                        : fs::absolute(o.work_dir).string();
+  context.domain_base = o.domain_base;
+  for (const std::string& binary :
+       {context.cosim_binary, context.node_binary, context.flat_scenario}) {
+    if (!fs::exists(binary)) {
+      std::cerr << "cosim-bench: missing " << binary << "\n";
+      return kExitUsage;
+    }
+  }
+  fs::remove_all(context.work_dir);
+  fs::create_directories(context.work_dir);
+  fs::create_directories(out.parent_path());
+  allow_many_status_instances(context);
+
+  const Json results = Bench(o, context).run();
+  std::ofstream(out) << results.dump(2) << "\n";
+  const std::string table = markdown(results);
+  fs::path md = out;
+  md.replace_extension(".md");
+  std::ofstream(md) << "# cosim-bench results\n\n" << table;
+  std::cout << table << "\nwrote " << out.string() << " and " << md.string() << "\n";
+  if (interrupt_requested()) return kExitInterrupted;
+  return results["errors"].empty() ? kExitOk : kExitFailed;
+}

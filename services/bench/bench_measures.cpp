@@ -1,0 +1,383 @@
+#include "bench/bench_measures.hpp"
+
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <stdexcept>
+
+#include "bench/federation_participants.hpp"
+#include "cosim/dds.hpp"
+#include "cosim/host.hpp"
+#include "cosim/step_times.hpp"
+
+namespace cosim::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+constexpr SimTimeNs kFederationPeriodNs = 1'000'000;
+constexpr auto kJoinTimeout = std::chrono::seconds(30);
+
+struct StepFigures {
+  long steps = 0;
+  double steps_per_s = 0.0;
+  Distribution step_us;
+};
+
+/// Step rate and step times from the completions recorded by StepTimes.
+StepFigures step_figures(const StepTimesRecord& record, const std::string& path) {
+  const auto& done = record.completed_ns;
+  if (done.size() < 2) throw std::runtime_error(path + ": fewer than 2 steps recorded");
+  std::vector<double> intervals_us;
+  intervals_us.reserve(done.size() - 1);
+  for (std::size_t i = 1; i < done.size(); ++i)
+    intervals_us.push_back(static_cast<double>(done[i] - done[i - 1]) / 1e3);
+  StepFigures f;
+  f.steps = static_cast<long>(done.size());
+  f.steps_per_s = static_cast<double>(done.size() - 1) /
+                  (static_cast<double>(done.back() - done.front()) / 1e9);
+  f.step_us = distribution(std::move(intervals_us));
+  return f;
+}
+
+std::string vehicle_id(int i) {
+  char id[16];
+  std::snprintf(id, sizeof id, "v%04d", i);
+  return id;
+}
+
+/// Rows of the four step tables of a recording.
+long long recorded_rows(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    throw std::runtime_error(db_path + ": cannot open the recording");
+  }
+  long long rows = 0;
+  for (const char* table :
+       {"vehicle_kinematics", "motor_state", "terrain_state", "vehicle_state"}) {
+    sqlite3_stmt* statement = nullptr;
+    const std::string sql = std::string("SELECT count(*) FROM ") + table;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK &&
+        sqlite3_step(statement) == SQLITE_ROW) {
+      rows += sqlite3_column_int64(statement, 0);
+    }
+    sqlite3_finalize(statement);
+  }
+  sqlite3_close(db);
+  return rows;
+}
+
+/// The last modification of a recording (its file or its write-ahead log), CLOCK_REALTIME ns.
+std::int64_t last_write_ns(const std::string& db_path) {
+  std::int64_t latest = 0;
+  for (const std::string& path : {db_path, db_path + "-wal"}) {
+    struct stat info {};
+    if (stat(path.c_str(), &info) == 0) {
+      latest = std::max(latest, static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1'000'000'000 +
+                                    info.st_mtim.tv_nsec);
+    }
+  }
+  return latest;
+}
+
+std::runtime_error failure(const std::string& what, const std::string& log_path) {
+  return std::runtime_error(what + " (log: " + log_path + ")");
+}
+
+}  // namespace
+
+std::string BenchContext::next_stem(const std::string& tag) {
+  char number[16];
+  std::snprintf(number, sizeof number, "%03d-", ++runs);
+  return (fs::path(work_dir) / (number + tag)).string();
+}
+
+std::map<std::string, std::string> BenchContext::env(
+    std::map<std::string, std::string> extra) const {
+  extra.insert(child_env.begin(), child_env.end());
+  return extra;
+}
+
+RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup) {
+  const int domain = context.next_domain();
+  const std::string stem = context.next_stem("round-trip");
+  DdsParticipant dds(domain, "bench-ping");
+  auto ping = dds.writer<VehicleKinematics>(QosKind::step_data, "bench_ping");
+  auto pong = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_pong");
+  WaitSet waitset;
+  waitset.attach(*pong);
+  Process echo({context.node_binary,
+                {"--role", "echo", "--domain", std::to_string(domain)},
+                context.env(),
+                stem + ".log"});
+
+  const auto join_deadline = Clock::now() + kJoinTimeout;
+  while (ping->matched_readers() < 1 || pong->matched_writers() < 1) {
+    if (echo.poll())
+      throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
+    if (Clock::now() > join_deadline) throw failure("echo never matched", stem + ".log");
+    waitset.wait(milliseconds(10));
+  }
+  VehicleKinematics sample;
+  sample.vehicle_id("ping");
+  std::uint64_t sequence = 0;
+  // One round trip: true when the answer to this sample came back within `timeout`.
+  auto round_trip = [&](std::chrono::microseconds timeout) {
+    sample.step(++sequence);
+    ping->write(sample);
+    const auto deadline = Clock::now() + timeout;
+    bool answered = false;
+    while (true) {
+      pong->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
+        answered = answered || s.step() == sequence;
+      });
+      const auto now = Clock::now();
+      if (answered || now >= deadline) return answered;
+      waitset.wait(std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+    }
+  };
+  // Matched on our side need not mean matched on the echo's: probe until one comes back.
+  while (!round_trip(milliseconds(100))) {
+    if (Clock::now() > join_deadline) throw failure("echo never answered", stem + ".log");
+  }
+  for (int i = 0; i < warmup; ++i) {
+    if (!round_trip(std::chrono::seconds(5)))
+      throw failure("echo stopped answering", stem + ".log");
+  }
+  std::vector<double> rtt_us;
+  rtt_us.reserve(static_cast<std::size_t>(round_trips));
+  for (int i = 0; i < round_trips; ++i) {
+    const auto start = Clock::now();
+    if (!round_trip(std::chrono::seconds(5)))
+      throw failure("echo stopped answering", stem + ".log");
+    rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  }
+  echo.terminate();
+  if (echo.wait(std::chrono::seconds(10)) != 0)
+    throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
+  return {distribution(std::move(rtt_us))};
+}
+
+std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,
+                                const std::string& stem) {
+  YAML::Node s = YAML::LoadFile(context.flat_scenario);
+  s["scenario"] = "bench-" + fs::path(stem).filename().string();
+  s["description"] = "cosim-bench: the paper's flat floor, generated from " + context.flat_scenario;
+  YAML::Node vehicles(YAML::NodeType::Sequence);
+  for (int i = 1; i <= flat.vehicles; ++i) vehicles.push_back(vehicle_id(i));
+  s["vehicles"] = vehicles;
+  for (const char* role : {"motor", "vehicle", "terrain"}) s[role]["period_ms"] = flat.period_ms;
+  s["logger"]["enabled"] = flat.logger;
+  char max_time_s[32];  // the shortest text that reads back as the same double
+  std::snprintf(max_time_s, sizeof max_time_s, "%.15g", flat.max_time_s);
+  s["end"]["max_time_s"] = YAML::Load(max_time_s);
+  s["end"]["stop_when_at_rest"] = false;
+  s["timeouts"]["join_s"] = 60;
+  s.remove("reference");  // the paper's figures are for its 200 ms run to rest, not these
+  const std::string path = stem + ".yaml";
+  std::ofstream(path) << YAML::Dump(s) << "\n";
+  return path;
+}
+
+CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::string& mode,
+                   bool sample_memory, const std::string& tag) {
+  const int domain = context.next_domain();
+  const std::string stem = context.next_stem(tag);
+  const std::string scenario = write_flat_scenario(context, flat, stem);
+  const std::string out_dir = stem + "-run";
+  const std::string times_path = stem + ".steps";
+  const std::string log_path = stem + ".log";
+  fs::remove_all(out_dir);
+  fs::remove(times_path);
+  Process cosim({context.cosim_binary,
+                 {"run", scenario, "--out", out_dir, "--mode", mode, "--domain",
+                  std::to_string(domain), "--log-level", "warn"},
+                 context.env({{StepTimes::kEnvironmentVariable, times_path}}),
+                 log_path});
+  MemorySampler sampler(cosim.pid());
+  const auto timeout = std::chrono::seconds(120) +
+                       milliseconds(static_cast<long>(flat.max_time_s / flat.period_ms * 50.0));
+  const int code = cosim.wait(std::chrono::duration_cast<milliseconds>(timeout),
+                              sample_memory ? &sampler : nullptr);
+  if (code != 0) throw failure("cosim run exited with code " + std::to_string(code), log_path);
+  const StepTimesRecord record = read_step_times(times_path);
+  const StepFigures figures = step_figures(record, times_path);
+  CosimRun run;
+  run.steps = figures.steps;
+  run.steps_per_s = figures.steps_per_s;
+  run.step_us = figures.step_us;
+  run.to_first_step_s = static_cast<double>(record.completed_ns.front() - cosim.started_ns()) / 1e9;
+  run.command_s = static_cast<double>(cosim.ended_ns() - cosim.started_ns()) / 1e9;
+  if (flat.logger) {
+    const std::string db = out_dir + "/run.db";
+    run.recorded_rows = recorded_rows(db);
+    run.recorded_rows_per_s = static_cast<double>(run.recorded_rows) /
+                              (static_cast<double>(last_write_ns(db) - record.begin_ns) / 1e9);
+  }
+  if (sample_memory) run.memory = sampler.result();
+  return run;
+}
+
+namespace {
+
+/// The benchmark's stand-in for the orchestrator: admits the federation, starts it, stops
+/// it once every member has completed its last step.
+class FederationControl {
+ public:
+  FederationControl(int domain, std::string run_id)
+      : dds_(domain, "bench-controller"),
+        run_id_(std::move(run_id)),
+        status_(dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)),
+        control_(dds_.writer<RunControl>(QosKind::status, kRunControlTopic)) {
+    waitset_.attach(*status_);
+  }
+
+  struct Member {
+    std::unique_ptr<Process> process;
+    std::string log_path;
+    ParticipantState state = ParticipantState::joining;
+    bool seen = false;
+    std::string prefix;
+    std::string message;
+    Step last_step = -1;
+    std::map<std::string, std::set<std::string>> matched;
+  };
+  std::map<std::string, Member> members;
+
+  /// Waits until `pending(name, member)` is "" for every member (checking that none
+  /// failed or died); on timeout names the first member still pending and why.
+  template <class Pending>
+  void await(Pending pending, Clock::duration timeout, const std::string& what) {
+    const auto deadline = Clock::now() + timeout;
+    while (true) {
+      poll();
+      std::string first;
+      for (auto& [name, m] : members) {
+        if (m.process->poll() || m.state == ParticipantState::failed) {
+          throw failure(
+              name + " failed (exit " + std::to_string(m.process->exit_code()) + ") " + m.message,
+              m.log_path);
+        }
+        const std::string why = m.seen ? pending(name, m) : "not seen";
+        if (first.empty() && !why.empty()) first = name + ": " + why;
+      }
+      if (first.empty()) return;
+      if (Clock::now() > deadline) {
+        throw failure("federation: timed out " + what + "; " + first,
+                      members.begin()->second.log_path);
+      }
+      waitset_.wait(milliseconds(20));
+    }
+  }
+
+  /// "" when `writer`'s endpoint on `topic` matched `reader`'s and the other way round.
+  std::string unlinked(const std::string& topic, const std::string& writer_name,
+                       const std::string& reader_name) const {
+    const Member& writer = members.at(writer_name);
+    const Member& reader = members.at(reader_name);
+    auto has = [&](const Member& side, const Member& peer) {
+      const auto it = side.matched.find(topic);
+      return it != side.matched.end() && it->second.count(peer.prefix) > 0;
+    };
+    if (!has(writer, reader)) return topic + " writer has not matched " + reader_name;
+    if (!has(reader, writer)) return topic + " reader of " + reader_name + " has not matched it";
+    return {};
+  }
+
+  void command(RunCommand c, SimTimeNs final_time_ns) {
+    RunControl sample;
+    sample.run_id(run_id_);
+    sample.command(static_cast<int32_t>(c));
+    sample.final_time_ns(final_time_ns);
+    control_->write(sample);
+  }
+
+ private:
+  void poll() {
+    status_->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
+      if (s.run_id() != run_id_) return;
+      auto it = members.find(s.name().c_str());
+      if (it == members.end()) return;
+      Member& m = it->second;
+      m.seen = true;
+      m.prefix = origin.participant();
+      m.state = static_cast<ParticipantState>(s.state());
+      m.message = s.message().c_str();
+      m.last_step = s.last_step();
+      if (s.matched().size() > 0) m.matched = parse_matched(s.matched().c_str());
+    });
+  }
+
+  DdsParticipant dds_;
+  std::string run_id_;
+  std::unique_ptr<DdsReader<ParticipantStatus>> status_;
+  std::unique_ptr<DdsWriter<RunControl>> control_;
+  WaitSet waitset_;
+};
+
+}  // namespace
+
+FederationRun run_federation(BenchContext& context, int participants, long steps) {
+  const int domain = context.next_domain();
+  const std::string stem = context.next_stem("federation-" + std::to_string(participants));
+  const std::string run_id = "bench-" + fs::path(stem).filename().string();
+  const std::string times_path = stem + ".steps";
+  fs::remove(times_path);
+  FederationControl control(domain, run_id);
+  const std::vector<std::string> spokes = spoke_names(participants);
+  auto start = [&](const std::string& name, const std::string& role,
+                   std::map<std::string, std::string> env) {
+    FederationControl::Member& m = control.members[name];
+    m.log_path = stem + "-" + name + ".log";
+    m.process = std::make_unique<Process>(ProcessSpec{
+        context.node_binary,
+        {"--role", role, "--name", name, "--participants", std::to_string(participants), "--steps",
+         std::to_string(steps), "--period-ns", std::to_string(kFederationPeriodNs), "--domain",
+         std::to_string(domain), "--run-id", run_id},
+        context.env(std::move(env)),
+        m.log_path});
+  };
+  start(kHubName, "hub", {{StepTimes::kEnvironmentVariable, times_path}});
+  for (const std::string& spoke : spokes) start(spoke, "spoke", {});
+
+  control.await(
+      [&](const std::string& name, const FederationControl::Member& m) -> std::string {
+        if (m.state != ParticipantState::ready) return "state " + std::string(to_string(m.state));
+        if (name != kHubName) return {};
+        std::string whys;
+        for (const std::string& spoke : spokes) {
+          std::string why = control.unlinked(TopicTraits<VehicleState>::topic, kHubName, spoke);
+          if (why.empty()) why = control.unlinked(TopicTraits<MotorState>::topic, spoke, kHubName);
+          if (!why.empty()) whys += (whys.empty() ? "" : ", ") + why;
+        }
+        return whys;
+      },
+      kJoinTimeout, "admitting every member");
+  control.command(RunCommand::start, -1);
+  control.await(
+      [](const std::string&, const FederationControl::Member& m) -> std::string {
+        if (m.state == ParticipantState::finished) return {};
+        return "state " + std::string(to_string(m.state)) + " after step " +
+               std::to_string(m.last_step);
+      },
+      std::chrono::seconds(120) + milliseconds(steps * 20), "running");
+  control.command(RunCommand::stop, (steps - 1) * kFederationPeriodNs);
+  for (auto& [name, m] : control.members) {
+    if (m.process->wait(std::chrono::seconds(30)) != 0)
+      throw failure(name + " exited with code " + std::to_string(m.process->exit_code()),
+                    m.log_path);
+  }
+  const StepFigures figures = step_figures(read_step_times(times_path), times_path);
+  return {figures.steps, figures.steps_per_s, figures.step_us};
+}
+
+}  // namespace cosim::bench

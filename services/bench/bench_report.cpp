@@ -1,0 +1,189 @@
+#include "bench/bench_report.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace cosim::bench {
+namespace {
+
+constexpr double kMiB = 1024.0;  // kB per MiB
+
+bool has(const Json& j, const char* key) { return j.contains(key) && !j.at(key).is_null(); }
+
+Json target(const std::string& name, double value, const std::string& unit,
+            const std::string& relation, double limit) {
+  const bool met = relation == "<=" ? value <= limit : value >= limit;
+  return Json{{"name", name},    {"value", value},         {"unit", unit}, {"relation", relation},
+              {"target", limit}, {"ratio", value / limit}, {"met", met}};
+}
+
+std::string number(double value, int significant = 4) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", significant, value);
+  return text;
+}
+
+}  // namespace
+
+Json targets(const Json& r) {
+  Json out = Json::array();
+  if (has(r, "flat_distributed")) {
+    const Json& flat = r["flat_distributed"];
+    if (has(r, "round_trip")) {
+      out.push_back(
+          target("distributed step / raw round trip (medians)",
+                 flat["step_median_us"].get<double>() / r["round_trip"]["median_us"].get<double>(),
+                 "x", "<=", 1.3));
+    }
+    out.push_back(
+        target("distributed step rate (flat, 1 ms)", flat["steps_per_s"], "steps/s", ">=", 5000.0));
+  }
+  if (has(r, "participants") && !r["participants"].empty()) {
+    const Json& largest = r["participants"].back();
+    out.push_back(target("step time, " + std::to_string(largest["participants"].get<int>()) +
+                             " participants (median)",
+                         largest["step_median_us"].get<double>() / 1e3, "ms", "<=", 1.5));
+  }
+  if (has(r, "fleet") && !r["fleet"].empty()) {
+    const Json& largest = r["fleet"].back();
+    out.push_back(
+        target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) + " vehicles",
+               largest["vehicle_steps_per_s"], "vehicle-steps/s", ">=", 100000.0));
+  }
+  if (has(r, "logger")) {
+    out.push_back(target("recording cost (step rate lost to the logger)",
+                         r["logger"]["cost_fraction"], "fraction", "<=", 0.10));
+  }
+  if (has(r, "startup")) {
+    out.push_back(
+        target("first step after launch", r["startup"]["to_first_step_s"], "s", "<=", 0.5));
+  }
+  if (has(r, "memory")) {
+    double worst_kb = 0.0;
+    std::string worst;
+    for (const auto& [process, use] : r["memory"].items()) {
+      if (process == "cosim") continue;  // the launcher is not a service
+      if (use["peak_kb"].get<double>() > worst_kb) {
+        worst_kb = use["peak_kb"].get<double>();
+        worst = process;
+      }
+    }
+    if (!worst.empty()) {
+      out.push_back(target("peak resident memory of a service (" + worst + ")", worst_kb / kMiB,
+                           "MiB", "<=", 30.0));
+    }
+  }
+  return out;
+}
+
+std::string markdown(const Json& r) {
+  std::ostringstream md;
+  const Json& m = r["machine"];
+  md << "Machine: " << m["cpu_model"].get<std::string>() << ", " << m["cpus"] << " CPUs, Linux "
+     << m["kernel"].get<std::string>() << ", Fast DDS " << m["fast_dds"].get<std::string>() << "; "
+     << r["config"]["repeat"] << " repetition(s), medians over them"
+     << (r["config"]["quick"].get<bool>() ? "; --quick sizes" : "") << ".\n\n";
+
+  md << "| measurement | figure | target | ratio | |\n|---|---|---|---|---|\n";
+  auto row = [&](const std::string& what, const std::string& figure, const Json* t) {
+    md << "| " << what << " | " << figure << " | ";
+    if (t != nullptr) {
+      md << (*t)["relation"].get<std::string>() << " " << number((*t)["target"]) << " "
+         << (*t)["unit"].get<std::string>() << " | " << number((*t)["ratio"], 3) << " | "
+         << ((*t)["met"].get<bool>() ? "ok" : "**missed**");
+    } else {
+      md << " | | ";
+    }
+    md << " |\n";
+  };
+  const Json& t = r["targets"];
+  auto find = [&](const std::string& prefix) -> const Json* {
+    for (const Json& x : t)
+      if (x["name"].get<std::string>().rfind(prefix, 0) == 0) return &x;
+    return nullptr;
+  };
+  if (has(r, "round_trip")) {
+    const Json& rt = r["round_trip"];
+    row("raw Fast DDS round trip (2 processes, step-data QoS)",
+        number(rt["median_us"]) + " µs median, " + number(rt["p99_us"]) + " µs p99", nullptr);
+  }
+  if (has(r, "flat_distributed")) {
+    const Json& f = r["flat_distributed"];
+    row("flat 1 ms, distributed (5 processes): step",
+        number(f["step_median_us"]) + " µs median, " + number(f["step_p99_us"]) + " µs p99",
+        find("distributed step / raw"));
+    row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
+        find("distributed step rate"));
+  }
+  if (has(r, "flat_in_process")) {
+    row("flat 1 ms, in-process: rate", number(r["flat_in_process"]["steps_per_s"]) + " steps/s",
+        nullptr);
+  }
+  for (const char* key : {"participants", "fleet"}) {
+    if (!has(r, key) || r[key].empty()) continue;
+    const Json& last = r[key].back();
+    if (std::string(key) == "participants") {
+      row("federation of " + std::to_string(last["participants"].get<int>()) + " processes: step",
+          number(last["step_median_us"].get<double>() / 1e3) + " ms median, " +
+              number(last["step_p99_us"].get<double>() / 1e3) + " ms p99",
+          find("step time,"));
+    } else {
+      row("fleet of " + std::to_string(last["vehicles"].get<int>()) + " vehicles",
+          number(last["vehicle_steps_per_s"]) + " vehicle-steps/s", find("vehicle-steps/s"));
+    }
+  }
+  if (has(r, "logger")) {
+    const Json& l = r["logger"];
+    row("recording cost",
+        number(100.0 * l["cost_fraction"].get<double>(), 3) + " % (" +
+            number(l["steps_per_s_recording"]) + " vs " + number(l["steps_per_s_not_recording"]) +
+            " steps/s)",
+        find("recording cost"));
+    row("logger into SQLite", number(l["samples_per_s"]) + " samples/s sustained", nullptr);
+  }
+  if (has(r, "startup")) {
+    row("start-up: `cosim run` to first step", number(r["startup"]["to_first_step_s"]) + " s",
+        find("first step"));
+    row("start-up: whole 1-step run", number(r["startup"]["one_step_run_s"]) + " s", nullptr);
+  }
+  if (const Json* mem = find("peak resident")) {
+    row("peak resident memory, largest service", number((*mem)["value"]) + " MiB", mem);
+  }
+
+  if (has(r, "participants")) {
+    md << "\nStep time against participants (hub + spokes, one process each):\n\n"
+          "| processes | steps | steps/s | step median [µs] | step p99 [µs] |\n"
+          "|---|---|---|---|---|\n";
+    for (const Json& p : r["participants"]) {
+      md << "| " << p["participants"] << " | " << p["steps"] << " | " << number(p["steps_per_s"])
+         << " | " << number(p["step_median_us"]) << " | " << number(p["step_p99_us"]) << " |\n";
+    }
+  }
+  if (has(r, "fleet")) {
+    md << "\nStep time against fleet size (flat 1 ms, distributed, logger "
+       << (r["config"]["fleet_logger"].get<bool>() ? "on" : "off") << "):\n\n"
+       << "| vehicles | steps | steps/s | vehicle-steps/s | step median [µs] | step p99 [µs] |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const Json& f : r["fleet"]) {
+      md << "| " << f["vehicles"] << " | " << f["steps"] << " | " << number(f["steps_per_s"])
+         << " | " << number(f["vehicle_steps_per_s"]) << " | " << number(f["step_median_us"])
+         << " | " << number(f["step_p99_us"]) << " |\n";
+    }
+  }
+  if (has(r, "memory")) {
+    md << "\nResident memory during the distributed flat runs:\n\n"
+          "| process | peak VmHWM [MiB] | steady VmRSS [MiB] |\n|---|---|---|\n";
+    for (const auto& [process, use] : r["memory"].items()) {
+      md << "| " << process << (process == "cosim" ? " (launcher)" : "") << " | "
+         << number(use["peak_kb"].get<double>() / kMiB, 3) << " | "
+         << number(use["steady_kb"].get<double>() / kMiB, 3) << " |\n";
+    }
+  }
+  if (has(r, "errors") && !r["errors"].empty()) {
+    md << "\nErrors:\n\n";
+    for (const Json& e : r["errors"]) md << "- " << e.get<std::string>() << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace cosim::bench

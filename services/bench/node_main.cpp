@@ -1,0 +1,106 @@
+// cosim-bench-node: a participant of the benchmark (started by cosim-bench, not by users).
+//   --role hub|spoke   one member of the benchmark federation (federation_participants.hpp),
+//                      hosted by the project's ParticipantHost like every service;
+//   --role echo        the far end of the raw Fast DDS round trip: every sample read on
+//                      bench_ping is written back on bench_pong, until SIGTERM.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/federation_participants.hpp"
+#include "cosim/dds.hpp"
+#include "cosim/host.hpp"
+#include "cosim/logging.hpp"
+#include "cosim/service_main.hpp"
+#include "cosim/step_times.hpp"
+
+namespace cosim::bench {
+namespace {
+
+struct NodeArgs {
+  std::string role;
+  std::string name;
+  int participants = 2;
+  Step steps = 1000;
+  SimTimeNs period_ns = 1'000'000;
+  HostOptions host;
+  std::string log_level = "warn";
+};
+
+/// What the host needs to know of the run: its end, its timeouts, no logger.
+Scenario federation_scenario(const NodeArgs& args) {
+  Scenario s;
+  s.name = "bench-federation";
+  s.file = "(cosim-bench-node)";
+  s.logger.enabled = false;
+  s.motor.period_ns = s.vehicle.period_ns = s.terrain.period_ns = args.period_ns;
+  s.end.max_time_ns = (args.steps - 1) * args.period_ns;
+  s.end.stop_when_at_rest = false;
+  s.join_timeout_ns = 60 * kNanosPerSecond;
+  s.step_timeout_ns = 30 * kNanosPerSecond;
+  return s;
+}
+
+int run_member(const NodeArgs& args) {
+  const Scenario scenario = federation_scenario(args);
+  const bool hub = args.role == "hub";
+  const std::string name = hub ? kHubName : args.name;
+  setup_logging(args.role, name, args.log_level);
+  ParticipantHost host(scenario, args.host, args.role, name);
+  if (hub) {
+    HubParticipant participant(args.period_ns, spoke_names(args.participants),
+                               host.output<VehicleState>());
+    host.input(participant.replies);
+    StepTimes timed(participant, args.steps - 1);  // COSIM_STEP_TIMES, set by cosim-bench
+    return host.run(timed.participant());
+  }
+  SpokeParticipant participant(name, args.period_ns, host.output<MotorState>());
+  host.input(participant.hub_state);
+  return host.run(participant);
+}
+
+int run_echo(const NodeArgs& args) {
+  setup_logging("echo", "echo", args.log_level);
+  DdsParticipant dds(args.host.domain_id, "bench-echo");
+  auto ping = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_ping");
+  auto pong = dds.writer<VehicleKinematics>(QosKind::step_data, "bench_pong");
+  WaitSet waitset;
+  waitset.attach(*ping);
+  while (!interrupt_requested()) {
+    waitset.wait(std::chrono::milliseconds(100));
+    ping->take_all(
+        [&](const VehicleKinematics& sample, const SampleOrigin&) { pong->write(sample); });
+  }
+  pong->wait_for_acknowledgments(std::chrono::milliseconds(500));
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace cosim::bench
+
+int main(int argc, char** argv) {
+  using namespace cosim;
+  using namespace cosim::bench;
+  CLI::App app{"cosim-bench-node: a participant of cosim-bench (started by it)"};
+  NodeArgs args;
+  app.add_option("--role", args.role, "hub, spoke or echo")
+      ->required()
+      ->check(CLI::IsMember({"hub", "spoke", "echo"}));
+  app.add_option("--name", args.name, "spoke name");
+  app.add_option("--participants", args.participants, "federation size, hub included")
+      ->check(CLI::Range(2, 200));
+  app.add_option("--steps", args.steps, "steps of the run")->check(CLI::Range(2, 100'000'000));
+  app.add_option("--period-ns", args.period_ns, "step period")->check(CLI::PositiveNumber);
+  app.add_option("--domain", args.host.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--run-id", args.host.run_id, "identifier of the run");
+  app.add_option("--log-level", args.log_level, kLogLevels);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  return run_reporting_errors([&] {
+    install_interrupt_handlers();
+    return args.role == "echo" ? run_echo(args) : run_member(args);
+  });
+}

@@ -1,0 +1,115 @@
+// cosim-bench at its smallest sizes: every figure of the JSON is there and sane. Speed is
+// not asserted (the suite has no timed assertions); deploy/run-bench.sh measures it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_stats.hpp"
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+void expect_positive(const Json& object, const std::vector<std::string>& keys,
+                     const std::string& where) {
+  for (const std::string& key : keys) {
+    ASSERT_TRUE(object.contains(key)) << where << "." << key << " is missing";
+    ASSERT_TRUE(object[key].is_number()) << where << "." << key << " is not a number";
+    EXPECT_GT(object[key].get<double>(), 0.0) << where << "." << key;
+  }
+}
+
+TEST(Bench, Smoke) {
+  const std::string dir = fresh_dir("bench-smoke");
+  const std::string json_path = dir + "/bench.json";
+  BackgroundProcess bench =
+      start_process(COSIM_BENCH_BINARY, {"--quick", "--domain-base", "203", "--out", json_path});
+  const ProcessResult result = bench.wait();
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::ifstream in(json_path);
+  const Json r = Json::parse(in);
+  EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
+
+  expect_positive(r["round_trip"], {"round_trips", "median_us", "p99_us", "min_us", "max_us"},
+                  "round_trip");
+  const std::vector<std::string> run_keys{"steps",       "steps_per_s",     "step_median_us",
+                                          "step_p99_us", "to_first_step_s", "command_s"};
+  for (const char* key : {"flat_distributed", "flat_distributed_no_logger", "flat_in_process",
+                          "flat_in_process_no_logger"}) {
+    expect_positive(r[key], run_keys, key);
+    EXPECT_EQ(r[key]["steps"], 301) << key << ": 0.3 s at 1 ms is steps 0..300";
+  }
+  expect_positive(r["flat_distributed"], {"recorded_rows", "recorded_rows_per_s"},
+                  "flat_distributed");
+  EXPECT_EQ(r["flat_distributed"]["recorded_rows"], 4 * 301) << "four step tables";
+
+  expect_positive(
+      r["logger"],
+      {"steps_per_s_recording", "steps_per_s_not_recording", "recorded_rows", "samples_per_s"},
+      "logger");
+  EXPECT_TRUE(std::isfinite(r["logger"]["cost_fraction"].get<double>()));
+  expect_positive(r["startup"], {"to_first_step_s", "one_step_run_s"}, "startup");
+  EXPECT_LT(r["startup"]["to_first_step_s"].get<double>(),
+            r["startup"]["one_step_run_s"].get<double>());
+
+  ASSERT_EQ(r["participants"].size(), 1u);
+  EXPECT_EQ(r["participants"][0]["participants"], 2);
+  EXPECT_EQ(r["participants"][0]["steps"], 300);
+  expect_positive(r["participants"][0], {"steps_per_s", "step_median_us", "step_p99_us"},
+                  "participants[0]");
+
+  ASSERT_EQ(r["fleet"].size(), 2u);
+  EXPECT_EQ(r["fleet"][0]["vehicles"], 1);
+  EXPECT_EQ(r["fleet"][1]["vehicles"], 10);
+  for (const Json& size : r["fleet"]) {
+    expect_positive(size, {"steps", "steps_per_s", "vehicle_steps_per_s", "step_median_us"},
+                    "fleet");
+    EXPECT_DOUBLE_EQ(size["vehicle_steps_per_s"].get<double>(),
+                     size["steps_per_s"].get<double>() * size["vehicles"].get<double>());
+  }
+
+  for (const char* service :
+       {"cosim-orchestrator", "cosim-logger", "cosim-motor", "cosim-terrain", "cosim-vehicle"}) {
+    ASSERT_TRUE(r["memory"].contains(service)) << service << " was not sampled";
+    expect_positive(r["memory"][service], {"peak_kb", "steady_kb"}, service);
+  }
+
+  // One target per figure the issue names, each with its ratio.
+  ASSERT_EQ(r["targets"].size(), 7u) << r["targets"].dump(1);
+  for (const Json& t : r["targets"]) {
+    expect_positive(t, {"target"}, t["name"].get<std::string>());
+    // A value may be 0 or below: recording may even look free on a noisy machine.
+    EXPECT_TRUE(std::isfinite(t["value"].get<double>())) << t["name"];
+    EXPECT_DOUBLE_EQ(t["ratio"].get<double>(),
+                     t["value"].get<double>() / t["target"].get<double>());
+    EXPECT_TRUE(t["met"].is_boolean());
+  }
+
+  std::ifstream md(dir + "/bench.md");
+  std::stringstream table;
+  table << md.rdbuf();
+  EXPECT_NE(table.str().find("| measurement | figure | target | ratio |"), std::string::npos);
+  EXPECT_NE(result.err.find("[bench] 10 vehicles 1/1"), std::string::npos) << result.err;
+}
+
+TEST(Bench, DistributionUsesNearestRankAndTheMiddleForTheMedian) {
+  std::vector<double> values;
+  for (int i = 100; i >= 1; --i) values.push_back(i);
+  const bench::Distribution d = bench::distribution(values);
+  EXPECT_EQ(d.count, 100u);
+  EXPECT_DOUBLE_EQ(d.median, 50.5);
+  EXPECT_DOUBLE_EQ(d.p99, 99.0);
+  EXPECT_DOUBLE_EQ(d.min, 1.0);
+  EXPECT_DOUBLE_EQ(d.max, 100.0);
+  EXPECT_DOUBLE_EQ(bench::median_of({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(bench::distribution({}).count, 0u);
+}
+
+}  // namespace
+}  // namespace cosim::testing
