@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -203,6 +204,9 @@ class Bench {
     } catch (const std::exception& e) {
       errors_.push_back(what + ": " + e.what());
       std::cerr << "[bench] " << what << " FAILED: " << e.what() << "\n";
+      // Its processes were killed: their Fast DDS shared memory would slow the next runs.
+      if (std::system("fastdds shm clean >/dev/null 2>&1") != 0)
+        std::cerr << "[bench] could not clean stale shared memory (fastdds shm clean)\n";
     }
   }
 
@@ -330,6 +334,10 @@ class Bench {
              std::to_string(run.steps_per_s * vehicles) + " vehicle-steps/s");
         Json j = step_json(run.steps, run.steps_per_s, run.step_us);
         j["vehicle_steps_per_s"] = run.steps_per_s * vehicles;
+        // The same models and ports without DDS: what the transport adds per vehicle.
+        const CosimRun local =
+            run_cosim(context_, f, "in-process", false, "fleet-inproc-" + std::to_string(vehicles));
+        j["in_process_vehicle_steps_per_s"] = local.steps_per_s * vehicles;
         runs.push_back(j);
       }
       Json size = {{"vehicles", vehicles}};

@@ -162,12 +162,14 @@ std::string markdown(const Json& r) {
   if (has(r, "fleet")) {
     md << "\nStep time against fleet size (flat 1 ms, distributed, logger "
        << (r["config"]["fleet_logger"].get<bool>() ? "on" : "off") << "):\n\n"
-       << "| vehicles | steps | steps/s | vehicle-steps/s | step median [µs] | step p99 [µs] |\n"
-          "|---|---|---|---|---|---|\n";
+       << "| vehicles | steps | steps/s | vehicle-steps/s | step median [µs] | step p99 [µs] | "
+          "in-process vehicle-steps/s |\n"
+          "|---|---|---|---|---|---|---|\n";
     for (const Json& f : r["fleet"]) {
       md << "| " << f["vehicles"] << " | " << f["steps"] << " | " << number(f["steps_per_s"])
          << " | " << number(f["vehicle_steps_per_s"]) << " | " << number(f["step_median_us"])
-         << " | " << number(f["step_p99_us"]) << " |\n";
+         << " | " << number(f["step_p99_us"]) << " | "
+         << number(f["in_process_vehicle_steps_per_s"]) << " |\n";
     }
   }
   if (has(r, "memory")) {

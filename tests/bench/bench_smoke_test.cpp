@@ -68,7 +68,9 @@ TEST(Bench, Smoke) {
   EXPECT_EQ(r["fleet"][0]["vehicles"], 1);
   EXPECT_EQ(r["fleet"][1]["vehicles"], 10);
   for (const Json& size : r["fleet"]) {
-    expect_positive(size, {"steps", "steps_per_s", "vehicle_steps_per_s", "step_median_us"},
+    expect_positive(size,
+                    {"steps", "steps_per_s", "vehicle_steps_per_s", "step_median_us",
+                     "in_process_vehicle_steps_per_s"},
                     "fleet");
     EXPECT_DOUBLE_EQ(size["vehicle_steps_per_s"].get<double>(),
                      size["steps_per_s"].get<double>() * size["vehicles"].get<double>());
