@@ -66,8 +66,9 @@ void MemorySampler::sample() {
     const long hwm = status_kb(status, "VmHWM");
     if (rss >= 0 && hwm >= 0) {
       Track& track = tracks_[pid];
-      // Read each time: right after fork the child still runs the parent's program.
-      track.name = program_name(pid);
+      // Right after fork the child still runs the parent's program: start over at exec.
+      const std::string name = program_name(pid);
+      if (name != track.name) track = Track{name, 0, {}};
       track.peak_kb = std::max(track.peak_kb, hwm);
       track.rss_kb.push_back(rss);
     }
