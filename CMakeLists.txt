@@ -18,6 +18,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # DDS-Security checks (Fast DDS uses it too)
+find_package(tinyxml2 REQUIRED)  # governance and permissions documents
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # Warnings for the project's own code only; generated code is built apart.

@@ -19,6 +19,8 @@ add_library(cosim_dds STATIC
   src/host.cpp
   src/service_main.cpp
   src/discovery.cpp
+  src/security.cpp
 )
 target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
+target_link_libraries(cosim_dds PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
 target_compile_options(cosim_dds PRIVATE ${COSIM_WARNINGS})

@@ -334,10 +334,12 @@ class Section {
 // ---------------------------------------------------------------------------------------
 // Keys of each section.
 
-const std::vector<std::string> kTopKeys{
-    "scenario", "description", "vehicles", "drivetrain", "motor",    "vehicle",   "terrain",
-    "logger",   "drive",       "end",      "analysis",   "timeouts", "reference", "faults"};
+const std::vector<std::string> kTopKeys{"scenario",  "description", "vehicles", "drivetrain",
+                                        "motor",     "vehicle",     "terrain",  "logger",
+                                        "drive",     "end",         "analysis", "timeouts",
+                                        "reference", "faults",      "security"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
+const std::vector<std::string> kSecurityKeys{"dir"};
 // Published values that the results table puts beside ours (keys of the table's rows).
 const std::vector<std::string> kReferenceKeys{"source",
                                               "top_speed_mps",
@@ -667,6 +669,22 @@ std::string read_name(const Section& top) {
   return name;
 }
 
+/// `security: {dir: PATH}`: the DDS-Security folder, relative to the scenario file. Its
+/// files are checked by the launcher, which knows the participants and the domain.
+SecurityConfig read_security(const Section& s) {
+  SecurityConfig security;
+  if (!s.has("dir")) s.fail("dir", "missing (the folder made by deploy/security/make-pki.sh)");
+  const std::filesystem::path given = s.get("dir").text();
+  if (given.empty()) s.fail("dir", "must not be empty");
+  const std::filesystem::path resolved =
+      given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
+  std::error_code error;
+  if (!std::filesystem::is_directory(resolved, error))
+    s.fail("dir", "no such folder: " + resolved.string());
+  security.dir = resolved.string();
+  return security;
+}
+
 // ---------------------------------------------------------------------------------------
 // Cross checks.
 
@@ -747,6 +765,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   sc.faults.abort_on_bad_sample =
       top.child("faults", kFaultKeys)
           .choice<bool>("bad_sample", true, {{"abort", true}, {"ignore", false}});
+  if (top.has("security")) sc.security = read_security(top.child("security", kSecurityKeys));
   const Section reference = top.child("reference", kReferenceKeys);
   for (const std::string& key : reference.present(kReferenceKeys)) {
     if (key == "source") {

@@ -19,6 +19,9 @@ int run_service(int argc, char** argv, const std::string& role,
   app.add_option("--realtime-factor", args.host.realtime_factor,
                  "pace against the wall clock (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--secure", args.secure_dir,
+                 "DDS-Security folder (deploy/security/make-pki.sh; default: the scenario's "
+                 "security.dir)");
   if (wants_db) app.add_option("--db", args.db_path, "recording to write")->required();
   try {
     app.parse(argc, argv);
@@ -27,7 +30,14 @@ int run_service(int argc, char** argv, const std::string& role,
   }
   return run_reporting_errors([&] {
     const Scenario scenario = load_scenario(args.scenario_path);
-    setup_logging(role, name_of(scenario), args.log_level);
+    const std::string name = name_of(scenario);
+    setup_logging(role, name, args.log_level);
+    const SecurityConfig security =
+        args.secure_dir.empty() ? scenario.security : SecurityConfig{args.secure_dir};
+    if (security.enabled()) {
+      validate_identity(security, name, role, args.host.domain_id);
+      use_security_for_process(security, name);
+    }
     install_interrupt_handlers();
     return body(scenario, args);
   });

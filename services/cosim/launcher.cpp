@@ -168,15 +168,35 @@ std::vector<std::string> exec_words(const std::string& command,
 
 }  // namespace
 
+void check_security_identities(const Scenario& scenario, int domain_id) {
+  if (!scenario.security.enabled()) return;
+  std::vector<std::pair<std::string, std::string>> identities{{"orchestrator", "orchestrator"},
+                                                              {"cosim-launcher", "launcher"}};
+  if (scenario.logger.enabled) identities.emplace_back(scenario.logger.name, "logger");
+  // Roles played by an exec: command or an external process bring their own identity.
+  const std::pair<const char*, const ParticipantConfig*> roles[] = {
+      {"motor", &scenario.motor}, {"terrain", &scenario.terrain}, {"vehicle", &scenario.vehicle}};
+  for (const auto& [role, config] : roles) {
+    if (config->implementation == Implementation::builtin ||
+        config->implementation == Implementation::replay)
+      identities.emplace_back(config->name, role);
+  }
+  for (const auto& [name, role] : identities)
+    validate_identity(scenario.security, name, role, domain_id);
+}
+
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
                     int domain_id) {
   const std::string run_id = options.run_id.empty() ? make_run_id(scenario) : options.run_id;
-  const std::vector<std::string> common{
-      "--scenario",        scenario.file,
-      "--domain",          std::to_string(domain_id),
-      "--run-id",          run_id,
-      "--log-level",       options.service_log_level,
-      "--realtime-factor", std::to_string(options.realtime_factor)};
+  std::vector<std::string> common{"--scenario",        scenario.file,
+                                  "--domain",          std::to_string(domain_id),
+                                  "--run-id",          run_id,
+                                  "--log-level",       options.service_log_level,
+                                  "--realtime-factor", std::to_string(options.realtime_factor)};
+  if (scenario.security.enabled()) {
+    common.push_back("--secure");
+    common.push_back(scenario.security.dir);
+  }
   std::vector<Child> children;
   auto start = [&](const std::string& role, const std::string& name,
                    std::vector<std::string> extra = {}) {
@@ -216,6 +236,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                     {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
                     {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
                     {"vehicles", vehicles},
+                    {"security_dir", scenario.security.dir},
                     {"bindir", service_binary(role).parent_path().string()}},
                    scenario.file);
     Child child;
@@ -242,6 +263,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   std::unique_ptr<DdsParticipant> watcher;
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
+    use_security_for_process(scenario.security, "cosim-launcher");
     watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher");
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
@@ -287,6 +309,14 @@ int run_scenarios(const RunOptions& options) {
   std::vector<Scenario> scenarios;
   for (const auto& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
   const int base_domain = options.domain_id >= 0 ? options.domain_id : 1 + getpid() % 200;
+  const auto domain_of = [&](std::size_t i) { return (base_domain + static_cast<int>(i)) % 233; };
+  // Every identity of every run is checked before the first process starts.
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    if (!options.secure_dir.empty()) scenarios[i].security.dir = options.secure_dir;
+    if (scenarios[i].security.enabled())
+      scenarios[i].security.dir = fs::absolute(scenarios[i].security.dir).string();
+    if (options.mode != "in-process") check_security_identities(scenarios[i], domain_of(i));
+  }
   int exit_code = kExitOk;
   for (std::size_t i = 0; i < scenarios.size() && exit_code == kExitOk; ++i) {
     const Scenario& scenario = scenarios[i];
@@ -302,8 +332,7 @@ int run_scenarios(const RunOptions& options) {
                      [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;
     } else {
-      exit_code =
-          run_distributed(scenario, db_path, options, (base_domain + static_cast<int>(i)) % 233);
+      exit_code = run_distributed(scenario, db_path, options, domain_of(i));
     }
     if (exit_code != kExitOk) {
       spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",

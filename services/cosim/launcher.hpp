@@ -17,12 +17,20 @@ struct RunOptions {
   std::string log_level = "info";
   std::string service_log_level = "warn";
   std::string run_id;  ///< "" : generated; external participants must be told it
+  std::string
+      secure_dir;  ///< `--secure DIR`: DDS-Security for every participant ("" : the scenario's)
 };
 
 /// Runs every scenario in turn; returns the exit code (host.hpp's ExitCode).
 int run_scenarios(const RunOptions& options);
 
-/// Runs one scenario as separate processes over DDS; returns the exit code.
+/// Runs one scenario as separate processes over DDS; returns the exit code. With
+/// `scenario.security` enabled, every participant (and the launcher's own) joins under
+/// DDS-Security; check_security_identities must have accepted the scenario.
+/// Checks the DDS-Security identity of every participant the launcher would start for
+/// `scenario` in `domain_id`, and its own (cosim-launcher); throws SecurityError.
+void check_security_identities(const Scenario& scenario, int domain_id);
+
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
                     int domain_id);
 

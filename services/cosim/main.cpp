@@ -11,6 +11,7 @@
 #include "cosim/logging.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/report.hpp"
+#include "cosim/security.hpp"
 #include "cosim/service_main.hpp"
 #include "cosim/version.hpp"
 
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
                       "identifier of the run, for external participants (default: generated)");
   run_cmd->add_option("--service-log-level", run.service_log_level,
                       std::string("log level of the participant processes: ") + kLogLevels);
+  run_cmd->add_option("--secure", run.secure_dir,
+                      "run every participant under DDS-Security with the identities in DIR "
+                      "(deploy/security/make-pki.sh; default: the scenario's security.dir)");
 
   std::string info_db;
   CLI::App* info_cmd = app.add_subcommand("info", "describe a recording (run.db)");
@@ -121,6 +125,21 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
       ->check(CLI::NonNegativeNumber);
 
+  // Joining a secure domain from the command line: an identity of the security folder.
+  SecurityConfig live_security;
+  std::string live_identity = "cosim-cli";
+  for (CLI::App* cmd : {topics_cmd, participants_cmd, echo_cmd}) {
+    cmd->add_option("--secure", live_security.dir,
+                    "join under DDS-Security with an identity of DIR (make-pki.sh)");
+    cmd->add_option("--identity", live_identity, "the identity in DIR (default cosim-cli)");
+  }
+  SecurityConfig replay_security;
+  std::string replay_identity = "cosim-replay";
+  replay_cmd->add_option("--secure", replay_security.dir,
+                         "join under DDS-Security with an identity of DIR (make-pki.sh)");
+  replay_cmd->add_option("--identity", replay_identity,
+                         "the identity in DIR (default cosim-replay)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -131,6 +150,16 @@ int main(int argc, char** argv) {
     install_interrupt_handlers();
     if (*info_cmd) return print_recording_info(info_db);
     if (*export_cmd) return export_topic(export_options);
+    // Checked first, so a bad identity is one line (exit 2) before any participant exists.
+    const auto secure = [](const SecurityConfig& security, const std::string& identity,
+                           int domain) {
+      if (!security.enabled()) return;
+      validate_identity(security, identity, "", domain);
+      use_security_for_process(security, identity);
+    };
+    if (*replay_cmd) secure(replay_security, replay_identity, replay_options.domain_id);
+    if (*topics_cmd || *participants_cmd || *echo_cmd)
+      secure(live_security, live_identity, live_domain);
     if (*replay_cmd) return replay_to_domain(replay_options);
     if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
     if (*report_cmd) return write_report(report_dirs, report_out_file);

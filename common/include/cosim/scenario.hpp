@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/security.hpp"
 #include "cosim/sim_time.hpp"
 #include "logger/logger_config.hpp"
 #include "motor/motor_config.hpp"
@@ -76,6 +77,8 @@ struct Scenario {
   std::string reference_source;
   SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
   SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
+  /// `security.dir`: run every participant under DDS-Security (docs/security.md).
+  SecurityConfig security;
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.
