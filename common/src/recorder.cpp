@@ -90,6 +90,9 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
     sqlite3_close(db_);
     throw RecorderError(message);
   }
+  // Someone reading the new file (`cosim info`, a test watching the run) may hold a lock
+  // for a moment: wait for it rather than fail.
+  sqlite3_busy_timeout(db_, 5000);
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=NORMAL");
   exec("BEGIN");

@@ -21,6 +21,7 @@
 #include "cosim/host.hpp"
 #include "cosim/in_process.hpp"
 #include "cosim/progress.hpp"
+#include "cosim/recording.hpp"
 #include "cosim/results.hpp"
 
 namespace cosim {
@@ -131,6 +132,25 @@ void clean_shared_memory_after(const std::vector<Child>& children) {
     spdlog::warn("could not clean stale shared memory (`fastdds shm clean` failed)");
   }
 }
+
+/// Whether the recording at `db_path` holds at least one step.
+bool recorded_a_step(const std::string& db_path) {
+  std::error_code ec;
+  if (!fs::exists(db_path, ec)) return false;
+  try {
+    return Recording(db_path).stats(TopicTraits<VehicleState>::topic).rows > 0;
+  } catch (const RecordingError&) {
+    return false;
+  }
+}
+
+/// How often a secured run whose admission failed is started again. Fast DDS 2.9 now and
+/// then never completes the DDS-Security handshake of one pair of participants (measured on
+/// a loaded 2-core machine: about one run in six; the pair waits forever, with any
+/// transport, whether the services start together or one after another). The orchestrator
+/// then ends the run at its join timeout before any step, and starting the run afresh, with
+/// new participants, works.
+constexpr int kSecureRunAttempts = 3;
 
 std::string make_run_id(const Scenario& scenario) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
@@ -332,7 +352,16 @@ int run_scenarios(const RunOptions& options) {
                      [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;
     } else {
-      exit_code = run_distributed(scenario, db_path, options, domain_of(i));
+      for (int attempt = 1;; ++attempt) {
+        exit_code = run_distributed(scenario, db_path, options, domain_of(i));
+        if (exit_code != kExitTimeout || !scenario.security.enabled() ||
+            attempt == kSecureRunAttempts || recorded_a_step(db_path))
+          break;
+        spdlog::warn(
+            "{}: the secured participants did not all authenticate each other (a Fast DDS 2.9 "
+            "handshake that never completes); starting the run again ({} of {})",
+            scenario.name, attempt + 1, kSecureRunAttempts);
+      }
     }
     if (exit_code != kExitOk) {
       spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",

@@ -11,6 +11,7 @@ add_executable(cosim_integration_tests
   plot_report_test.cpp
   qos_test.cpp
   live_test.cpp
+  security_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)

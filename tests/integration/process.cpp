@@ -62,9 +62,15 @@ BackgroundProcess start_process(const std::string& binary, const std::vector<std
   return p;
 }
 
+bool BackgroundProcess::running() {
+  if (!ended_ && waitpid(pid, &status_, WNOHANG) == pid) ended_ = true;
+  return !ended_;
+}
+
 ProcessResult BackgroundProcess::wait() {
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (!ended_) waitpid(pid, &status_, 0);
+  ended_ = true;
+  const int status = status_;
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result.err = slurp(err_path);

@@ -20,8 +20,14 @@ ProcessResult run_cosim(const std::vector<std::string>& args);
 struct BackgroundProcess {
   int pid = -1;
   std::string err_path;
+  /// Whether it is still running (reaps it once it has ended, without blocking).
+  bool running();
   /// Waits for it to end; returns its exit code and stderr.
   ProcessResult wait();
+
+ private:
+  bool ended_ = false;
+  int status_ = 0;
 };
 
 /// Starts `binary args...` without waiting (no shell).

@@ -123,6 +123,17 @@ TEST(Scenario, DefaultsApplyToAbsentKeys) {
   EXPECT_EQ(sc.step_timeout_ns, 10 * kNanosPerSecond);
   EXPECT_EQ(sc.join_timeout_ns, 10 * kNanosPerSecond);
   EXPECT_EQ(sc.motor.armature_inductance_h, 0.0);  // quasi-static: no electrical part
+  EXPECT_FALSE(sc.security.enabled());
+}
+
+TEST(Scenario, SecurityFolderIsTakenRelativeToTheScenarioFile) {
+  const std::string file = source_path("configs/paper/scenario.yaml");
+  const Scenario sc = parse_scenario(minimal("security: { dir: ../qos }\n"), file);
+  ASSERT_TRUE(sc.security.enabled());
+  EXPECT_TRUE(fs::equivalent(sc.security.dir, source_path("configs/qos")));
+  const Scenario absolute =
+      parse_scenario(minimal("security: { dir: " + source_path("configs") + " }\n"), file);
+  EXPECT_EQ(absolute.security.dir, source_path("configs"));
 }
 
 TEST(Scenario, WheelFormUsesEfficiency) {
