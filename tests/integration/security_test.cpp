@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -176,6 +179,35 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
     EXPECT_NE(std::string(e.what()).find("motor_state"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(motor.writer<TerrainState>(QosKind::step_data));
+}
+
+TEST(SecureParticipantProfile, TheXmlTemplateSetsExactlyTheBuiltInSecurityProperties) {
+  const std::string dir = fresh_dir("secure-profile");
+  std::string xml = read_text(source_path("configs/qos/secure_participant.xml"));
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"file://PKI/", "file://" + dir + "/"},
+        {"/NAME/", "/motor/"},
+        {"<name>NAME</name>", "<name>motor</name>"}}) {
+    for (auto at = xml.find(from); at != std::string::npos; at = xml.find(from, at + to.size()))
+      xml.replace(at, from.size(), to);
+  }
+  std::ofstream(dir + "/secure_participant.xml") << xml;
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(dir + "/secure_participant.xml"),
+            ReturnCode_t::RETCODE_OK);
+  eprosima::fastdds::dds::DomainParticipantQos from_xml;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("cosim_secure_participant", from_xml),
+            ReturnCode_t::RETCODE_OK);
+  eprosima::fastdds::dds::DomainParticipantQos built_in;
+  add_security_properties(built_in, {dir}, "motor");
+  std::map<std::string, std::string> expected, actual;
+  for (const auto& p : built_in.properties().properties())
+    if (p.name().rfind("dds.sec.", 0) == 0) expected[p.name()] = p.value();
+  for (const auto& p : from_xml.properties().properties())
+    if (p.name().rfind("dds.sec.", 0) == 0) actual[p.name()] = p.value();
+  EXPECT_EQ(actual.size(), 9u);
+  EXPECT_EQ(actual, expected);
+  EXPECT_EQ(from_xml.name().to_string(), "motor");
 }
 
 /// A PKI spoiled one way, and what the one-line error must say.
