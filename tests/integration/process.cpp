@@ -62,14 +62,14 @@ BackgroundProcess start_process(const std::string& binary, const std::vector<std
   return p;
 }
 
-bool BackgroundProcess::finished() {
-  if (!reaped_ && waitpid(pid, &status_, WNOHANG) == pid) reaped_ = true;
-  return reaped_;
+bool BackgroundProcess::running() {
+  if (!ended_ && waitpid(pid, &status_, WNOHANG) == pid) ended_ = true;
+  return !ended_;
 }
 
 ProcessResult BackgroundProcess::wait() {
-  if (!reaped_) waitpid(pid, &status_, 0);
-  reaped_ = true;
+  if (!ended_) waitpid(pid, &status_, 0);
+  ended_ = true;
   const int status = status_;
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -20,13 +20,13 @@ ProcessResult run_cosim(const std::vector<std::string>& args);
 struct BackgroundProcess {
   int pid = -1;
   std::string err_path;
+  /// Whether it is still running (reaps it once it has ended, without blocking).
+  bool running();
   /// Waits for it to end; returns its exit code and stderr.
   ProcessResult wait();
-  /// Whether it has ended (without waiting).
-  bool finished();
 
  private:
-  bool reaped_ = false;
+  bool ended_ = false;
   int status_ = 0;
 };
 

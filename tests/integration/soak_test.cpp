@@ -103,7 +103,7 @@ end: { max_time_s: 999.999, stop_when_at_rest: false }
   std::vector<Sample> samples;
   const auto interval = std::chrono::seconds(5);
   auto next = Clock::now() + interval;
-  while (!run.finished()) {
+  while (run.running()) {
     // Sampling at a fixed wall-clock interval is the measurement here, not a synchronisation.
     std::this_thread::sleep_until(next);
     next += interval;

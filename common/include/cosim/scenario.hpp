@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/security.hpp"
 #include "cosim/sim_time.hpp"
 #include "logger/logger_config.hpp"
 #include "motor/motor_config.hpp"
@@ -79,6 +80,8 @@ struct Scenario {
   /// DDS participant lease: a participant silent this long (dead, frozen, unreachable) is
   /// dropped by its peers, and the orchestrator ends the run naming it.
   SimTimeNs liveliness_ns = 600'000'000;
+  /// `security.dir`: run every participant under DDS-Security (docs/security.md).
+  SecurityConfig security;
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.
