@@ -377,9 +377,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1'000'000));
   app.add_option("--flat-seconds", o.flat_seconds, "simulated seconds of the flat runs (1 ms step)")
       ->check(CLI::Range(0.002, 3600.0));
-  app.add_option("--participants", o.participants, "federation sizes (processes)")
+  // At most 40: the hub reports the peers it matched in ParticipantStatus.matched (2048
+  // characters), 25 characters per spoke for each of its two endpoints.
+  app.add_option("--participants", o.participants, "federation sizes (processes, 2 to 40)")
       ->delimiter(',')
-      ->check(CLI::Range(2, 64));
+      ->check(CLI::Range(2, 40));
   app.add_option("--participant-steps", o.participant_steps, "steps of each federation run")
       ->check(CLI::Range(10L, 10'000'000L));
   app.add_option("--fleet", o.fleet, "fleet sizes (vehicles)")
