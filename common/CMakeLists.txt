@@ -19,6 +19,7 @@ add_library(cosim_dds STATIC
   src/host.cpp
   src/service_main.cpp
   src/discovery.cpp
+  src/network.cpp
 )
 target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
 target_compile_options(cosim_dds PRIVATE ${COSIM_WARNINGS})

@@ -13,12 +13,11 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <sstream>
 
 #include "controlPubSubTypes.h"
-#include "hex.hpp"
 #include "cosim/robust_type.hpp"
+#include "hex.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
@@ -121,10 +120,12 @@ struct DdsParticipant::TopicEntry {
   fdds::Topic* topic;
 };
 
-DdsParticipant::DdsParticipant(int domain_id, const std::string& name) {
+DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network)
+    : network_(network) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  apply_network(network_, qos);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
@@ -176,9 +177,10 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  writer_ =
-      owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind), listener_.get(),
-                                           fdds::StatusMask::publication_matched());
+  fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind);
+  apply_network(owner_.network_, qos);
+  writer_ = owner_.publisher_->create_datawriter(t, qos, listener_.get(),
+                                                 fdds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw DdsError("cannot create a writer on " + topic);
 }
 
@@ -224,8 +226,9 @@ ReaderBase::ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  reader_ = owner_.subscriber_->create_datareader(t, reader_qos(owner_.subscriber_, kind),
-                                                  listener_.get(),
+  fdds::DataReaderQos qos = reader_qos(owner_.subscriber_, kind);
+  apply_network(owner_.network_, qos);
+  reader_ = owner_.subscriber_->create_datareader(t, qos, listener_.get(),
                                                   fdds::StatusMask::subscription_matched());
   if (reader_ == nullptr) throw DdsError("cannot create a reader on " + topic);
   reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
@@ -258,7 +261,6 @@ std::string SampleOrigin::writer() const {
   }
   return out.str();
 }
-
 
 namespace {
 

@@ -1,7 +1,5 @@
 #include "cosim/discovery.hpp"
 
-#include "hex.hpp"
-
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
@@ -17,6 +15,7 @@
 #include <tuple>
 
 #include "cosim/dds.hpp"
+#include "hex.hpp"
 
 namespace cosim {
 namespace {
@@ -146,10 +145,12 @@ namespace {
 
 /// A participant without endpoints, with the project's default participant QoS.
 fdds::DomainParticipant* create_bare_participant(int domain, const std::string& name,
+                                                 const NetworkConfig& network,
                                                  fdds::DomainParticipantListener* listener) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  apply_network(network, qos);
   fdds::DomainParticipant* participant = factory->create_participant(
       static_cast<fdds::DomainId_t>(domain), qos, listener,
       listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none());
@@ -172,9 +173,9 @@ struct DiscoveryNudge::Impl {
   ~Impl() { delete_bare_participant(participant); }
 };
 
-DiscoveryNudge::DiscoveryNudge(int domain, const std::string& name)
+DiscoveryNudge::DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network)
     : impl_(std::make_unique<Impl>()) {
-  impl_->participant = create_bare_participant(domain, name, nullptr);
+  impl_->participant = create_bare_participant(domain, name, network, nullptr);
 }
 
 DiscoveryNudge::~DiscoveryNudge() = default;
@@ -196,11 +197,11 @@ struct DomainObserver::Impl {
   }
 };
 
-DomainObserver::DomainObserver(int domain, const std::string& name)
+DomainObserver::DomainObserver(int domain, const std::string& name, const NetworkConfig& network)
     : impl_(std::make_unique<Impl>()) {
-  impl_->participant = create_bare_participant(domain, name, &impl_->listener);
+  impl_->participant = create_bare_participant(domain, name, network, &impl_->listener);
   impl_->own_prefix = prefix_text(impl_->participant->guid().guidPrefix);
-  impl_->nudge = std::make_unique<DiscoveryNudge>(domain, name + "/nudge");
+  impl_->nudge = std::make_unique<DiscoveryNudge>(domain, name + "/nudge", network);
   impl_->nudge_prefix = impl_->nudge->guid_prefix();
 }
 

@@ -6,6 +6,7 @@
 // file, the dotted key and, where yaml-cpp knows it, the line.
 #include "cosim/scenario.hpp"
 
+#include <arpa/inet.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -335,8 +336,9 @@ class Section {
 // Keys of each section.
 
 const std::vector<std::string> kTopKeys{
-    "scenario", "description", "vehicles", "drivetrain", "motor",    "vehicle",   "terrain",
-    "logger",   "drive",       "end",      "analysis",   "timeouts", "reference", "faults"};
+    "scenario",  "description", "vehicles", "drivetrain", "motor",       "vehicle",
+    "terrain",   "logger",      "drive",    "end",        "analysis",    "timeouts",
+    "reference", "faults",      "network",  "hosts",      "orchestrator"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 // Published values that the results table puts beside ours (keys of the table's rows).
 const std::vector<std::string> kReferenceKeys{"source",
@@ -351,7 +353,11 @@ const std::vector<std::string> kReferenceKeys{"source",
                                               "tractive_force_n",
                                               "rolling_resistance_n",
                                               "grade_resistance_n"};
-const std::vector<std::string> kIdentityKeys{"implementation", "name"};
+const std::vector<std::string> kIdentityKeys{"implementation", "name", "host"};
+const std::vector<std::string> kNetworkKeys{"transport",           "discovery", "discovery_server",
+                                            "discovery_server_id", "peers",     "interfaces"};
+const std::vector<std::string> kHostKeys{"launch"};
+const std::vector<std::string> kOrchestratorKeys{"host"};
 const std::vector<std::pair<std::string, double>> kPeriodUnits{
     {"period_ns", 1.0}, {"period_us", 1e3}, {"period_ms", 1e6}, {"period_s", 1e9}};
 const std::vector<std::string> kPeriodKeys{"period_ns", "period_us", "period_ms", "period_s"};
@@ -668,6 +674,125 @@ std::string read_name(const Section& top) {
 }
 
 // ---------------------------------------------------------------------------------------
+// Network and hosts (docs/multi-host.md).
+
+/// A dotted IPv4 address.
+std::string ipv4_address(const Value& v) {
+  const std::string text = v.text();
+  in_addr parsed{};
+  if (inet_pton(AF_INET, text.c_str(), &parsed) != 1)
+    v.fail("expected an IPv4 address such as 192.168.1.10, got " + ticked(text));
+  return text;
+}
+
+/// A non-empty list of distinct IPv4 addresses.
+std::vector<std::string> read_addresses(const Section& s, const std::string& key) {
+  std::vector<std::string> out;
+  for (const Value& item : s.items(key)) {
+    const std::string address = ipv4_address(item);
+    if (std::find(out.begin(), out.end(), address) != out.end())
+      item.fail("duplicate address " + ticked(address));
+    out.push_back(address);
+  }
+  return out;
+}
+
+/// `discovery_server: "IP:PORT"`.
+void read_discovery_server(const Value& v, NetworkConfig& n) {
+  const std::string text = v.text();
+  const auto colon = text.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : text.substr(colon + 1);
+  const bool digits =
+      !port.empty() && port.size() <= 5 &&
+      std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535)
+    v.fail(
+        "expected \"IP:PORT\" (an IPv4 address and a port 1..65535, as given to "
+        "fast-discovery-server -l IP -p PORT), got " +
+        ticked(text));
+  n.discovery_server_address =
+      ipv4_address(Value(v.file(), YAML::Node(text.substr(0, colon)), v.path(), v.line()));
+  n.discovery_server_port = static_cast<std::uint16_t>(std::stoi(port));
+}
+
+NetworkConfig read_network(const Section& s) {
+  NetworkConfig n;
+  n.transport = s.choice<TransportKind>(
+      "transport", n.transport, {{"default", TransportKind::builtin}, {"udp", TransportKind::udp}});
+  const DiscoveryKind implied = s.has("discovery_server") ? DiscoveryKind::server
+                                : s.has("peers")          ? DiscoveryKind::unicast
+                                                          : DiscoveryKind::multicast;
+  n.discovery = s.choice<DiscoveryKind>("discovery", implied,
+                                        {{"multicast", DiscoveryKind::multicast},
+                                         {"server", DiscoveryKind::server},
+                                         {"unicast", DiscoveryKind::unicast}});
+  const std::string chosen = "(" + ticked(s.path("discovery")) + " is " +
+                             (n.discovery == DiscoveryKind::server    ? "server"
+                              : n.discovery == DiscoveryKind::unicast ? "unicast"
+                                                                      : "multicast") +
+                             ")";
+  if (n.discovery != DiscoveryKind::server)
+    forbid(s, {"discovery_server", "discovery_server_id"},
+           "only used with discovery: server " + chosen);
+  if (n.discovery != DiscoveryKind::unicast)
+    forbid(s, {"peers"}, "only used with discovery: unicast " + chosen);
+  if (n.discovery == DiscoveryKind::server && !s.has("discovery_server"))
+    s.fail("discovery", "`server` needs " + ticked(s.path("discovery_server")) + ": \"IP:PORT\"");
+  if (n.discovery == DiscoveryKind::unicast && !s.has("peers"))
+    s.fail("discovery", "`unicast` needs " + ticked(s.path("peers")) + ": [IP, ...]");
+  if (s.has("discovery_server")) read_discovery_server(s.get("discovery_server"), n);
+  if (s.has("discovery_server_id")) {
+    const double id = s.get("discovery_server_id").number(Range{0.0, true, 255.0, true});
+    if (id != std::floor(id))
+      s.fail("discovery_server_id", "must be a whole number, got " + show(id));
+    n.discovery_server_id = static_cast<int>(id);
+  }
+  if (s.has("peers")) n.peers = read_addresses(s, "peers");
+  if (s.has("interfaces")) n.interfaces = read_addresses(s, "interfaces");
+  return n;
+}
+
+/// `hosts:` a map from host name to `{launch: "command prefix"}`.
+std::map<std::string, HostConfig> read_hosts(const Section& top) {
+  std::map<std::string, HostConfig> hosts;
+  if (!top.has("hosts")) return hosts;
+  const Value& all = top.get("hosts");
+  if (all.node().IsNull()) return hosts;
+  if (!all.node().IsMap())
+    all.fail("expected a map of host names to {launch: \"command prefix\"}, got " +
+             kind_of(all.node()));
+  for (const auto& item : all.node()) {
+    const Value key(top.file(), item.first, all.path(), line_of(item.first));
+    HostConfig host;
+    host.name = key.identifier(63);
+    const Section entry(
+        Value(top.file(), item.second, all.path() + "." + host.name, line_of(item.second)),
+        kHostKeys);
+    host.launch = entry.text("launch", "");
+    hosts[host.name] = host;
+  }
+  return hosts;
+}
+
+/// A role's `host:`: one of `hosts:`, for a process the launcher starts.
+std::string read_host(const Section& s, const std::map<std::string, HostConfig>& hosts,
+                      Implementation implementation) {
+  if (!s.has("host")) return {};
+  const Value& v = s.get("host");
+  const std::string name = v.text();
+  if (implementation == Implementation::external)
+    v.fail("not for an external participant (whoever starts it decides where it runs)");
+  if (hosts.count(name) == 0) {
+    std::vector<std::string> names;
+    for (const auto& entry : hosts) names.push_back(entry.first);
+    v.fail("no host " + ticked(name) + " in `hosts:`" +
+           (names.empty() ? std::string(" (there is no `hosts:` section)")
+                          : " (known: " + join(names) + ")" + suggestion(name, names)));
+  }
+  return name;
+}
+
+// ---------------------------------------------------------------------------------------
 // Cross checks.
 
 [[noreturn]] void fail_at(const std::string& file, const Where& at, const std::string& problem) {
@@ -729,12 +854,23 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top);
   sc.drivetrain = read_drivetrain(top.child("drivetrain", kDrivetrainKeys));
   sc.drive = read_drive(top.child("drive", kDriveKeys));
+  sc.network = read_network(top.child("network", kNetworkKeys));
+  sc.hosts = read_hosts(top);
+  sc.orchestrator_host =
+      read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;
-  sc.motor = read_motor(top.child("motor", kMotorKeys), sc.drivetrain, sc.drive.supply_voltage_v,
-                        participants);
-  sc.vehicle = read_vehicle(top.child("vehicle", kVehicleKeys), participants);
-  sc.terrain = read_terrain(top.child("terrain", kTerrainKeys), participants);
-  sc.logger = read_logger(top.child("logger", kLoggerKeys), participants);
+  const Section motor = top.child("motor", kMotorKeys);
+  sc.motor = read_motor(motor, sc.drivetrain, sc.drive.supply_voltage_v, participants);
+  sc.motor.host = read_host(motor, sc.hosts, sc.motor.implementation);
+  const Section vehicle = top.child("vehicle", kVehicleKeys);
+  sc.vehicle = read_vehicle(vehicle, participants);
+  sc.vehicle.host = read_host(vehicle, sc.hosts, sc.vehicle.implementation);
+  const Section terrain = top.child("terrain", kTerrainKeys);
+  sc.terrain = read_terrain(terrain, participants);
+  sc.terrain.host = read_host(terrain, sc.hosts, sc.terrain.implementation);
+  const Section logger = top.child("logger", kLoggerKeys);
+  sc.logger = read_logger(logger, participants);
+  sc.logger.host = read_host(logger, sc.hosts, sc.logger.implementation);
   const SimTimeNs largest_period_ns = check_periods(file, participants);
   check_names(file, participants);
   sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);

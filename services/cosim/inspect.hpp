@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "cosim/network.hpp"
+
 namespace cosim {
 
 /// Prints the scenario, time span, step count and, per topic, type, samples, first/last
@@ -28,6 +30,7 @@ struct ReplayOptions {
   int domain_id = 0;
   double realtime_factor = 0.0;     ///< 0: as fast as the readers take them
   double wait_for_readers_s = 5.0;  ///< how long to wait for a reader of each topic
+  NetworkConfig network;            ///< transports and discovery (a scenario's `network:`)
 };
 
 /// Publishes recorded samples into a live DDS domain, in sim-time order.

@@ -32,20 +32,34 @@ using Clock = std::chrono::steady_clock;
 struct Child {
   std::string role;
   std::string name;
+  std::string host;  ///< "" on the launcher's machine
   pid_t pid = -1;
   bool running = true;
   int exit_code = 0;
   std::string how;  ///< "exited with code N" / "killed by signal N"
 };
 
+/// "motor (role motor)", or "motor (role motor, host h2)" on another host; `more` is added
+/// inside the parentheses.
+std::string who(const Child& child, const std::string& more = "") {
+  return child.name + " (role " + child.role + (child.host.empty() ? "" : ", host " + child.host) +
+         more + ")";
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& word : words) out += (out.empty() ? "" : " ") + word;
+  return out;
+}
+
 fs::path service_binary(const std::string& role) {
   return fs::read_symlink("/proc/self/exe").parent_path() / ("cosim-" + role);
 }
 
-pid_t spawn(const fs::path& binary, const std::vector<std::string>& args) {
+/// Starts `words` (a program and its arguments, the program looked up in PATH).
+pid_t spawn(const std::vector<std::string>& words) {
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(binary.c_str()));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& word : words) argv.push_back(const_cast<char*>(word.c_str()));
   argv.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
@@ -54,7 +68,7 @@ pid_t spawn(const fs::path& binary, const std::vector<std::string>& args) {
     // The child dies with the launcher, so a killed launcher leaves no process behind.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);
-    execvp(binary.c_str(), argv.data());
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   return pid;
@@ -100,8 +114,7 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
   for (Child& c : children) {
     if (c.running) {
-      spdlog::warn("{} (role {}) did not stop within {} ms of SIGTERM; killing it", c.name, c.role,
-                   grace.count());
+      spdlog::warn("{} did not stop within {} ms of SIGTERM; killing it", who(c), grace.count());
       kill(c.pid, SIGKILL);
       waitpid(c.pid, nullptr, 0);
       c.running = false;
@@ -139,6 +152,21 @@ std::string make_run_id(const Scenario& scenario) {
                         1000000000);
 }
 
+/// A command line split into words as a shell would (quotes, no command substitution).
+/// `key` names the scenario key it came from, for the error.
+std::vector<std::string> split_words(const std::string& text, const std::string& scenario_file,
+                                     const std::string& key) {
+  wordexp_t words{};
+  if (wordexp(text.c_str(), &words, WRDE_NOCMD | WRDE_UNDEF) != 0) {
+    throw std::invalid_argument(scenario_file + ": " + key +
+                                ": cannot split command line: " + text);
+  }
+  std::vector<std::string> out(words.we_wordv, words.we_wordv + words.we_wordc);
+  wordfree(&words);
+  if (out.empty()) throw std::invalid_argument(scenario_file + ": " + key + ": empty command line");
+  return out;
+}
+
 /// The words of an `exec:` command line with its {placeholders} filled in. The program, if
 /// given as a relative path, is found beside the scenario file.
 std::vector<std::string> exec_words(const std::string& command,
@@ -153,18 +181,44 @@ std::vector<std::string> exec_words(const std::string& command,
       at += value.size();
     }
   }
-  wordexp_t words{};
-  if (wordexp(text.c_str(), &words, WRDE_NOCMD | WRDE_UNDEF) != 0) {
-    throw std::invalid_argument(scenario_file + ": exec: cannot split command line: " + command);
-  }
-  std::vector<std::string> out(words.we_wordv, words.we_wordv + words.we_wordc);
-  wordfree(&words);
-  if (out.empty()) throw std::invalid_argument(scenario_file + ": exec: empty command line");
+  std::vector<std::string> out = split_words(text, scenario_file, "exec");
   if (out[0].find('/') != std::string::npos && fs::path(out[0]).is_relative()) {
     out[0] = (fs::path(scenario_file).parent_path() / out[0]).string();
   }
   return out;
 }
+
+/// `word` quoted for a POSIX shell.
+std::string shell_quoted(const std::string& word) {
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// The command that runs `command` on `host` (docs/multi-host.md): the host's launch prefix
+/// followed by the command's words, or with its `{command}` word replaced by the whole command
+/// line shell-quoted as one word (for `ssh`, which hands a remote shell one string).
+std::vector<std::string> on_host(const Scenario& scenario, const std::string& host,
+                                 const std::vector<std::string>& command) {
+  if (host.empty() || scenario.hosts.at(host).launch.empty()) return command;
+  const std::vector<std::string> prefix =
+      split_words(scenario.hosts.at(host).launch, scenario.file, "hosts." + host + ".launch");
+  std::string quoted;
+  for (const auto& word : command) quoted += (quoted.empty() ? "" : " ") + shell_quoted(word);
+  std::vector<std::string> out;
+  bool placed = false;
+  for (const auto& word : prefix) {
+    if (word == "{command}") {
+      out.push_back(quoted);
+      placed = true;
+    } else {
+      out.push_back(word);
+    }
+  }
+  if (!placed) out.insert(out.end(), command.begin(), command.end());
+  return out;
+}
+
 
 }  // namespace
 
@@ -178,18 +232,26 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       "--log-level",       options.service_log_level,
       "--realtime-factor", std::to_string(options.realtime_factor)};
   std::vector<Child> children;
-  auto start = [&](const std::string& role, const std::string& name,
-                   std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = common;
-    args.insert(args.end(), extra.begin(), extra.end());
-    const fs::path binary = service_binary(role);
-    if (!fs::exists(binary)) throw std::runtime_error("missing service binary " + binary.string());
+  // Starts `command` for a role on its host, supervised.
+  auto launch = [&](const std::string& role, const std::string& name, const std::string& host,
+                    const std::vector<std::string>& command) {
     Child child;
     child.role = role;
     child.name = name;
-    child.pid = spawn(binary, args);
+    child.host = host;
+    const std::vector<std::string> words = on_host(scenario, host, command);
+    child.pid = spawn(words);
     children.push_back(child);
-    spdlog::debug("started {} ({}) as pid {}", name, role, children.back().pid);
+    spdlog::debug("started {} as pid {}: {}", who(child), child.pid, joined(words));
+  };
+  auto start = [&](const std::string& role, const std::string& name, const std::string& host,
+                   std::vector<std::string> extra = {}) {
+    const fs::path binary = service_binary(role);
+    if (!fs::exists(binary)) throw std::runtime_error("missing service binary " + binary.string());
+    std::vector<std::string> command{binary.string()};
+    command.insert(command.end(), common.begin(), common.end());
+    command.insert(command.end(), extra.begin(), extra.end());
+    launch(role, name, host, command);
   };
   std::string vehicles;
   for (const auto& id : scenario.vehicle_ids) vehicles += (vehicles.empty() ? "" : ",") + id;
@@ -202,7 +264,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       return;
     }
     if (config.implementation != Implementation::exec) {
-      start(role, config.name);
+      start(role, config.name, config.host);
       return;
     }
     const std::vector<std::string> words =
@@ -218,17 +280,12 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                     {"vehicles", vehicles},
                     {"bindir", service_binary(role).parent_path().string()}},
                    scenario.file);
-    Child child;
-    child.role = role;
-    child.name = config.name;
-    child.pid = spawn(words[0], std::vector<std::string>(words.begin() + 1, words.end()));
-    children.push_back(child);
-    spdlog::debug("started {} ({}) as `{}`, pid {}", config.name, role, config.exec_command,
-                  child.pid);
+    launch(role, config.name, config.host, words);
   };
   try {
-    start("orchestrator", "orchestrator");
-    if (scenario.logger.enabled) start("logger", scenario.logger.name, {"--db", db_path});
+    start("orchestrator", "orchestrator", scenario.orchestrator_host);
+    if (scenario.logger.enabled)
+      start("logger", scenario.logger.name, scenario.logger.host, {"--db", db_path});
     start_role("motor", scenario.motor, scenario.motor.period_ns);
     start_role("terrain", scenario.terrain, scenario.terrain.period_ns);
     start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
@@ -242,7 +299,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   std::unique_ptr<DdsParticipant> watcher;
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
-    watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher");
+    watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher", scenario.network);
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
   while (any_running(children)) {
@@ -271,7 +328,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     }
     if (failed != nullptr) {
       progress.finish();
-      spdlog::error("participant {} (role {}, pid {}) {}", failed->name, failed->role, failed->pid,
+      spdlog::error("participant {} {}", who(*failed, ", pid " + std::to_string(failed->pid)),
                     failed->how);
       const int code = failed->exit_code == kExitUsage ? kExitFailed : failed->exit_code;
       stop_all(children, std::chrono::milliseconds(2000));

@@ -285,10 +285,10 @@ const std::vector<std::string>& echo_topics() {
   return topics;
 }
 
-int list_topics(int domain, double seconds) {
+int list_topics(int domain, double seconds, const NetworkConfig& network) {
   return guarded([&] {
     check_seconds("topics", seconds);
-    const DomainObserver observer(domain, "cosim-topics");
+    const DomainObserver observer(domain, "cosim-topics", network);
     const Deadline deadline(seconds);
     while (!deadline.over()) observer.wait_for_change(deadline.slice());
     print_topics(std::cout, domain, observer.participants(), observer.endpoints());
@@ -296,11 +296,12 @@ int list_topics(int domain, double seconds) {
   });
 }
 
-int list_participants(int domain, double seconds, const std::string& run_id) {
+int list_participants(int domain, double seconds, const std::string& run_id,
+                      const NetworkConfig& network) {
   return guarded([&] {
     check_seconds("participants", seconds);
-    DdsParticipant dds(domain, "cosim-participants");
-    const DiscoveryNudge nudge(domain, "cosim-participants/nudge");  // see discovery.hpp
+    DdsParticipant dds(domain, "cosim-participants", network);
+    const DiscoveryNudge nudge(domain, "cosim-participants/nudge", network);  // see discovery.hpp
     auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     WaitSet waitset;
     waitset.attach(*reader);
@@ -318,7 +319,8 @@ int list_participants(int domain, double seconds, const std::string& run_id) {
   });
 }
 
-int echo_topic(const std::string& topic, int domain, long long count, double seconds) {
+int echo_topic(const std::string& topic, int domain, long long count, double seconds,
+               const NetworkConfig& network) {
   return guarded([&] {
     const auto& known = echo_topics();
     if (std::find(known.begin(), known.end(), topic) == known.end()) {
@@ -327,8 +329,8 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     check_seconds("echo", seconds);
-    DdsParticipant dds(domain, "cosim-echo");
-    const DiscoveryNudge nudge(domain, "cosim-echo/nudge");  // see discovery.hpp
+    DdsParticipant dds(domain, "cosim-echo", network);
+    const DiscoveryNudge nudge(domain, "cosim-echo/nudge", network);  // see discovery.hpp
     return echo_known_topic(topic, dds, count, seconds);
   });
 }

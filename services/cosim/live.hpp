@@ -7,24 +7,29 @@
 #include <string>
 #include <vector>
 
+#include "cosim/network.hpp"
+
 namespace cosim {
 
 /// The topics `echo_topic` knows: the step topics, then participant_status and run_control.
 const std::vector<std::string>& echo_topics();
 
 /// Watches discovery in `domain` for `seconds`, then prints a table: topic, type, writers
-/// and readers (count and participant names), sorted by topic.
-int list_topics(int domain, double seconds);
+/// and readers (count and participant names), sorted by topic. Every command here joins
+/// with the transports and discovery of `network` (a scenario's `network:` section).
+int list_topics(int domain, double seconds, const NetworkConfig& network = {});
 
 /// Reads participant_status in `domain` for `seconds` (its last state per participant
 /// arrives on joining), then prints one line per participant, sorted by run and name:
 /// run id, name, role, state, period, last step and sim time completed, what it waits for.
 /// With a non-empty `run_id`, only that run's participants.
-int list_participants(int domain, double seconds, const std::string& run_id);
+int list_participants(int domain, double seconds, const std::string& run_id,
+                      const NetworkConfig& network = {});
 
 /// Prints each sample of `topic` in `domain` as one JSON line as it arrives (step topics:
 /// the recording's columns in IDL order), until `count` samples (0: no limit) or `seconds`
 /// have passed. An unknown topic is one line naming the known ones and exit code 2.
-int echo_topic(const std::string& topic, int domain, long long count, double seconds);
+int echo_topic(const std::string& topic, int domain, long long count, double seconds,
+               const NetworkConfig& network = {});
 
 }  // namespace cosim

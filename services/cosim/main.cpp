@@ -121,6 +121,13 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
       ->check(CLI::NonNegativeNumber);
 
+  // The live commands join a domain as the scenario's participants do (`network:`).
+  std::string network_scenario;
+  for (CLI::App* live : {replay_cmd, topics_cmd, participants_cmd, echo_cmd}) {
+    live->add_option("--network-of", network_scenario,
+                     "scenario whose network: section (transports, discovery) to join with");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,14 +136,19 @@ int main(int argc, char** argv) {
   return run_reporting_errors([&] {
     setup_logging("cosim", "launcher", run.log_level);
     install_interrupt_handlers();
+    const NetworkConfig network =
+        network_scenario.empty() ? NetworkConfig{} : load_scenario(network_scenario).network;
+    replay_options.network = network;
     if (*info_cmd) return print_recording_info(info_db);
     if (*export_cmd) return export_topic(export_options);
     if (*replay_cmd) return replay_to_domain(replay_options);
     if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
     if (*report_cmd) return write_report(report_dirs, report_out_file);
-    if (*topics_cmd) return list_topics(live_domain, live_seconds);
-    if (*participants_cmd) return list_participants(live_domain, live_seconds, live_run_id);
-    if (*echo_cmd) return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds);
+    if (*topics_cmd) return list_topics(live_domain, live_seconds, network);
+    if (*participants_cmd)
+      return list_participants(live_domain, live_seconds, live_run_id, network);
+    if (*echo_cmd)
+      return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds, network);
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });
 }

@@ -64,7 +64,7 @@ class LoggerService {
   LoggerService(const Scenario& scenario, const ServiceArgs& args)
       : scenario_(scenario),
         args_(args),
-        dds_(args.host.domain_id, scenario.logger.name),
+        dds_(args.host.domain_id, scenario.logger.name, scenario.network),
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed") {
     control_.attach(waitset_);

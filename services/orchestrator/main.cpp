@@ -19,9 +19,11 @@ using Clock = std::chrono::steady_clock;
 
 struct Expected {
   Expected() = default;
-  Expected(std::string role_name, bool stepped) : role(std::move(role_name)), steps(stepped) {}
+  Expected(std::string role_name, bool stepped, std::string host_name)
+      : role(std::move(role_name)), steps(stepped), host(std::move(host_name)) {}
   std::string role;
   bool steps = true;  ///< a stepped participant (not the logger)
+  std::string host;   ///< the scenario's `host:` for it ("" when not given)
   ParticipantState state = ParticipantState::joining;
   bool seen = false;
   SimTimeNs last_time_ns = -1;
@@ -37,14 +39,17 @@ struct Expected {
 class Orchestrator {
  public:
   Orchestrator(const Scenario& scenario, const ServiceArgs& args)
-      : scenario_(scenario), args_(args), dds_(args.host.domain_id, "orchestrator") {
+      : scenario_(scenario),
+        args_(args),
+        dds_(args.host.domain_id, "orchestrator", scenario.network) {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
-    expected_[scenario.motor.name] = Expected("motor", true);
-    expected_[scenario.vehicle.name] = Expected("vehicle", true);
-    expected_[scenario.terrain.name] = Expected("terrain", true);
-    if (scenario.logger.enabled) expected_[scenario.logger.name] = Expected("logger", false);
+    expected_[scenario.motor.name] = Expected("motor", true, scenario.motor.host);
+    expected_[scenario.vehicle.name] = Expected("vehicle", true, scenario.vehicle.host);
+    expected_[scenario.terrain.name] = Expected("terrain", true, scenario.terrain.host);
+    if (scenario.logger.enabled)
+      expected_[scenario.logger.name] = Expected("logger", false, scenario.logger.host);
   }
 
   int run() {
@@ -157,11 +162,12 @@ class Orchestrator {
         continue;
       }
       if (Clock::now() > deadline) {
-        const std::string why =
-            missing->second.seen ? "joined but never matched its peers" : "never joined";
-        spdlog::error("participant {} (role {}) {} within {} s", missing->first,
-                      missing->second.role, why, to_seconds(scenario_.join_timeout_ns));
-        abort("participant " + missing->first + " (role " + missing->second.role + ") " + why,
+        const Expected& e = missing->second;
+        const std::string why = e.seen ? "joined but never matched its peers" : "never joined";
+        const std::string where = e.host.empty() ? "" : ", host " + e.host;
+        spdlog::error("participant {} (role {}{}) {} within {} s", missing->first, e.role, where,
+                      why, to_seconds(scenario_.join_timeout_ns));
+        abort("participant " + missing->first + " (role " + e.role + where + ") " + why,
               kExitTimeout);
         return false;
       }

@@ -244,6 +244,60 @@ TEST(Scenario, DynamicFromElectricalParametersDerivesTheLine) {
 // ---------------------------------------------------------------------------------------
 // Error format.
 
+TEST(Scenario, NetworkAndHostsDefaultToOneMachineAndFastDdsDefaults) {
+  const Scenario sc = parse_scenario(minimal(), "n.yaml");
+  EXPECT_TRUE(sc.network.is_default());
+  EXPECT_TRUE(sc.hosts.empty());
+  EXPECT_EQ(sc.orchestrator_host, "");
+  EXPECT_EQ(sc.motor.host, "");
+  EXPECT_EQ(sc.logger.host, "");
+}
+
+TEST(Scenario, DiscoveryServerGivesServerDiscoveryOverUdp) {
+  const Scenario sc =
+      parse_scenario(minimal("network: {transport: udp, discovery_server: \"10.1.2.3:11900\", "
+                             "discovery_server_id: 3}\n"),
+                     "n.yaml");
+  EXPECT_EQ(sc.network.transport, TransportKind::udp);
+  EXPECT_EQ(sc.network.discovery, DiscoveryKind::server);
+  EXPECT_EQ(sc.network.discovery_server_address, "10.1.2.3");
+  EXPECT_EQ(sc.network.discovery_server_port, 11900);
+  EXPECT_EQ(sc.network.discovery_server_id, 3);
+  EXPECT_FALSE(sc.network.is_default());
+}
+
+TEST(Scenario, PeersGiveUnicastDiscovery) {
+  const Scenario sc = parse_scenario(
+      minimal("network:\n  peers: [10.0.0.1, 10.0.0.2]\n  interfaces: [10.0.0.1]\n"), "n.yaml");
+  EXPECT_EQ(sc.network.transport, TransportKind::builtin);
+  EXPECT_EQ(sc.network.discovery, DiscoveryKind::unicast);
+  EXPECT_EQ(sc.network.peers, (std::vector<std::string>{"10.0.0.1", "10.0.0.2"}));
+  EXPECT_EQ(sc.network.interfaces, (std::vector<std::string>{"10.0.0.1"}));
+}
+
+TEST(Scenario, RolesRunOnTheNamedHosts) {
+  const Scenario sc =
+      parse_scenario(minimal("hosts:\n"
+                             "  h1: {launch: \"ip netns exec cosim-h1\"}\n"
+                             "  h2: {launch: \"ssh -o BatchMode=yes cosim@h2 {command}\"}\n"
+                             "  here:\n"
+                             "orchestrator: {host: h1}\n"
+                             "logger: {host: here}\n"
+                             "vehicle: {host: h2}\n"
+                             "terrain: {host: h2, exec: \"./t --domain {domain}\"}\n",
+                             "  host: h1\n"),
+                     "h.yaml");
+  ASSERT_EQ(sc.hosts.size(), 3u);
+  EXPECT_EQ(sc.hosts.at("h1").launch, "ip netns exec cosim-h1");
+  EXPECT_EQ(sc.hosts.at("h2").launch, "ssh -o BatchMode=yes cosim@h2 {command}");
+  EXPECT_EQ(sc.hosts.at("here").launch, "");
+  EXPECT_EQ(sc.orchestrator_host, "h1");
+  EXPECT_EQ(sc.logger.host, "here");
+  EXPECT_EQ(sc.motor.host, "h1");
+  EXPECT_EQ(sc.vehicle.host, "h2");
+  EXPECT_EQ(sc.terrain.host, "h2");
+}
+
 TEST(ScenarioErrors, MessageIsFileKeyProblemOnOneLine) {
   const ScenarioError e("a.yaml", "motor.period_ms", "must be > 0\nsecond line");
   EXPECT_STREQ(e.what(), "a.yaml: motor.period_ms: must be > 0 second line");

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cosim/lockstep.hpp"
+#include "cosim/network.hpp"
 #include "cosim/topics.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -147,7 +148,8 @@ class WaitSet {
 /// A domain participant and the topics it uses. Deleting it deletes every entity.
 class DdsParticipant {
  public:
-  DdsParticipant(int domain_id, const std::string& name);
+  /// `network`: transports and discovery (the scenario's `network:`; default: Fast DDS's own).
+  DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network = {});
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
@@ -175,6 +177,7 @@ class DdsParticipant {
   friend class ReaderBase;
   fdds::Topic* topic(const std::string& name, TypeFactory make_type);
 
+  NetworkConfig network_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cosim/network.hpp"
+
 namespace cosim {
 
 /// A remote participant, as announced by participant discovery.
@@ -40,7 +42,7 @@ struct EndpointSeen {
 class DiscoveryNudge {
  public:
   /// Throws DdsError if the participant cannot be created.
-  DiscoveryNudge(int domain, const std::string& name);
+  DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network = {});
   ~DiscoveryNudge();
   DiscoveryNudge(const DiscoveryNudge&) = delete;
   DiscoveryNudge& operator=(const DiscoveryNudge&) = delete;
@@ -60,7 +62,8 @@ class DiscoveryNudge {
 class DomainObserver {
  public:
   /// Throws DdsError if the participant cannot be created.
-  explicit DomainObserver(int domain, const std::string& name = "cosim-observer");
+  explicit DomainObserver(int domain, const std::string& name = "cosim-observer",
+                          const NetworkConfig& network = {});
   ~DomainObserver();
   DomainObserver(const DomainObserver&) = delete;
   DomainObserver& operator=(const DomainObserver&) = delete;

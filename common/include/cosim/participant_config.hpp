@@ -18,6 +18,7 @@ struct ParticipantConfig {
   std::string name;          ///< participant name, unique in the run
   std::string replay_path;   ///< Implementation::replay: the recording that stands in
   std::string exec_command;  ///< Implementation::exec: the command line, with {placeholders}
+  std::string host;          ///< `host:`, a key of the scenario's `hosts:` ("": the launcher's)
 };
 
 }  // namespace cosim

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/network.hpp"
 #include "cosim/sim_time.hpp"
 #include "logger/logger_config.hpp"
 #include "motor/motor_config.hpp"
@@ -76,6 +77,9 @@ struct Scenario {
   std::string reference_source;
   SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
   SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
+  NetworkConfig network;                             ///< `network:` transports and discovery
+  std::map<std::string, HostConfig> hosts;           ///< `hosts:` by name
+  std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.

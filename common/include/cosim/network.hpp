@@ -1,0 +1,74 @@
+#pragma once
+// How the participants of a run reach each other (scenario section `network:`) and where
+// each of them runs (`hosts:`, and `host:` on a role). docs/scenario.md lists the keys,
+// docs/multi-host.md the ports and a deployment across machines.
+//
+// The loader (scenario.cpp) fills these plain structs; apply_network (network.cpp, part of
+// the DDS wrapper) turns them into Fast DDS QoS. No Fast DDS type is needed to include this.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipantQos;
+class DataWriterQos;
+class DataReaderQos;
+}  // namespace eprosima::fastdds::dds
+
+namespace cosim {
+
+/// Which transports the participants use (`network.transport`).
+enum class TransportKind {
+  builtin,  ///< `default`: Fast DDS's own choice, shared memory and UDPv4, data-sharing on one host
+  udp,      ///< `udp`: UDPv4 only; no shared memory, no data-sharing, so every sample is a packet
+};
+
+/// How participants find each other (`network.discovery`).
+enum class DiscoveryKind {
+  multicast,  ///< simple discovery: announcements to the RTPS multicast group
+  server,     ///< clients of a Fast DDS discovery server (`fast-discovery-server`)
+  unicast,    ///< announcements to fixed peers only; no multicast at all
+};
+
+/// The `network:` section. All defaults leave Fast DDS's participant QoS untouched.
+struct NetworkConfig {
+  TransportKind transport = TransportKind::builtin;
+  DiscoveryKind discovery = DiscoveryKind::multicast;
+  /// `discovery_server: "IP:PORT"` (DiscoveryKind::server).
+  std::string discovery_server_address;
+  std::uint16_t discovery_server_port = 11811;
+  /// `discovery_server_id`: the server's `-i` (fast-discovery-server), which fixes the GUID
+  /// prefix its clients must know.
+  int discovery_server_id = 0;
+  /// `peers:` IPv4 addresses of every host of the run, this one included (DiscoveryKind::unicast).
+  std::vector<std::string> peers;
+  /// `interfaces:` local IPv4 addresses UDP may use (empty: every interface).
+  std::vector<std::string> interfaces;
+
+  /// True when nothing is set: the participant QoS is left as Fast DDS makes it.
+  bool is_default() const {
+    return transport == TransportKind::builtin && discovery == DiscoveryKind::multicast &&
+           interfaces.empty();
+  }
+};
+
+/// Participants announce themselves to this many well-known ports of each unicast peer, i.e.
+/// that many participants of the run (and its tools) may share one host (docs/multi-host.md).
+constexpr std::uint32_t kParticipantsPerPeerHost = 16;
+
+/// One entry of `hosts:`: where the launcher starts a role's process.
+struct HostConfig {
+  std::string name;
+  /// Command prefix the service's command line is appended to, e.g. `ip netns exec h1` or
+  /// `ssh user@machine {command}` (`{command}`: the command line as one shell-quoted word).
+  /// Empty: the launcher's own machine.
+  std::string launch;
+};
+
+/// Sets transports and discovery of a participant as `network` says (nothing if default).
+void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// Endpoint side: data-sharing is off with TransportKind::udp.
+void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataWriterQos& qos);
+void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataReaderQos& qos);
+
+}  // namespace cosim

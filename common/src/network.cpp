@@ -1,0 +1,102 @@
+// The scenario's `network:` section as Fast DDS QoS (docs/multi-host.md explains each choice).
+#include "cosim/network.hpp"
+
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <memory>
+
+namespace cosim {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+
+/// A UDPv4 locator; port 0 stands for the RTPS well-known ports of each participant.
+rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
+  rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, address);
+  IPLocator::setPhysicalPort(locator, port);
+  return locator;
+}
+
+/// Our own transports instead of the built-in ones: needed for UDP only, for an interface
+/// whitelist, and for unicast peers (a participant must try more well-known ports per peer
+/// than the built-in four, or a fifth participant on one host is never found).
+bool needs_own_transports(const NetworkConfig& network) {
+  return network.transport == TransportKind::udp || !network.interfaces.empty() ||
+         network.discovery == DiscoveryKind::unicast;
+}
+
+void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  transport.user_transports.clear();
+  if (network.transport == TransportKind::builtin) {
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  }
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = network.interfaces;
+  udp->maxInitialPeersRange = kParticipantsPerPeerHost;
+  transport.user_transports.push_back(udp);
+}
+
+/// A client of the discovery server: it announces itself to the server only.
+void set_discovery_server(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  eprosima::fastdds::rtps::RemoteServerAttributes server;
+  eprosima::fastdds::rtps::get_server_client_default_guidPrefix(network.discovery_server_id,
+                                                                server.guidPrefix);
+  server.metatrafficUnicastLocatorList.push_back(
+      udp_locator(network.discovery_server_address, network.discovery_server_port));
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
+}
+
+/// Announcements to the peers' well-known ports only; a unicast listening locator of our own
+/// (any address, well-known port) replaces the default ones, so there is no multicast socket.
+void set_unicast_peers(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.initialPeersList.clear();
+  for (const std::string& peer : network.peers)
+    builtin.initialPeersList.push_back(udp_locator(peer, 0));
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  rtps::Locator_t any;
+  any.kind = LOCATOR_KIND_UDPv4;
+  builtin.metatrafficUnicastLocatorList.push_back(any);
+}
+
+template <class EndpointQos>
+void apply_to_endpoint(const NetworkConfig& network, EndpointQos& qos) {
+  // Data-sharing hands samples over through shared memory on one machine, past the network:
+  // with `transport: udp` every sample must be a UDP packet.
+  if (network.transport == TransportKind::udp) qos.data_sharing().off();
+}
+
+}  // namespace
+
+void apply_network(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
+  if (needs_own_transports(network)) set_transports(network, qos);
+  if (network.discovery == DiscoveryKind::server) set_discovery_server(network, qos);
+  if (network.discovery == DiscoveryKind::unicast) set_unicast_peers(network, qos);
+}
+
+void apply_network(const NetworkConfig& network, fdds::DataWriterQos& qos) {
+  apply_to_endpoint(network, qos);
+}
+
+void apply_network(const NetworkConfig& network, fdds::DataReaderQos& qos) {
+  apply_to_endpoint(network, qos);
+}
+
+}  // namespace cosim
