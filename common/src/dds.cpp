@@ -60,8 +60,12 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
   apply_common(qos, kind);
   qos.reliability().max_blocking_time = Duration_t(30, 0);
   // Repair losses in milliseconds, not the default 3 s heartbeat: a lost sample stalls the
-  // whole lockstep until it is resent, and leaving waits for the last acknowledgement.
-  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 50'000'000);
+  // whole lockstep until it is resent, and leaving waits for the last acknowledgement. A
+  // reader learns of a loss from the next heartbeat and NACKs at once; the writer resends at
+  // once. Heartbeats go out only while samples are unacknowledged: under 10 % loss, 2 ms
+  // made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little over 2 ms and
+  // cost a third more CPU without loss (docs/multi-host.md).
+  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 2'000'000);
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
   return qos;
 }

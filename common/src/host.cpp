@@ -192,6 +192,7 @@ std::string ParticipantHost::matched_now() const {
     if (e.reader != nullptr)
       endpoints.emplace_back(e.reader->topic(), e.reader->matched_participants());
   }
+  endpoints.push_back(control_.command_matches());
   return matched_text(endpoints);
 }
 

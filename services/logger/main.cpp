@@ -157,6 +157,7 @@ class LoggerService {
   std::string matched_now() const {
     std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
     for (const auto& r : readers_) endpoints.emplace_back(r->topic(), r->matched_participants());
+    endpoints.push_back(control_.command_matches());
     return matched_text(endpoints);
   }
 

@@ -150,7 +150,8 @@ class Orchestrator {
         missing = first_not([](const Expected& e) { return e.state != ParticipantState::joining; });
       }
       if (missing == nullptr) {
-        const std::string unmatched = unmatched_pair();
+        std::string unmatched = unmatched_pair();
+        if (unmatched.empty()) unmatched = unmatched_control();
         if (unmatched.empty()) return true;
         if (Clock::now() > deadline) {
           spdlog::error("not every admitted pair of participants matched within {} s: {}",
@@ -193,6 +194,24 @@ class Orchestrator {
         if (!has(reader, writer))
           return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
       }
+    }
+    return {};
+  }
+
+  /// "" once START can reach every admitted participant: the run_control writer has matched
+  /// each of them and each (when it reports `matched`) has matched the writer. Without this,
+  /// START sent while discovery is still under way (a lost discovery packet is resent only
+  /// after Fast DDS's 1 s discovery heartbeat) reaches a participant seconds later.
+  std::string unmatched_control() const {
+    const std::map<std::string, int> ours = control_->matched_participants();
+    const std::string self = dds_.guid_prefix();
+    for (const auto& [name, e] : expected_) {
+      if (ours.count(e.guid_prefix) == 0)
+        return "the orchestrator's run_control writer has not matched " + name;
+      if (e.matched.empty()) continue;  // another implementation: trusted on its side
+      const auto it = e.matched.find(kRunControlTopic);
+      if (it == e.matched.end() || it->second.count(self) == 0)
+        return name + "'s run_control reader has not matched the orchestrator";
     }
     return {};
   }

@@ -73,6 +73,11 @@ class ControlChannel {
   /// The step period reported in every status from now on.
   void set_period(SimTimeNs period_ns) { period_ns_ = period_ns; }
   void flush() { status_->wait_for_acknowledgments(std::chrono::seconds(5)); }
+  /// The run_control reader's matched participants, for ParticipantStatus.matched: the
+  /// orchestrator starts the run only once START can reach this participant.
+  std::pair<std::string, std::map<std::string, int>> command_matches() const {
+    return {commands_->topic(), commands_->matched_participants()};
+  }
 
   bool started() const { return started_; }
   /// Whether a sample's writer belongs to an admitted participant (all do before START).
