@@ -201,14 +201,19 @@ std::string shell_quoted(const std::string& word) {
 std::vector<std::string> on_host(const Scenario& scenario, const std::string& host,
                                  const std::vector<std::string>& command) {
   if (host.empty() || scenario.hosts.at(host).launch.empty()) return command;
+  // wordexp refuses braces: the placeholder becomes a plain word before the split.
+  const std::string placeholder = "{command}", marker = "COSIM_COMMAND_LINE_MARKER";
+  std::string launch = scenario.hosts.at(host).launch;
+  for (auto at = launch.find(placeholder); at != std::string::npos; at = launch.find(placeholder))
+    launch.replace(at, placeholder.size(), marker);
   const std::vector<std::string> prefix =
-      split_words(scenario.hosts.at(host).launch, scenario.file, "hosts." + host + ".launch");
+      split_words(launch, scenario.file, "hosts." + host + ".launch");
   std::string quoted;
   for (const auto& word : command) quoted += (quoted.empty() ? "" : " ") + shell_quoted(word);
   std::vector<std::string> out;
   bool placed = false;
   for (const auto& word : prefix) {
-    if (word == "{command}") {
+    if (word == marker) {
       out.push_back(quoted);
       placed = true;
     } else {
@@ -218,7 +223,6 @@ std::vector<std::string> on_host(const Scenario& scenario, const std::string& ho
   if (!placed) out.insert(out.end(), command.begin(), command.end());
   return out;
 }
-
 
 }  // namespace
 

@@ -10,6 +10,8 @@ add_executable(cosim_integration_tests
   bad_sample_test.cpp
   plot_report_test.cpp
   qos_test.cpp
+  network_test.cpp
+  netns.cpp
   live_test.cpp
   process.cpp
 )

@@ -71,13 +71,12 @@ ProcessResult BackgroundProcess::wait() {
   return result;
 }
 
-ProcessResult run_cosim(const std::vector<std::string>& args) {
+ProcessResult run_program(const std::vector<std::string>& words) {
   const fs::path capture = fs::path(fresh_dir("capture-" + std::to_string(std::rand())));
   const std::string out_path = (capture / "stdout").string();
   const std::string err_path = (capture / "stderr").string();
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(COSIM_BINARY));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& w : words) argv.push_back(const_cast<char*>(w.c_str()));
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
@@ -86,7 +85,7 @@ ProcessResult run_cosim(const std::vector<std::string>& args) {
     const int err_fd = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(out_fd, 1);
     dup2(err_fd, 2);
-    execv(COSIM_BINARY, argv.data());
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   int status = 0;
@@ -97,6 +96,12 @@ ProcessResult run_cosim(const std::vector<std::string>& args) {
   result.err = slurp(err_path);
   fs::remove_all(capture);
   return result;
+}
+
+ProcessResult run_cosim(const std::vector<std::string>& args) {
+  std::vector<std::string> words{COSIM_BINARY};
+  words.insert(words.end(), args.begin(), args.end());
+  return run_program(words);
 }
 
 std::string double_bits(double value) {

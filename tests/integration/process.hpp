@@ -16,6 +16,9 @@ struct ProcessResult {
 /// Runs COSIM_BINARY with `args` to completion (no shell), capturing both streams.
 ProcessResult run_cosim(const std::vector<std::string>& args);
 
+/// Runs `words` (the program looked up in PATH) to completion, capturing both streams.
+ProcessResult run_program(const std::vector<std::string>& words);
+
 /// A process started in the background, its stderr captured.
 struct BackgroundProcess {
   int pid = -1;

@@ -1,0 +1,290 @@
+// Runs across hosts: network namespaces made by the test (netns.hpp) stand in for machines,
+// the scenario's `hosts:` starts each role in one, and `network:` chooses transports and
+// discovery. Under 10 % UDP loss, and on three hosts with multicast, a discovery server or
+// unicast peers, the tables must be bit-identical to a run on one host. Each test has its own
+// DDS domains (160-179); the namespaces isolate the runs on them from each other as well.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "netns.hpp"
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kStepTables{"vehicle_state", "motor_state", "terrain_state",
+                                           "vehicle_kinematics"};
+
+/// Where each role runs: host names of `hosts:` ("" for the launcher's machine).
+struct Placement {
+  std::string orchestrator, logger, motor, terrain, vehicle;
+};
+
+/// A scenario of about 1080 steps of 10 ms (the paper's flat floor, to rest after cut-off),
+/// with `network` (a flow map, or "") and `hosts` (name -> launch prefix).
+std::string scenario_text(const std::string& name, const Placement& at, const std::string& network,
+                          const std::map<std::string, std::string>& hosts,
+                          const std::string& extra = "") {
+  auto host = [](const std::string& h) { return h.empty() ? std::string() : ", host: " + h; };
+  std::ostringstream out;
+  out << "scenario: " << name << "\n"
+      << "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284"
+      << host(at.motor) << " }\n"
+      << "vehicle: { period_ms: 10" << host(at.vehicle) << " }\n"
+      << "terrain: { period_ms: 10" << host(at.terrain) << " }\n"
+      << "logger: { commit_interval_s: 1" << host(at.logger) << " }\n";
+  if (!at.orchestrator.empty()) out << "orchestrator: { host: " << at.orchestrator << " }\n";
+  if (!network.empty()) out << "network: " << network << "\n";
+  if (!hosts.empty()) {
+    out << "hosts:\n";
+    for (const auto& [host_name, launch] : hosts)
+      out << "  " << host_name << ": { launch: \"" << launch << "\" }\n";
+  }
+  out << extra;
+  return out.str();
+}
+
+std::string write_file(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_tables_identical(const std::string& db, const std::string& reference_db) {
+  for (const std::string& table : kStepTables) {
+    const auto rows = table_bits(db, table);
+    EXPECT_GT(rows.size(), 1000u) << table;
+    EXPECT_EQ(rows, table_bits(reference_db, table)) << table << " of " << db << " differs";
+  }
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2.0;
+}
+
+/// Seconds of the day of a log line "[HH:MM:SS.mmm] ...", or -1.
+double log_time_s(const std::string& line) {
+  int h = 0, m = 0;
+  double s = 0.0;
+  if (std::sscanf(line.c_str(), "[%d:%d:%lf]", &h, &m, &s) != 3) return -1.0;
+  return h * 3600.0 + m * 60.0 + s;
+}
+
+/// Wall time of the stepping: from the orchestrator's START to the logger's last commit, from
+/// the services' info log lines (discovery and admission before START are left out).
+double stepping_seconds(const std::string& err) {
+  std::istringstream lines(err);
+  std::string line;
+  double started = -1.0, committed = -1.0;
+  while (std::getline(lines, line)) {
+    if (line.find("run started") != std::string::npos) started = log_time_s(line);
+    if (line.find("committed every step") != std::string::npos) committed = log_time_s(line);
+  }
+  if (started < 0.0 || committed < 0.0) return -1.0;
+  return committed >= started ? committed - started : committed + 86400.0 - started;
+}
+
+struct RunTimes {
+  double wall_s = 0.0;      ///< summary.json wall_time_s: the whole run
+  double stepping_s = 0.0;  ///< START to the last commit
+  long long steps = 0;
+};
+
+/// Runs `scenario` in `domain` into `out`; expects success and the reference tables.
+RunTimes run_and_compare(const std::string& scenario, const std::string& out, int domain,
+                         const std::string& reference_db) {
+  const ProcessResult r = run_cosim({"run", scenario, "--out", out, "--domain",
+                                     std::to_string(domain), "--service-log-level", "info"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code != 0) return {};
+  expect_tables_identical(out + "/run.db", reference_db);
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  RunTimes t;
+  t.wall_s = summary["wall_time_s"].get<double>();
+  t.steps = summary["steps"].get<long long>();
+  t.stepping_s = stepping_seconds(r.err);
+  EXPECT_GT(t.stepping_s, 0.0) << r.err;
+  return t;
+}
+
+/// The reference: the same roles on the launcher's machine, default transports (loopback
+/// and shared memory).
+std::string one_host_reference(const std::string& dir, int domain) {
+  const std::string scenario =
+      write_file(dir + "/one-host.yaml", scenario_text("one-host", {}, "", {}));
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir + "/one-host", "--domain", std::to_string(domain)});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir + "/one-host/run.db";
+}
+
+// ---------------------------------------------------------------------------------------
+// Issue 5: packet loss.
+
+TEST(PacketLoss, TenPercentUdpLossOnBothHostsChangesNoBitAndCostsMillisecondsPerStep) {
+  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const std::string dir = fresh_dir("packet-loss");
+  const std::string reference_db = one_host_reference(dir, 165);
+  TestHosts hosts(2);
+  const Placement split{"h1", "h1", "h2", "h2", "h1"};
+  const std::string scenario = write_file(
+      dir + "/two-hosts.yaml", scenario_text("two-hosts", split, "{ transport: udp }",
+                                             {{"h1", hosts.launch(0)}, {"h2", hosts.launch(1)}},
+                                             "timeouts: { join_s: 30 }\n"));
+  constexpr int kRuns = 3;
+  std::vector<double> clean_step, clean_wall, lossy_step, lossy_wall;
+  long long steps = 0;
+  for (int i = 0; i < kRuns; ++i) {
+    const RunTimes t =
+        run_and_compare(scenario, dir + "/clean-" + std::to_string(i), 160, reference_db);
+    clean_step.push_back(t.stepping_s);
+    clean_wall.push_back(t.wall_s);
+    steps = t.steps;
+  }
+  hosts.drop_udp_at_random(0.1);
+  for (int i = 0; i < kRuns; ++i) {
+    const RunTimes t =
+        run_and_compare(scenario, dir + "/lossy-" + std::to_string(i), 160, reference_db);
+    lossy_step.push_back(t.stepping_s);
+    lossy_wall.push_back(t.wall_s);
+  }
+  const long long dropped = hosts.dropped_packets();
+  EXPECT_GT(dropped, 100) << "the loss rule dropped (almost) nothing";
+  const double step_ratio = median(lossy_step) / median(clean_step);
+  const double extra_ms_per_step =
+      1e3 * (median(lossy_step) - median(clean_step)) / static_cast<double>(steps);
+  std::cout << "packet loss 10 %: " << steps << " steps; stepping median " << median(clean_step)
+            << " s clean, " << median(lossy_step) << " s lossy (x" << step_ratio << ", +"
+            << extra_ms_per_step << " ms per step); whole run median " << median(clean_wall)
+            << " s clean, " << median(lossy_wall) << " s lossy (x"
+            << median(lossy_wall) / median(clean_wall) << "); " << dropped / kRuns
+            << " packets dropped per run\n";
+  RecordProperty("stepping_slowdown", std::to_string(step_ratio));
+  RecordProperty("extra_ms_per_step", std::to_string(extra_ms_per_step));
+  RecordProperty("wall_slowdown", std::to_string(median(lossy_wall) / median(clean_wall)));
+  // With the default 3 s heartbeat (or the 50 ms this project had) a step that lost a packet
+  // waited for the next heartbeat: 25x slower and more. Repair within milliseconds keeps it
+  // to a few times.
+  EXPECT_LT(step_ratio, 6.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Issue 7: three hosts.
+
+enum class Discovery { multicast, server, unicast };
+
+struct MultiHostCase {
+  std::string name;
+  Discovery discovery;
+  int domain;
+  int reference_domain;
+};
+
+void PrintTo(const MultiHostCase& c, std::ostream* out) { *out << c.name; }
+
+class MultiHost : public ::testing::TestWithParam<MultiHostCase> {};
+
+TEST_P(MultiHost, ThreeHostsOnABridgeGiveTheTablesOfOneHost) {
+  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const MultiHostCase& c = GetParam();
+  const std::string dir = fresh_dir("multi-host-" + c.name);
+  const std::string reference_db = one_host_reference(dir, c.reference_domain);
+  TestHosts hosts(3);
+  std::string network = "{ transport: udp }";
+  if (c.discovery == Discovery::server) {
+    network = "{ transport: udp, discovery_server: \"" + hosts.address(0) + ":11811\" }";
+    // The server's clients retry every 450 ms until it answers: no need to wait for it here.
+    hosts.start(0, {"fast-discovery-server", "-i", "0", "-l", hosts.address(0), "-p", "11811"});
+  }
+  if (c.discovery == Discovery::unicast) {
+    network = "{ transport: udp, peers: [" + hosts.address(0) + ", " + hosts.address(1) + ", " +
+              hosts.address(2) + "] }";
+  }
+  // Multicast is counted, and dropped where discovery must do without it.
+  hosts.filter_multicast(c.discovery != Discovery::multicast);
+  const std::string scenario = write_file(
+      dir + "/three-hosts.yaml",
+      scenario_text("three-hosts", {"h1", "h1", "h2", "h2", "h3"}, network,
+                    {{"h1", hosts.launch(0)}, {"h2", hosts.launch(1)}, {"h3", hosts.launch(2)}}));
+  run_and_compare(scenario, dir + "/three-hosts", c.domain, reference_db);
+  if (c.discovery == Discovery::multicast) {
+    EXPECT_GT(hosts.multicast_packets(), 0) << "multicast discovery sent nothing to the group";
+  } else {
+    EXPECT_EQ(hosts.multicast_packets(), 0) << "a participant sent multicast";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Discovery, MultiHost,
+                         ::testing::Values(MultiHostCase{"multicast", Discovery::multicast, 161,
+                                                         166},
+                                           MultiHostCase{"server", Discovery::server, 162, 167},
+                                           MultiHostCase{"unicast", Discovery::unicast, 163, 168}),
+                         [](const auto& test) { return test.param.name; });
+
+TEST(MultiHostFailure, AParticipantOnAHostThatIsCutOffIsNamedAfterTheJoinTimeout) {
+  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const std::string dir = fresh_dir("multi-host-cut-off");
+  TestHosts hosts(3);
+  hosts.cut_off(2);
+  const std::string scenario = write_file(
+      dir + "/cut-off.yaml",
+      scenario_text("cut-off", {"h1", "h1", "h2", "h2", "h3"}, "{ transport: udp }",
+                    {{"h1", hosts.launch(0)}, {"h2", hosts.launch(1)}, {"h3", hosts.launch(2)}},
+                    "timeouts: { join_s: 2 }\n"));
+  const auto started = std::chrono::steady_clock::now();
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "164"});
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(r.exit_code, 3) << r.err;  // an admission timeout
+  EXPECT_NE(r.err.find("participant vehicle (role vehicle, host h3) never joined within 2 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(took_s, 15.0);
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+// ---------------------------------------------------------------------------------------
+// Launch prefixes (no namespaces needed).
+
+TEST(HostLaunch, AHostWhoseLaunchCommandFailsIsNamed) {
+  const std::string dir = fresh_dir("host-launch-fails");
+  const std::string scenario = write_file(
+      dir + "/unreachable.yaml",
+      scenario_text("unreachable", {"", "", "", "", "far"}, "", {{"far", "sh -c 'exit 255' --"}}));
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "169"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("participant vehicle (role vehicle, host far, pid "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("exited with code 255"), std::string::npos) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+TEST(HostLaunch, TheCommandPlaceholderGetsTheWholeCommandLineAsOneShellQuotedWord) {
+  const std::string dir = fresh_dir("host-launch-quoted");
+  // As `ssh host {command}` would: one word that a shell splits again, here with a run id
+  // holding a space and a quote.
+  const std::string scenario = write_file(
+      dir + "/quoted.yaml",
+      scenario_text("quoted", {"sh", "sh", "sh", "sh", "sh"}, "", {{"sh", "sh -c {command}"}}));
+  const ProcessResult r = run_cosim(
+      {"run", scenario, "--out", dir + "/quoted", "--domain", "170", "--run-id", "it's a run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ProcessResult p =
+      run_cosim({"run", scenario, "--out", dir + "/in-process", "--mode", "in-process"});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  expect_tables_identical(dir + "/quoted/run.db", dir + "/in-process/run.db");
+}
+
+}  // namespace
+}  // namespace cosim::testing
