@@ -1,8 +1,13 @@
-// The XML profile that external Fast DDS participants load says what the built-in
-// services do.
+// The XML profiles that external Fast DDS participants load say what the built-in services
+// do: endpoint QoS (configs/qos/cosim.xml) and a scenario's `network:` (configs/qos/network.xml).
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <gtest/gtest.h>
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
 #include "cosim/dds.hpp"
+#include "cosim/network.hpp"
 #include "process.hpp"
 
 namespace cosim::testing {
@@ -11,6 +16,68 @@ namespace {
 TEST(DdsQos, XmlProfileMatchesTheBuiltInQos) {
   DdsParticipant dds(130, "qos-check");
   EXPECT_EQ(dds.compare_with_qos_profiles(source_path("configs/qos/cosim.xml")), "");
+}
+
+fdds::DomainParticipantQos xml_participant_qos(const std::string& profile) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  static const bool loaded =
+      factory->load_XML_profiles_file(source_path("configs/qos/network.xml")) ==
+      ReturnCode_t::RETCODE_OK;
+  EXPECT_TRUE(loaded) << "configs/qos/network.xml cannot be loaded";
+  fdds::DomainParticipantQos qos;
+  EXPECT_EQ(factory->get_participant_qos_from_profile(profile, qos), ReturnCode_t::RETCODE_OK)
+      << profile;
+  return qos;
+}
+
+fdds::DomainParticipantQos our_participant_qos(const NetworkConfig& network) {
+  fdds::DomainParticipantQos qos =
+      fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  apply_network(network, qos);
+  return qos;
+}
+
+/// The fields apply_network sets: transports, discovery protocol and servers, peers,
+/// metatraffic locators.
+void expect_same_network(const std::string& profile, const NetworkConfig& network) {
+  SCOPED_TRACE(profile);
+  const fdds::DomainParticipantQos xml = xml_participant_qos(profile);
+  const fdds::DomainParticipantQos ours = our_participant_qos(network);
+  EXPECT_EQ(xml.transport().use_builtin_transports, ours.transport().use_builtin_transports);
+  ASSERT_EQ(xml.transport().user_transports.size(), ours.transport().user_transports.size());
+  for (std::size_t i = 0; i < ours.transport().user_transports.size(); ++i) {
+    using Udp = eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+    const auto* a = dynamic_cast<const Udp*>(xml.transport().user_transports[i].get());
+    const auto* b = dynamic_cast<const Udp*>(ours.transport().user_transports[i].get());
+    ASSERT_NE(a, nullptr) << "transport " << i << " of the XML is not UDPv4";
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(a->maxInitialPeersRange, b->maxInitialPeersRange);
+    EXPECT_EQ(a->interfaceWhiteList, b->interfaceWhiteList);
+  }
+  const auto& x = xml.wire_protocol().builtin;
+  const auto& o = ours.wire_protocol().builtin;
+  EXPECT_TRUE(x.discovery_config.discoveryProtocol == o.discovery_config.discoveryProtocol);
+  EXPECT_TRUE(x.discovery_config.m_DiscoveryServers == o.discovery_config.m_DiscoveryServers);
+  EXPECT_TRUE(x.initialPeersList == o.initialPeersList);
+  EXPECT_TRUE(x.metatrafficUnicastLocatorList == o.metatrafficUnicastLocatorList);
+  EXPECT_TRUE(x.metatrafficMulticastLocatorList == o.metatrafficMulticastLocatorList);
+}
+
+TEST(DdsQos, NetworkXmlProfilesMatchTheScenarioNetworkSettings) {
+  NetworkConfig udp;
+  udp.transport = TransportKind::udp;
+  expect_same_network("cosim_udp_only", udp);
+
+  NetworkConfig client = udp;
+  client.discovery = DiscoveryKind::server;
+  client.discovery_server_address = "127.0.0.1";
+  client.discovery_server_port = 11811;
+  expect_same_network("cosim_discovery_server_client", client);
+
+  NetworkConfig peers = udp;
+  peers.discovery = DiscoveryKind::unicast;
+  peers.peers = {"10.99.0.1", "10.99.0.2", "10.99.0.3"};
+  expect_same_network("cosim_unicast_peers", peers);
 }
 
 }  // namespace
