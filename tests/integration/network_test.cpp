@@ -288,3 +288,44 @@ TEST(HostLaunch, TheCommandPlaceholderGetsTheWholeCommandLineAsOneShellQuotedWor
 
 }  // namespace
 }  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+// deploy/host/start-participant.sh is what systemd units (deploy/systemd) run on each host:
+// the five roles started by it alone, without the launcher, make a complete run.
+TEST(DeployScripts, StartParticipantStartsEveryRoleOfARunWithoutTheLauncher) {
+  const std::string dir = fresh_dir("start-participant");
+  const std::string scenario =
+      write_file(dir + "/by-hand.yaml", scenario_text("by-hand", {}, "{ transport: udp }", {}));
+  setenv("COSIM_BINDIR", fs::path(COSIM_BINARY).parent_path().c_str(), 1);
+  const std::string script = source_path("deploy/host/start-participant.sh");
+  std::vector<std::pair<std::string, BackgroundProcess>> roles;
+  for (const std::string role : {"orchestrator", "logger", "motor", "terrain", "vehicle"}) {
+    std::vector<std::string> args{role, scenario, "175", "by-hand-run"};
+    if (role == "logger") args.insert(args.end(), {"--db", dir + "/run.db"});
+    roles.emplace_back(role, start_process(script, args));
+  }
+  for (auto& [role, process] : roles) {
+    const ProcessResult r = process.wait();
+    EXPECT_EQ(r.exit_code, 0) << role << ": " << r.err;
+  }
+  const ProcessResult p =
+      run_cosim({"run", scenario, "--out", dir + "/in-process", "--mode", "in-process"});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  expect_tables_identical(dir + "/run.db", dir + "/in-process/run.db");
+}
+
+TEST(DeployScripts, StartParticipantRefusesAnUnknownRoleAndALoggerWithoutDb) {
+  const std::string script = source_path("deploy/host/start-participant.sh");
+  const std::string scenario = source_path("configs/paper/flat.yaml");
+  const ProcessResult unknown = run_program({script, "pilot", scenario, "175", "r"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown role 'pilot'"), std::string::npos) << unknown.err;
+  const ProcessResult no_db = run_program({script, "logger", scenario, "175", "r"});
+  EXPECT_EQ(no_db.exit_code, 2);
+  EXPECT_NE(no_db.err.find("the logger needs --db"), std::string::npos) << no_db.err;
+}
+
+}  // namespace
+}  // namespace cosim::testing
