@@ -21,6 +21,7 @@ add_library(cosim_dds STATIC
   src/service_main.cpp
   src/discovery.cpp
   src/security.cpp
+  src/network.cpp
 )
 target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
 target_link_libraries(cosim_dds PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)

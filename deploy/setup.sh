@@ -22,7 +22,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libsqlite3-dev sqlite3 nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools gnuplot-nox
   openssl libssl-dev libtinyxml2-dev
-  procps
+  procps iproute2 iptables
 )
 
 missing=()

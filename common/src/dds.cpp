@@ -13,12 +13,11 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <sstream>
 
 #include "controlPubSubTypes.h"
-#include "hex.hpp"
 #include "cosim/robust_type.hpp"
+#include "hex.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
@@ -61,8 +60,12 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
   apply_common(qos, kind);
   qos.reliability().max_blocking_time = Duration_t(30, 0);
   // Repair losses in milliseconds, not the default 3 s heartbeat: a lost sample stalls the
-  // whole lockstep until it is resent, and leaving waits for the last acknowledgement.
-  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 50'000'000);
+  // whole lockstep until it is resent, and leaving waits for the last acknowledgement. A
+  // reader learns of a loss from the next heartbeat and NACKs at once; the writer resends at
+  // once. Heartbeats go out only while samples are unacknowledged: under 10 % loss, 2 ms
+  // made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little over 2 ms and
+  // cost a third more CPU without loss (docs/multi-host.md).
+  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 2'000'000);
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
   return qos;
 }
@@ -121,15 +124,17 @@ struct DdsParticipant::TopicEntry {
   fdds::Topic* topic;
 };
 
-DdsParticipant::DdsParticipant(int domain_id, const std::string& name,
-                               std::chrono::nanoseconds lease) {
+DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network)
+    : network_(network) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
-  // Peers notice a dead participant after `lease`, not Fast DDS's default 20 s; five
-  // announcements per lease make one lost or late announcement harmless.
+  apply_network(network_, qos);
+  // Peers notice a dead participant after the lease (`timeouts.liveliness_s`), not Fast
+  // DDS's default 20 s; five announcements per lease make one lost or late one harmless.
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  const auto lease_us = std::chrono::duration_cast<std::chrono::microseconds>(lease);
+  const auto lease_us = std::chrono::duration_cast<std::chrono::microseconds>(
+      std::chrono::nanoseconds(network_.lease_ns));
   discovery.leaseDuration = to_duration(lease_us);
   discovery.leaseDuration_announcementperiod = to_duration(lease_us / 5);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
@@ -183,9 +188,10 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  writer_ =
-      owner_.publisher_->create_datawriter(t, writer_qos(owner_.publisher_, kind), listener_.get(),
-                                           fdds::StatusMask::publication_matched());
+  fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind);
+  apply_network(owner_.network_, qos);
+  writer_ = owner_.publisher_->create_datawriter(t, qos, listener_.get(),
+                                                 fdds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw DdsError("cannot create a writer on " + topic);
 }
 
@@ -231,8 +237,9 @@ ReaderBase::ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  reader_ = owner_.subscriber_->create_datareader(t, reader_qos(owner_.subscriber_, kind),
-                                                  listener_.get(),
+  fdds::DataReaderQos qos = reader_qos(owner_.subscriber_, kind);
+  apply_network(owner_.network_, qos);
+  reader_ = owner_.subscriber_->create_datareader(t, qos, listener_.get(),
                                                   fdds::StatusMask::subscription_matched());
   if (reader_ == nullptr) throw DdsError("cannot create a reader on " + topic);
   reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
@@ -265,7 +272,6 @@ std::string SampleOrigin::writer() const {
   }
   return out.str();
 }
-
 
 namespace {
 

@@ -155,7 +155,7 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, 
       options_(std::move(options)),
       role_(std::move(role)),
       name_(std::move(name)),
-      dds_(options_.domain_id, name_, std::chrono::nanoseconds(scenario.liveliness_ns)),
+      dds_(options_.domain_id, name_, scenario_.network),
       control_(dds_, options_.run_id, role_, name_) {
   control_.attach(waitset_);
 }
@@ -192,6 +192,7 @@ std::string ParticipantHost::matched_now() const {
     if (e.reader != nullptr)
       endpoints.emplace_back(e.reader->topic(), e.reader->matched_participants());
   }
+  endpoints.push_back(control_.command_matches());
   return matched_text(endpoints);
 }
 

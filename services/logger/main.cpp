@@ -67,8 +67,7 @@ class LoggerService {
   LoggerService(const Scenario& scenario, const ServiceArgs& args)
       : scenario_(scenario),
         args_(args),
-        dds_(args.host.domain_id, scenario.logger.name,
-             std::chrono::nanoseconds(scenario.liveliness_ns)),
+        dds_(args.host.domain_id, scenario.logger.name, scenario.network),
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed") {
     control_.attach(waitset_);
@@ -164,6 +163,7 @@ class LoggerService {
   std::string matched_now() const {
     std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
     for (const auto& r : readers_) endpoints.emplace_back(r->topic(), r->matched_participants());
+    endpoints.push_back(control_.command_matches());
     return matched_text(endpoints);
   }
 

@@ -19,9 +19,11 @@ using Clock = std::chrono::steady_clock;
 
 struct Expected {
   Expected() = default;
-  Expected(std::string role_name, bool stepped) : role(std::move(role_name)), steps(stepped) {}
+  Expected(std::string role_name, bool stepped, std::string host_name)
+      : role(std::move(role_name)), steps(stepped), host(std::move(host_name)) {}
   std::string role;
   bool steps = true;  ///< a stepped participant (not the logger)
+  std::string host;   ///< the scenario's `host:` for it ("" when not given)
   ParticipantState state = ParticipantState::joining;
   bool seen = false;
   SimTimeNs last_time_ns = -1;
@@ -44,15 +46,17 @@ constexpr auto kLossConfirmation = std::chrono::milliseconds(100);
 class Orchestrator {
  public:
   Orchestrator(const Scenario& scenario, const ServiceArgs& args)
-      : scenario_(scenario), args_(args), dds_(args.host.domain_id, "orchestrator",
-             std::chrono::nanoseconds(scenario.liveliness_ns)) {
+      : scenario_(scenario),
+        args_(args),
+        dds_(args.host.domain_id, "orchestrator", scenario.network) {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
-    expected_[scenario.motor.name] = Expected("motor", true);
-    expected_[scenario.vehicle.name] = Expected("vehicle", true);
-    expected_[scenario.terrain.name] = Expected("terrain", true);
-    if (scenario.logger.enabled) expected_[scenario.logger.name] = Expected("logger", false);
+    expected_[scenario.motor.name] = Expected("motor", true, scenario.motor.host);
+    expected_[scenario.vehicle.name] = Expected("vehicle", true, scenario.vehicle.host);
+    expected_[scenario.terrain.name] = Expected("terrain", true, scenario.terrain.host);
+    if (scenario.logger.enabled)
+      expected_[scenario.logger.name] = Expected("logger", false, scenario.logger.host);
   }
 
   int run() {
@@ -164,7 +168,7 @@ class Orchestrator {
       const std::string reason =
           "participant " + name + " (role " + e.role + ") was lost after step " +
           std::to_string(e.last_step) + ": no sign of life for " +
-          fixed_seconds(to_seconds(scenario_.liveliness_ns)) +
+          fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
           " (its process ended, froze, or lost the network)";
       spdlog::error("{}", reason);
       abort(reason, kExitFailed);
@@ -184,7 +188,8 @@ class Orchestrator {
         missing = first_not([](const Expected& e) { return e.state != ParticipantState::joining; });
       }
       if (missing == nullptr) {
-        const std::string unmatched = unmatched_pair();
+        std::string unmatched = unmatched_pair();
+        if (unmatched.empty()) unmatched = unmatched_control();
         if (unmatched.empty()) return true;
         if (Clock::now() > deadline) {
           spdlog::error("not every admitted pair of participants matched within {} s: {}",
@@ -196,11 +201,12 @@ class Orchestrator {
         continue;
       }
       if (Clock::now() > deadline) {
-        const std::string why =
-            missing->second.seen ? "joined but never matched its peers" : "never joined";
-        spdlog::error("participant {} (role {}) {} within {} s", missing->first,
-                      missing->second.role, why, to_seconds(scenario_.join_timeout_ns));
-        abort("participant " + missing->first + " (role " + missing->second.role + ") " + why,
+        const Expected& e = missing->second;
+        const std::string why = e.seen ? "joined but never matched its peers" : "never joined";
+        const std::string where = e.host.empty() ? "" : ", host " + e.host;
+        spdlog::error("participant {} (role {}{}) {} within {} s", missing->first, e.role, where,
+                      why, to_seconds(scenario_.join_timeout_ns));
+        abort("participant " + missing->first + " (role " + e.role + where + ") " + why,
               kExitTimeout);
         return false;
       }
@@ -226,6 +232,24 @@ class Orchestrator {
         if (!has(reader, writer))
           return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
       }
+    }
+    return {};
+  }
+
+  /// "" once START can reach every admitted participant: the run_control writer has matched
+  /// each of them and each (when it reports `matched`) has matched the writer. Without this,
+  /// START sent while discovery is still under way (a lost discovery packet is resent only
+  /// after Fast DDS's 1 s discovery heartbeat) reaches a participant seconds later.
+  std::string unmatched_control() const {
+    const std::map<std::string, int> ours = control_->matched_participants();
+    const std::string self = dds_.guid_prefix();
+    for (const auto& [name, e] : expected_) {
+      if (ours.count(e.guid_prefix) == 0)
+        return "the orchestrator's run_control writer has not matched " + name;
+      if (e.matched.empty()) continue;  // another implementation: trusted on its side
+      const auto it = e.matched.find(kRunControlTopic);
+      if (it == e.matched.end() || it->second.count(self) == 0)
+        return name + "'s run_control reader has not matched the orchestrator";
     }
     return {};
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cosim/security.hpp"
+#include "cosim/network.hpp"
 #include "cosim/sim_time.hpp"
 #include "logger/logger_config.hpp"
 #include "motor/motor_config.hpp"
@@ -77,11 +78,11 @@ struct Scenario {
   std::string reference_source;
   SimTimeNs step_timeout_ns = 10 * kNanosPerSecond;  ///< wall time a step may take
   SimTimeNs join_timeout_ns = 10 * kNanosPerSecond;  ///< wall time to admit everyone
-  /// DDS participant lease: a participant silent this long (dead, frozen, unreachable) is
-  /// dropped by its peers, and the orchestrator ends the run naming it.
-  SimTimeNs liveliness_ns = 600'000'000;
   /// `security.dir`: run every participant under DDS-Security (docs/security.md).
   SecurityConfig security;
+  NetworkConfig network;                             ///< `network:` transports and discovery
+  std::map<std::string, HostConfig> hosts;           ///< `hosts:` by name
+  std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.
