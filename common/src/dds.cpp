@@ -38,6 +38,10 @@ Duration_t to_duration(std::chrono::microseconds us) {
 constexpr int32_t kStepDataMaxSamples = 262144;
 constexpr int32_t kStepDataMaxInstances = 1024;          // vehicles per topic
 constexpr int32_t kStepDataMaxSamplesPerInstance = 256;  // how far a writer may lead
+// Status topics are keyed by participant name: Fast DDS's default of 10 instances would
+// hide the eleventh participant of a domain from the orchestrator and the tools.
+constexpr int32_t kStatusMaxInstances = 1024;
+constexpr int32_t kStatusReaderDepth = 32;
 
 template <class Qos>
 void apply_common(Qos& qos, QosKind kind) {
@@ -52,6 +56,9 @@ void apply_common(Qos& qos, QosKind kind) {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;
     qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    qos.resource_limits().max_instances = kStatusMaxInstances;
+    qos.resource_limits().max_samples_per_instance = kStatusReaderDepth;
+    qos.resource_limits().max_samples = kStatusMaxInstances * kStatusReaderDepth;
   }
 }
 
@@ -74,7 +81,7 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
   fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
   apply_common(qos, kind);
   // A reader keeps several samples per key: two writers claiming one name must both be seen.
-  if (kind == QosKind::status) qos.history().depth = 32;
+  if (kind == QosKind::status) qos.history().depth = kStatusReaderDepth;
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
   return qos;
 }
@@ -284,8 +291,10 @@ std::string compare_qos(const std::string& profile, const Qos& ours, const Qos& 
   if (ours.history().kind == fdds::KEEP_LAST_HISTORY_QOS &&
       ours.history().depth != xml.history().depth)
     return differs("history depth");
-  if (ours.history().kind == fdds::KEEP_ALL_HISTORY_QOS &&
-      !(ours.resource_limits() == xml.resource_limits()))
+  const auto& a = ours.resource_limits();
+  const auto& b = xml.resource_limits();
+  if (a.max_samples != b.max_samples || a.max_instances != b.max_instances ||
+      a.max_samples_per_instance != b.max_samples_per_instance)
     return differs("resource limits");
   return {};
 }

@@ -72,6 +72,11 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32768</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
@@ -85,6 +90,11 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32768</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
