@@ -62,7 +62,8 @@ void apply_common(Qos& qos, QosKind kind) {
   }
 }
 
-fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
+fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
+                               std::int64_t heartbeat_ns) {
   fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   apply_common(qos, kind);
   qos.reliability().max_blocking_time = Duration_t(30, 0);
@@ -72,7 +73,9 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind) {
   // once. Heartbeats go out only while samples are unacknowledged: under 10 % loss, 2 ms
   // made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little over 2 ms and
   // cost a third more CPU without loss (docs/multi-host.md).
-  qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 2'000'000);
+  qos.reliable_writer_qos().times.heartbeatPeriod =
+      to_duration(std::chrono::duration_cast<std::chrono::microseconds>(
+          std::chrono::nanoseconds(heartbeat_ns)));
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
   return qos;
 }
@@ -195,7 +198,7 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind);
+  fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind, owner_.network_.heartbeat_ns);
   apply_network(owner_.network_, qos);
   writer_ = owner_.publisher_->create_datawriter(t, qos, listener_.get(),
                                                  fdds::StatusMask::publication_matched());
@@ -327,7 +330,7 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
             ReturnCode_t::RETCODE_OK) {
       return xml_path + ": no profile " + stem + "_writer/_reader";
     }
-    const fdds::DataWriterQos ours_writer = writer_qos(publisher_, kind);
+    const fdds::DataWriterQos ours_writer = writer_qos(publisher_, kind, network_.heartbeat_ns);
     const fdds::DataReaderQos ours_reader = reader_qos(subscriber_, kind);
     std::string difference = compare_qos(stem + "_writer", ours_writer, xml_writer);
     if (difference.empty()) difference = compare_qos(stem + "_reader", ours_reader, xml_reader);

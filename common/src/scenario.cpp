@@ -336,8 +336,8 @@ class Section {
 // Keys of each section.
 
 const std::vector<std::string> kTopKeys{
-    "scenario",  "description", "vehicles", "drivetrain", "motor",    "vehicle",
-    "terrain",   "logger",      "drive",    "end",        "analysis", "timeouts",
+    "scenario",  "description", "vehicles", "drivetrain", "motor",        "vehicle",
+    "terrain",   "logger",      "drive",    "end",        "analysis",     "timeouts",
     "reference", "faults",      "network",  "hosts",      "orchestrator", "security"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 const std::vector<std::string> kSecurityKeys{"dir"};
@@ -356,7 +356,8 @@ const std::vector<std::string> kReferenceKeys{"source",
                                               "grade_resistance_n"};
 const std::vector<std::string> kIdentityKeys{"implementation", "name", "host"};
 const std::vector<std::string> kNetworkKeys{"transport",           "discovery", "discovery_server",
-                                            "discovery_server_id", "peers",     "interfaces"};
+                                            "discovery_server_id", "peers",     "interfaces",
+                                            "heartbeat_ms"};
 const std::vector<std::string> kHostKeys{"launch"};
 const std::vector<std::string> kOrchestratorKeys{"host"};
 const std::vector<std::pair<std::string, double>> kPeriodUnits{
@@ -871,8 +872,16 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top);
   sc.drivetrain = read_drivetrain(top.child("drivetrain", kDrivetrainKeys));
   sc.drive = read_drive(top.child("drive", kDriveKeys));
-  sc.network = read_network(top.child("network", kNetworkKeys));
+  const Section network = top.child("network", kNetworkKeys);
+  sc.network = read_network(network);
   sc.hosts = read_hosts(top);
+  // Repair in milliseconds wherever a packet can be lost; on one machine nothing is.
+  const bool one_machine = sc.network.transport == TransportKind::builtin &&
+                           sc.network.discovery == DiscoveryKind::multicast && sc.hosts.empty();
+  sc.network.heartbeat_ns =
+      network.has("heartbeat_ms")
+          ? network.get("heartbeat_ms").nanoseconds(1e6, Range{0.0, false, 1e4, true})
+          : (one_machine ? kLocalHeartbeatNs : kNetworkHeartbeatNs);
   sc.orchestrator_host =
       read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;

@@ -165,11 +165,11 @@ class Orchestrator {
         continue;
       }
       if (now - e.absent_since < kLossConfirmation) continue;
-      const std::string reason =
-          "participant " + name + " (role " + e.role + ") was lost after step " +
-          std::to_string(e.last_step) + ": no sign of life for " +
-          fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
-          " (its process ended, froze, or lost the network)";
+      const std::string reason = "participant " + name + " (role " + e.role +
+                                 ") was lost after step " + std::to_string(e.last_step) +
+                                 ": no sign of life for " +
+                                 fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
+                                 " (its process ended, froze, or lost the network)";
       spdlog::error("{}", reason);
       abort(reason, kExitFailed);
       return true;

@@ -107,8 +107,8 @@ end: { max_time_s: 999.999, stop_when_at_rest: false }
     // Sampling at a fixed wall-clock interval is the measurement here, not a synchronisation.
     std::this_thread::sleep_until(next);
     next += interval;
-    Sample s{std::chrono::duration<double>(Clock::now() - started).count(),
-             last_committed_step(db), {}};
+    Sample s{
+        std::chrono::duration<double>(Clock::now() - started).count(), last_committed_step(db), {}};
     for (int pid : processes_matching(scenario)) {
       const std::string name = service_of(pid);
       if (name.rfind("cosim-", 0) == 0) s.rss_kb[name] = resident_kb(pid);
@@ -152,17 +152,18 @@ end: { max_time_s: 999.999, stop_when_at_rest: false }
   const std::size_t third = rates.size() / 3;
   const double first = median({rates.begin(), rates.begin() + static_cast<long>(third)});
   const double last = median({rates.end() - static_cast<long>(third), rates.end()});
-  out["steps_per_s"] = {{"first_third_median", first}, {"last_third_median", last},
+  out["steps_per_s"] = {{"first_third_median", first},
+                        {"last_third_median", last},
                         {"ratio_last_to_first", last / first}};
-  std::cout << "step rate: first third " << first << " /s, last third " << last
-            << " /s (ratio " << last / first << ")\n";
+  std::cout << "step rate: first third " << first << " /s, last third " << last << " /s (ratio "
+            << last / first << ")\n";
   EXPECT_GE(last, 0.9 * first) << "the step rate decayed";
   for (const Sample& s : samples) {
     out["samples"].push_back({{"wall_s", s.wall_s}, {"step", s.step}, {"rss_kb", s.rss_kb}});
   }
   const char* out_path = std::getenv("COSIM_SOAK_OUT");
-  const fs::path path = out_path != nullptr ? fs::path(out_path)
-                                            : fs::path(source_path("results/soak/soak.json"));
+  const fs::path path =
+      out_path != nullptr ? fs::path(out_path) : fs::path(source_path("results/soak/soak.json"));
   fs::create_directories(path.parent_path());
   std::ofstream(path) << out.dump(2) << "\n";
 }

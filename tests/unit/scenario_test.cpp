@@ -412,3 +412,23 @@ TEST(BadScenarioFixtures, AtLeast24) { EXPECT_GE(fixture_paths().size(), 24u); }
 
 }  // namespace
 }  // namespace cosim
+
+namespace cosim {
+namespace {
+
+TEST(Scenario, HeartbeatIsSlowOnOneMachineAndFastAcrossANetwork) {
+  const std::string base = "scenario: hb\nmotor: { max_tractive_force_n: 2.8, "
+                           "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  EXPECT_EQ(parse_scenario(base, "a.yaml").network.heartbeat_ns, kLocalHeartbeatNs);
+  EXPECT_EQ(parse_scenario(base + "network: { transport: udp }\n", "b.yaml").network.heartbeat_ns,
+            kNetworkHeartbeatNs);
+  EXPECT_EQ(parse_scenario(base + "hosts: { h1: { launch: \"ip netns exec h1\" } }\n", "c.yaml")
+                .network.heartbeat_ns,
+            kNetworkHeartbeatNs);
+  EXPECT_EQ(parse_scenario(base + "network: { heartbeat_ms: 5 }\n", "d.yaml").network.heartbeat_ns,
+            5'000'000);
+  EXPECT_THROW(parse_scenario(base + "network: { heartbeat_ms: 0 }\n", "e.yaml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace cosim
