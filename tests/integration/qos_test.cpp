@@ -14,7 +14,11 @@ namespace cosim::testing {
 namespace {
 
 TEST(DdsQos, XmlProfileMatchesTheBuiltInQos) {
-  DdsParticipant dds(130, "qos-check");
+  // The profile is for participants that may be anywhere: it has the heartbeat of a run
+  // that crosses a network.
+  NetworkConfig network;
+  network.heartbeat_ns = kNetworkHeartbeatNs;
+  DdsParticipant dds(130, "qos-check", network);
   EXPECT_EQ(dds.compare_with_qos_profiles(source_path("configs/qos/cosim.xml")), "");
 }
 

@@ -30,6 +30,9 @@ enum class DiscoveryKind {
   unicast,    ///< announcements to fixed peers only; no multicast at all
 };
 
+constexpr std::int64_t kNetworkHeartbeatNs = 2'000'000;  ///< a lost packet costs ~1 ms
+constexpr std::int64_t kLocalHeartbeatNs = 50'000'000;   ///< nothing is lost in shared memory
+
 /// The `network:` section. All defaults leave Fast DDS's participant QoS untouched.
 struct NetworkConfig {
   TransportKind transport = TransportKind::builtin;
@@ -50,8 +53,8 @@ struct NetworkConfig {
   /// `heartbeat_ms`: how often a step-data writer asks its readers what they miss, i.e. how
   /// soon a lost sample is repaired. Each heartbeat costs a little on every step, so a run
   /// on one machine (shared memory, which loses nothing) uses kLocalHeartbeatNs; anything
-  /// that crosses a network kNetworkHeartbeatNs, as do tools that know no scenario.
-  std::int64_t heartbeat_ns = 2'000'000;
+  /// that crosses a network kNetworkHeartbeatNs (the loader decides; see scenario.cpp).
+  std::int64_t heartbeat_ns = kLocalHeartbeatNs;
 
   /// True when nothing is set: the participant QoS is left as Fast DDS makes it.
   bool is_default() const {
@@ -63,9 +66,6 @@ struct NetworkConfig {
 /// Participants announce themselves to this many well-known ports of each unicast peer, i.e.
 /// that many participants of the run (and its tools) may share one host (docs/multi-host.md).
 constexpr std::uint32_t kParticipantsPerPeerHost = 16;
-
-constexpr std::int64_t kNetworkHeartbeatNs = 2'000'000;  ///< a lost packet costs ~1 ms
-constexpr std::int64_t kLocalHeartbeatNs = 50'000'000;   ///< nothing is lost in shared memory
 
 /// One entry of `hosts:`: where the launcher starts a role's process.
 struct HostConfig {
