@@ -66,8 +66,11 @@ end: { max_time_s: 600, stop_when_at_rest: false }
                        std::to_string(pid) + ") killed by signal 9"),
             std::string::npos)
       << r.err;
-  // The launcher sees the death at once (waitpid), stops the others with SIGTERM.
-  EXPECT_LT(ended_after_s, 2.0) << "the run took too long to end:\n" << r.err;
+  // The launcher sees the death at once (waitpid) and names it (checked above), then stops
+  // the others with SIGTERM; normally all are gone 0.6-0.9 s after the kill. On a machine
+  // loaded by a parallel ctest a survivor has been seen to need the SIGKILL after its 2 s
+  // grace (the launcher logs which), so the bound allows for that grace.
+  EXPECT_LT(ended_after_s, 3.0) << "the run took too long to end:\n" << r.err;
   std::cout << "run ended " << ended_after_s << " s after the kill\n";
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
   EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
