@@ -60,7 +60,7 @@ class Completeness {
   std::map<std::string, std::set<Step>> ahead_;
 };
 
-constexpr auto kBatch = std::chrono::milliseconds(2);
+constexpr auto kBatch = std::chrono::milliseconds(10);
 
 class LoggerService {
  public:
