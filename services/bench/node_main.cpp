@@ -38,6 +38,10 @@ Scenario federation_scenario(const NodeArgs& args) {
   s.end.stop_when_at_rest = false;
   s.join_timeout_ns = 60 * kNanosPerSecond;
   s.step_timeout_ns = 30 * kNanosPerSecond;
+  // Up to 40 processes on two cores: the default 0.6 s lease (8 announcements a second from
+  // each, to each) was missed under that load, and Fast DDS 2.9 once aborted on an
+  // assertion in its lease check (PDP::check_remote_participant_liveliness).
+  s.network.lease_ns = 3 * kNanosPerSecond;
   return s;
 }
 
