@@ -62,21 +62,17 @@ void apply_common(Qos& qos, QosKind kind) {
   }
 }
 
+/// The project's writer QoS for `kind`; the heartbeat period comes from the network
+/// (apply_network), as it depends on whether packets can be lost.
 fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
-                               std::int64_t heartbeat_ns) {
+                               const NetworkConfig& network) {
   fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   apply_common(qos, kind);
   qos.reliability().max_blocking_time = Duration_t(30, 0);
-  // Repair losses in milliseconds, not the default 3 s heartbeat: a lost sample stalls the
-  // whole lockstep until it is resent, and leaving waits for the last acknowledgement. A
-  // reader learns of a loss from the next heartbeat and NACKs at once; the writer resends at
-  // once. Heartbeats go out only while samples are unacknowledged: under 10 % loss, 2 ms
-  // made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little over 2 ms and
-  // cost a third more CPU without loss (docs/multi-host.md).
-  qos.reliable_writer_qos().times.heartbeatPeriod =
-      to_duration(std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::nanoseconds(heartbeat_ns)));
+  // A reader learns of a loss from the next heartbeat and NACKs at once; the writer resends
+  // at once.
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
+  apply_network(network, qos);
   return qos;
 }
 
@@ -140,13 +136,6 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const Net
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   apply_network(network_, qos);
-  // Peers notice a dead participant after the lease (`timeouts.liveliness_s`), not Fast
-  // DDS's default 20 s; five announcements per lease make one lost or late one harmless.
-  auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  const auto lease_us = std::chrono::duration_cast<std::chrono::microseconds>(
-      std::chrono::nanoseconds(network_.lease_ns));
-  discovery.leaseDuration = to_duration(lease_us);
-  discovery.leaseDuration_announcementperiod = to_duration(lease_us / 5);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
@@ -198,8 +187,7 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
                        QosKind kind)
     : owner_(owner), topic_(topic), listener_(std::make_unique<Listener>(*this)) {
   fdds::Topic* t = owner_.topic(topic, make_type);
-  fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind, owner_.network_.heartbeat_ns);
-  apply_network(owner_.network_, qos);
+  const fdds::DataWriterQos qos = writer_qos(owner_.publisher_, kind, owner_.network_);
   writer_ = owner_.publisher_->create_datawriter(t, qos, listener_.get(),
                                                  fdds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw DdsError("cannot create a writer on " + topic);
@@ -330,7 +318,7 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
             ReturnCode_t::RETCODE_OK) {
       return xml_path + ": no profile " + stem + "_writer/_reader";
     }
-    const fdds::DataWriterQos ours_writer = writer_qos(publisher_, kind, network_.heartbeat_ns);
+    const fdds::DataWriterQos ours_writer = writer_qos(publisher_, kind, network_);
     const fdds::DataReaderQos ours_reader = reader_qos(subscriber_, kind);
     std::string difference = compare_qos(stem + "_writer", ours_writer, xml_writer);
     if (difference.empty()) difference = compare_qos(stem + "_reader", ours_reader, xml_reader);

@@ -76,6 +76,11 @@ void set_unicast_peers(const NetworkConfig& network, fdds::DomainParticipantQos&
   builtin.metatrafficUnicastLocatorList.push_back(any);
 }
 
+eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
+                                        static_cast<std::uint32_t>(ns % 1'000'000'000));
+}
+
 template <class EndpointQos>
 void apply_to_endpoint(const NetworkConfig& network, EndpointQos& qos) {
   // Data-sharing hands samples over through shared memory on one machine, past the network:
@@ -86,12 +91,23 @@ void apply_to_endpoint(const NetworkConfig& network, EndpointQos& qos) {
 }  // namespace
 
 void apply_network(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
+  // Peers notice a dead participant after the lease (`timeouts.liveliness_s`), not Fast
+  // DDS's default 20 s; five announcements per lease make one lost or late one harmless.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = duration_of(network.lease_ns);
+  discovery.leaseDuration_announcementperiod = duration_of(network.lease_ns / 5);
   if (needs_own_transports(network)) set_transports(network, qos);
   if (network.discovery == DiscoveryKind::server) set_discovery_server(network, qos);
   if (network.discovery == DiscoveryKind::unicast) set_unicast_peers(network, qos);
 }
 
 void apply_network(const NetworkConfig& network, fdds::DataWriterQos& qos) {
+  // Repair losses in milliseconds where packets can be lost, not the default 3 s heartbeat:
+  // a lost sample stalls the whole lockstep until it is resent, and leaving waits for the
+  // last acknowledgement. Heartbeats go out only while samples are unacknowledged: under
+  // 10 % loss, 2 ms made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little
+  // over 2 ms and cost a third more CPU without loss (docs/multi-host.md).
+  qos.reliable_writer_qos().times.heartbeatPeriod = duration_of(network.heartbeat_ns);
   apply_to_endpoint(network, qos);
 }
 

@@ -56,7 +56,7 @@ struct NetworkConfig {
   /// that crosses a network kNetworkHeartbeatNs (the loader decides; see scenario.cpp).
   std::int64_t heartbeat_ns = kLocalHeartbeatNs;
 
-  /// True when nothing is set: the participant QoS is left as Fast DDS makes it.
+  /// True when transports and discovery are Fast DDS's own (no `network:` keys for them).
   bool is_default() const {
     return transport == TransportKind::builtin && discovery == DiscoveryKind::multicast &&
            interfaces.empty();
@@ -76,9 +76,10 @@ struct HostConfig {
   std::string launch;
 };
 
-/// Sets transports and discovery of a participant as `network` says (nothing if default).
+/// Sets the lease, and the transports and discovery of a participant as `network` says
+/// (Fast DDS's own when they are the defaults).
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DomainParticipantQos& qos);
-/// Endpoint side: data-sharing is off with TransportKind::udp.
+/// Endpoint side: the writers' heartbeat period; data-sharing is off with TransportKind::udp.
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataWriterQos& qos);
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataReaderQos& qos);
 
