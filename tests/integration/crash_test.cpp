@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -36,15 +35,8 @@ void expect_gap_free(const std::string& db_path) {
 TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
   const Victim& victim = GetParam();
   const std::string dir = fresh_dir("crash-" + victim.role);
-  const std::string scenario = dir + "/long.yaml";
-  std::ofstream(scenario) << R"(scenario: crash-)" << victim.role << R"(
-motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
-vehicle: { period_ms: 10 }
-terrain: { period_ms: 10 }
-logger: { commit_interval_s: 0.1 }
-drive: { cutoff_s: 500 }
-end: { max_time_s: 600, stop_when_at_rest: false }
-)";
+  const std::string scenario =
+      long_run_scenario(dir, "crash-" + victim.role, "logger: { commit_interval_s: 0.1 }\n");
   BackgroundProcess run =
       start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
                                    std::to_string(victim.domain), "--realtime-factor", "2"});
@@ -108,15 +100,8 @@ double now_since_local_midnight() {
 // participant lease (timeouts.liveliness_s, 0.6 s) runs out.
 TEST(Crash, AKilledExternalParticipantIsNamedWithinOneSecond) {
   const std::string dir = fresh_dir("crash-external");
-  const std::string scenario = dir + "/long.yaml";
-  std::ofstream(scenario) << R"(scenario: crash-external
-motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
-vehicle: { period_ms: 10 }
-terrain: { period_ms: 10, implementation: external }
-logger: { commit_interval_s: 0.1 }
-drive: { cutoff_s: 500 }
-end: { max_time_s: 600, stop_when_at_rest: false }
-)";
+  const std::string scenario = long_run_scenario(
+      dir, "crash-external", "logger: { commit_interval_s: 0.1 }\n", ", implementation: external");
   const std::string domain = "143";
   BackgroundProcess terrain = start_process(
       service_binary("cosim-terrain"),
@@ -155,14 +140,7 @@ class Interrupt : public ::testing::TestWithParam<int> {};
 TEST_P(Interrupt, EndsEveryProcessWithinTwoSecondsKeepingTheData) {
   const int signal_number = GetParam();
   const std::string dir = fresh_dir("interrupt-" + std::to_string(signal_number));
-  const std::string scenario = dir + "/long.yaml";
-  std::ofstream(scenario) << R"(scenario: interrupted
-motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
-vehicle: { period_ms: 10 }
-terrain: { period_ms: 10 }
-drive: { cutoff_s: 500 }
-end: { max_time_s: 600, stop_when_at_rest: false }
-)";
+  const std::string scenario = long_run_scenario(dir, "interrupted");
   BackgroundProcess run =
       start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
                                    std::to_string(signal_number == SIGINT ? 138 : 139),

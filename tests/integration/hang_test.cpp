@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <fstream>
 #include <sstream>
 
 #include "process.hpp"
@@ -12,16 +11,9 @@ namespace {
 
 TEST(Hang, AParticipantThatStopsAnsweringIsNamedWithTheStepItIsStuckOn) {
   const std::string dir = fresh_dir("hang");
-  const std::string scenario = dir + "/long.yaml";
-  std::ofstream(scenario) << R"(scenario: long-flat
-motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
-vehicle: { period_ms: 10 }
-terrain: { period_ms: 10 }
-logger: { commit_interval_s: 0.05 }
-drive: { cutoff_s: 500 }
-end: { max_time_s: 600, stop_when_at_rest: false }
-timeouts: { step_s: 1, liveliness_s: 30 }
-)";
+  const std::string scenario = long_run_scenario(
+      dir, "long-flat",
+      "logger: { commit_interval_s: 0.05 }\ntimeouts: { step_s: 1, liveliness_s: 30 }\n");
   // A frozen process also stops renewing its DDS lease; with the default liveliness_s
   // (0.6 s) it would be reported as lost. The long lease here makes this test about a
   // participant that is alive but does not deliver (a deadlocked external model, say).

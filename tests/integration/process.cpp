@@ -166,20 +166,38 @@ std::vector<int> processes_matching(const std::string& needle) {
   return found;
 }
 
-long long recorded_rows(const std::string& db_path, const std::string& table) {
+long long query_integer(const std::string& db_path, const std::string& sql, long long fallback) {
   sqlite3* db = nullptr;
-  long long rows = 0;
+  long long value = fallback;
   if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 1000);
     sqlite3_stmt* s = nullptr;
-    const std::string sql = "SELECT COUNT(*) FROM " + table;
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW) {
-      rows = sqlite3_column_int64(s, 0);
+        sqlite3_step(s) == SQLITE_ROW && sqlite3_column_type(s, 0) != SQLITE_NULL) {
+      value = sqlite3_column_int64(s, 0);
     }
     sqlite3_finalize(s);
   }
   sqlite3_close(db);
-  return rows;
+  return value;
+}
+
+long long recorded_rows(const std::string& db_path, const std::string& table) {
+  return query_integer(db_path, "SELECT COUNT(*) FROM " + table, 0);
+}
+
+std::string long_run_scenario(const std::string& dir, const std::string& name,
+                              const std::string& extra, const std::string& terrain_keys) {
+  const std::string path = dir + "/long.yaml";
+  std::ofstream(path) << "scenario: " << name << R"(
+motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 10 }
+terrain: { period_ms: 10)"
+                      << terrain_keys << R"( }
+drive: { cutoff_s: 500 }
+end: { max_time_s: 600, stop_when_at_rest: false }
+)" << extra;
+  return path;
 }
 
 int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,

@@ -63,6 +63,16 @@ std::string source_path(const std::string& relative);
 /// Rows in `table` of a recording being written (0 while it cannot be read yet).
 long long recorded_rows(const std::string& db_path, const std::string& table = "vehicle_state");
 
+/// The integer that `sql` (one row, one column) gives on `db_path`, or `fallback` when the
+/// database cannot be read or the value is NULL. Waits up to 1 s on a write lock.
+long long query_integer(const std::string& db_path, const std::string& sql, long long fallback);
+
+/// A long run written to DIR/long.yaml and its path: every role at 10 ms, power on for
+/// 500 s, up to 600 s, no stop at rest. `terrain_keys` (", key: value") go into the terrain
+/// section, `extra` (whole lines) after the rest.
+std::string long_run_scenario(const std::string& dir, const std::string& name,
+                              const std::string& extra = "", const std::string& terrain_keys = "");
+
 /// Waits (polling, bounded to 30 s) until the service `binary_name` of the run of
 /// `scenario` is running and `db_path` holds at least `steps` vehicle steps; returns the
 /// service's pid. On failure it interrupts `run` and returns -1 after reporting why.

@@ -7,7 +7,6 @@
 // is at least 90 % of that of the first third (medians of the sampling intervals). Writes
 // the samples and the figures to COSIM_SOAK_OUT (default results/soak/soak.json).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <chrono>
@@ -51,20 +50,7 @@ std::string service_of(int pid) {
 
 /// The last committed vehicle step (-1 before the first commit).
 long long last_committed_step(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  long long step = -1;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_busy_timeout(db, 1000);
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db, "SELECT MAX(step) FROM vehicle_state", -1, &s, nullptr) ==
-            SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW && sqlite3_column_type(s, 0) != SQLITE_NULL) {
-      step = sqlite3_column_int64(s, 0);
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(db);
-  return step;
+  return query_integer(db_path, "SELECT MAX(step) FROM vehicle_state", -1);
 }
 
 double median(std::vector<double> v) {
