@@ -21,9 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kStepTables{"vehicle_state", "motor_state", "terrain_state",
-                                           "vehicle_kinematics"};
-
 /// Where each role runs: host names of `hosts:` ("" for the launcher's machine).
 struct Placement {
   std::string orchestrator, logger, motor, terrain, vehicle;
@@ -56,14 +53,6 @@ std::string scenario_text(const std::string& name, const Placement& at, const st
 std::string write_file(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
-}
-
-void expect_tables_identical(const std::string& db, const std::string& reference_db) {
-  for (const std::string& table : kStepTables) {
-    const auto rows = table_bits(db, table);
-    EXPECT_GT(rows.size(), 1000u) << table;
-    EXPECT_EQ(rows, table_bits(reference_db, table)) << table << " of " << db << " differs";
-  }
 }
 
 double median(std::vector<double> values) {
@@ -107,7 +96,7 @@ RunTimes run_and_compare(const std::string& scenario, const std::string& out, in
                                      std::to_string(domain), "--service-log-level", "info"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   if (r.exit_code != 0) return {};
-  expect_tables_identical(out + "/run.db", reference_db);
+  expect_tables_identical(out + "/run.db", reference_db, 1000);
   std::ifstream in(out + "/summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
   RunTimes t;
@@ -283,7 +272,7 @@ TEST(HostLaunch, TheCommandPlaceholderGetsTheWholeCommandLineAsOneShellQuotedWor
   const ProcessResult p =
       run_cosim({"run", scenario, "--out", dir + "/in-process", "--mode", "in-process"});
   ASSERT_EQ(p.exit_code, 0) << p.err;
-  expect_tables_identical(dir + "/quoted/run.db", dir + "/in-process/run.db");
+  expect_tables_identical(dir + "/quoted/run.db", dir + "/in-process/run.db", 1000);
 }
 
 }  // namespace
@@ -313,7 +302,7 @@ TEST(DeployScripts, StartParticipantStartsEveryRoleOfARunWithoutTheLauncher) {
   const ProcessResult p =
       run_cosim({"run", scenario, "--out", dir + "/in-process", "--mode", "in-process"});
   ASSERT_EQ(p.exit_code, 0) << p.err;
-  expect_tables_identical(dir + "/run.db", dir + "/in-process/run.db");
+  expect_tables_identical(dir + "/run.db", dir + "/in-process/run.db", 1000);
 }
 
 TEST(DeployScripts, StartParticipantRefusesAnUnknownRoleAndALoggerWithoutDb) {

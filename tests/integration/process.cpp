@@ -186,6 +186,16 @@ long long recorded_rows(const std::string& db_path, const std::string& table) {
   return query_integer(db_path, "SELECT COUNT(*) FROM " + table, 0);
 }
 
+void expect_tables_identical(const std::string& db, const std::string& reference_db,
+                             std::size_t more_than) {
+  for (const char* table : {"vehicle_state", "motor_state", "terrain_state", "vehicle_kinematics"}) {
+    const auto rows = table_bits(db, table);
+    EXPECT_GT(rows.size(), more_than) << table << " of " << db;
+    EXPECT_EQ(rows, table_bits(reference_db, table))
+        << table << " differs between " << db << " and " << reference_db;
+  }
+}
+
 std::string long_run_scenario(const std::string& dir, const std::string& name,
                               const std::string& extra, const std::string& terrain_keys) {
   const std::string path = dir + "/long.yaml";

@@ -80,6 +80,11 @@ int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,
                          const std::string& binary_name, const std::string& db_path,
                          long long steps);
 
+/// Checks that every step table of `db` has more than `more_than` rows and is, bit for bit,
+/// the table of `reference_db`.
+void expect_tables_identical(const std::string& db, const std::string& reference_db,
+                             std::size_t more_than = 0);
+
 /// `PRAGMA integrity_check` of a database: "ok" when sound.
 std::string integrity_check(const std::string& db_path);
 

@@ -16,9 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::vector<std::string> kStepTables{"vehicle_state", "motor_state", "terrain_state",
-                                           "vehicle_kinematics"};
-
 json read_summary(const std::string& dir) {
   std::ifstream in(fs::path(dir) / "summary.json");
   return json::parse(in);
@@ -29,15 +26,6 @@ ProcessResult run(const std::string& scenario, const std::string& out,
   std::vector<std::string> args{"run", source_path(scenario), "--out", out};
   args.insert(args.end(), extra.begin(), extra.end());
   return run_cosim(args);
-}
-
-void expect_tables_identical(const std::string& db_a, const std::string& db_b) {
-  for (const std::string& table : kStepTables) {
-    const auto a = table_bits(db_a, table);
-    const auto b = table_bits(db_b, table);
-    EXPECT_FALSE(a.empty()) << table;
-    EXPECT_EQ(a, b) << table << " differs between " << db_a << " and " << db_b;
-  }
 }
 
 struct PaperFloor {

@@ -23,9 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kStepTables{"vehicle_state", "motor_state", "terrain_state",
-                                           "vehicle_kinematics"};
-
 /// Runs a program to completion; its exit code and stderr.
 ProcessResult run_program(const std::string& binary, const std::vector<std::string>& args) {
   return start_process(binary, args).wait();
@@ -51,15 +48,6 @@ std::string secure_flat_scenario(const std::string& dir, const std::string& pki_
   std::ofstream(path) << read_text(source_path("configs/paper/flat.yaml"))
                       << "\nsecurity: {dir: " << fs::relative(pki_dir, dir).string() << "}\n";
   return path;
-}
-
-void expect_tables_identical(const std::string& db_a, const std::string& db_b) {
-  for (const std::string& table : kStepTables) {
-    const auto a = table_bits(db_a, table);
-    EXPECT_FALSE(a.empty()) << table;
-    EXPECT_EQ(a, table_bits(db_b, table))
-        << table << " differs between " << db_a << " and " << db_b;
-  }
 }
 
 TEST(SecureRun, FlatFloorUnderDdsSecurityIsBitIdenticalToThePlainRun) {
