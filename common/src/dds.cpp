@@ -1,6 +1,7 @@
 #include "cosim/dds.hpp"
 
 #include <algorithm>
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -68,7 +69,12 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
                                const NetworkConfig& network) {
   fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   apply_common(qos, kind);
-  qos.reliability().max_blocking_time = Duration_t(30, 0);
+  // Step data never waits inside Fast DDS: write_raw waits between attempts, so that the
+  // same writer can also be used, without waiting, from a receive thread (try_write_raw).
+  // Status writers keep the last sample per key and never wait.
+  qos.reliability().max_blocking_time =
+      kind == QosKind::step_data ? Duration_t(0, 0)
+                                 : Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0);
   // A reader learns of a loss from the next heartbeat and NACKs at once; the writer resends
   // at once.
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
@@ -197,9 +203,21 @@ WriterBase::~WriterBase() {
   if (writer_ != nullptr) owner_.publisher_->delete_datawriter(writer_);
 }
 
+bool WriterBase::try_write_raw(const void* sample) {
+  return writer_->write(const_cast<void*>(sample));
+}
+
 void WriterBase::write_raw(const void* sample) {
-  if (!writer_->write(const_cast<void*>(sample))) {
-    throw DdsError("write on " + topic_ + " failed (no reader acknowledged in time)");
+  if (try_write_raw(sample)) return;
+  // The history is full of samples a reader has not acknowledged (a slow logger): wait for
+  // acknowledgements, which free room, and try again.
+  const auto deadline = std::chrono::steady_clock::now() + kBlockLimit;
+  while (!try_write_raw(sample)) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw DdsError("write on " + topic_ + " failed (no reader acknowledged in " +
+                     std::to_string(kBlockLimit.count()) + " s)");
+    }
+    wait_for_acknowledgments(std::chrono::milliseconds(1));
   }
 }
 
@@ -216,10 +234,30 @@ class ReaderBase::Listener final : public fdds::DataReaderListener {
                status.current_count_change);
     owner_.matched_.store(status.current_count);
   }
+  void on_data_available(fdds::DataReader*) override {
+    // Held while the callback runs, so that set_callback returns only once no call of the
+    // old callback is still running.
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (callback_) callback_();
+  }
+  void set_callback(std::function<void()> callback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    callback_ = std::move(callback);
+  }
 
  private:
   ReaderBase& owner_;
+  std::mutex mutex_;
+  std::function<void()> callback_;
 };
+
+void ReaderBase::on_data_available(std::function<void()> callback) {
+  const bool calls = static_cast<bool>(callback);
+  listener_->set_callback(std::move(callback));
+  fdds::StatusMask mask = fdds::StatusMask::subscription_matched();
+  if (calls) mask << fdds::StatusMask::data_available();
+  reader_->set_listener(listener_.get(), mask);
+}
 
 std::map<std::string, int> ReaderBase::matched_participants() const {
   std::lock_guard<std::mutex> lock(peers_mutex_);
@@ -326,8 +364,11 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
         !(ours_writer.reliable_writer_qos().times == xml_writer.reliable_writer_qos().times)) {
       difference = stem + "_writer: heartbeat/NACK times differ";
     }
-    if (difference.empty() &&
-        ours_writer.reliability().max_blocking_time != xml_writer.reliability().max_blocking_time) {
+    // Ours never waits inside Fast DDS; write_raw waits up to kBlockLimit, as the XML says.
+    const Duration_t blocking = kind == QosKind::step_data
+                                    ? Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0)
+                                    : ours_writer.reliability().max_blocking_time;
+    if (difference.empty() && blocking != xml_writer.reliability().max_blocking_time) {
       difference = stem + "_writer: max_blocking_time differs";
     }
     if (!difference.empty()) return difference;
@@ -341,8 +382,13 @@ std::string DdsParticipant::guid_prefix() const {
   return hex(participant_->guid().guidPrefix.value, 12);
 }
 
-WaitSet::WaitSet() : waitset_(std::make_unique<fdds::WaitSet>()) {}
-WaitSet::~WaitSet() = default;
+WaitSet::WaitSet()
+    : waitset_(std::make_unique<fdds::WaitSet>()), wakeup_(std::make_unique<fdds::GuardCondition>()) {
+  waitset_->attach_condition(*wakeup_);
+}
+WaitSet::~WaitSet() { waitset_->detach_condition(*wakeup_); }
+
+void WaitSet::wake() { wakeup_->set_trigger_value(true); }
 
 void WaitSet::attach(ReaderBase& reader) {
   waitset_->attach_condition(reader.reader_->get_statuscondition());
@@ -350,7 +396,9 @@ void WaitSet::attach(ReaderBase& reader) {
 
 bool WaitSet::wait(std::chrono::microseconds timeout) {
   fdds::ConditionSeq active;
-  return waitset_->wait(active, to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+  const bool woken = waitset_->wait(active, to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+  wakeup_->set_trigger_value(false);
+  return woken;
 }
 
 }  // namespace cosim

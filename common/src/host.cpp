@@ -184,6 +184,47 @@ void ParticipantHost::drain_inputs() {
   for (auto& drain : drains_) drain();
 }
 
+bool ParticipantHost::writes_pending() const {
+  for (const auto& w : writers_) {
+    if (w->pending() > 0) return true;
+  }
+  return false;
+}
+
+void ParticipantHost::write_pending() {
+  for (auto& w : writers_) {
+    if (w->pending() == 0) continue;
+    if (waits_for_room_++ == 0) {
+      spdlog::info("a reader of {} is behind and the history is full: stepping waits for room",
+                   w->base().topic());
+    }
+    w->flush();
+  }
+}
+
+Step ParticipantHost::step_limit() const {
+  if (options_.realtime_factor <= 0.0) return std::numeric_limits<Step>::max();
+  const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  return static_cast<Step>(elapsed_s * options_.realtime_factor * 1e9 /
+                           static_cast<double>(runner_->participant().period_ns())) +
+         1;
+}
+
+void ParticipantHost::step_now() {
+  // Before START nothing is taken: only START says whose samples belong to the run.
+  if (runner_ == nullptr || !bad_sample_.empty()) return;
+  drain_inputs();
+  // A sample that found no room waits for the main thread; later ones queue behind it.
+  if (!bad_sample_.empty() || writes_pending()) {
+    waitset_.wake();
+    return;
+  }
+  if (runner_->advance(step_limit()) == LockstepRunner::Progress::advanced) {
+    last_progress_ = Clock::now();
+  }
+  if (runner_->done() || writes_pending() || !bad_sample_.empty()) waitset_.wake();
+}
+
 std::string ParticipantHost::matched_now() const {
   std::vector<std::pair<std::string, std::map<std::string, int>>> endpoints;
   for (const Expectation& e : expected_) {
@@ -245,8 +286,9 @@ bool ParticipantHost::wait_admitted() {
 
 void ParticipantHost::flush_writers(std::chrono::milliseconds timeout) {
   for (auto& w : writers_) {
-    if (!w->wait_for_acknowledgments(timeout)) {
-      spdlog::warn("{}: not every sample was acknowledged before leaving", w->topic());
+    w->flush();
+    if (!w->base().wait_for_acknowledgments(timeout)) {
+      spdlog::warn("{}: not every sample was acknowledged before leaving", w->base().topic());
     }
   }
 }
@@ -268,33 +310,34 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   spdlog::info("started: period {} ms, last step {}", to_seconds(participant.period_ns()) * 1e3,
                last_step);
 
-  const auto wall_start = Clock::now();
-  auto last_progress = wall_start;
-  auto last_report = wall_start;
+  // Steps are taken by whichever thread holds the last input they need: mostly Fast DDS's
+  // receive thread, in its data callback, which saves waking this thread for every sample
+  // (stepper_). This thread takes the first step, writes what found no room in a writer's
+  // history, and reports, watches and ends the run.
+  std::unique_lock<std::mutex> lock(stepper_.mutex());
+  wall_start_ = last_progress_ = Clock::now();
+  runner_ = &runner;
+  auto last_report = wall_start_;
   bool reported_done = false;
   // Longer than the orchestrator's watch, so that the orchestrator, which sees everyone,
   // names who is blocking; this is the fallback when it cannot.
   const auto step_timeout =
       2 * std::chrono::nanoseconds(scenario_.step_timeout_ns) + std::chrono::seconds(1);
+  auto leave = [&](int code) {
+    runner_ = nullptr;  // from now on the receive threads take no steps
+    return code;
+  };
   while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
-    drain_inputs();
+    write_pending();  // waits for room, which the receive threads must never do
+    stepper_.run_locked();
     if (!bad_sample_.empty()) {
       spdlog::error("{} (faults.bad_sample: abort)", bad_sample_);
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
                        runner.time_of(runner.last_completed_step()), bad_sample_);
       flush_writers(std::chrono::milliseconds(300));
-      return kExitFailed;
+      return leave(kExitFailed);
     }
-    Step limit = std::numeric_limits<Step>::max();
-    if (options_.realtime_factor > 0.0) {
-      const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-      limit = static_cast<Step>(elapsed_s * options_.realtime_factor * 1e9 /
-                                static_cast<double>(participant.period_ns())) +
-              1;
-    }
-    const auto progress = runner.advance(limit);
     const auto now = Clock::now();
-    if (progress == LockstepRunner::Progress::advanced) last_progress = now;
     if (runner.done() && !reported_done) {
       const Step last = runner.last_completed_step();
       control_.publish(
@@ -307,12 +350,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
                        parse_wait(runner.waiting_for()));
       last_report = now;
     }
-    if (progress == LockstepRunner::Progress::advanced) {
-      control_.poll();
-      continue;
-    }
-    const bool paced = runner.next_step() >= limit && !runner.done();
-    if (!runner.done() && !paced && now - last_progress > step_timeout) {
+    const bool paced = runner.next_step() >= step_limit() && !runner.done();
+    if (!runner.done() && !paced && now - last_progress_ > step_timeout) {
       const std::string waiting = runner.waiting_for();
       spdlog::error("step {} (t = {} s) timed out after {} s waiting for {}", runner.next_step(),
                     to_seconds(runner.time_of(runner.next_step())),
@@ -321,11 +360,18 @@ int ParticipantHost::run(SteppedParticipant& participant) {
                        runner.time_of(runner.last_completed_step()),
                        "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
       flush_writers();
-      return kExitTimeout;
+      return leave(kExitTimeout);
     }
-    waitset_.wait(paced ? std::chrono::microseconds(500) : std::chrono::microseconds(kWaitSlice));
+    const bool more = writes_pending() || stepper_.requested();
+    lock.unlock();
+    if (!more) {
+      waitset_.wait(paced ? std::chrono::microseconds(500)
+                          : std::chrono::microseconds(kWaitSlice));
+    }
+    lock.lock();
     control_.poll();
   }
+  runner_ = nullptr;
   if (interrupt_requested()) {
     spdlog::warn("interrupted at step {}", runner.next_step());
     // Being stopped: a reader that died may never acknowledge, so do not wait for long.
@@ -337,6 +383,9 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     return kExitAborted;
   }
   flush_writers();
+  if (waits_for_room_ > 0) {
+    spdlog::info("stepping waited {} times for a reader that was behind", waits_for_room_);
+  }
   control_.publish(ParticipantState::exited, runner.last_completed_step(),
                    runner.time_of(runner.last_completed_step()));
   spdlog::info("stopped after step {} (final time {} s)", runner.last_completed_step(),

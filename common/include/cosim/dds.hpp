@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@ class DataWriter;
 class DataReader;
 class TopicDataType;
 class WaitSet;
+class GuardCondition;
 }  // namespace eprosima::fastdds::dds
 
 namespace cosim {
@@ -69,8 +71,15 @@ class WriterBase {
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   const std::string& topic() const { return topic_; }
 
+  /// How long a step-data write waits for a slow reader to make room before it fails.
+  static constexpr std::chrono::seconds kBlockLimit{30};
+
  protected:
+  /// Writes, waiting up to kBlockLimit while the history is full of unacknowledged samples.
   void write_raw(const void* sample);
+  /// Writes only if that need not wait: false (nothing written) while the history is full.
+  /// For Fast DDS's receive threads, which must not wait: acknowledgements arrive on them.
+  bool try_write_raw(const void* sample);
 
  private:
   class Listener;
@@ -88,6 +97,7 @@ class DdsWriter final : public WriterBase, public Sink<T> {
  public:
   DdsWriter(DdsParticipant& owner, const std::string& topic, QosKind kind);
   void write(const T& sample) override { write_raw(&sample); }
+  bool try_write(const T& sample) { return try_write_raw(&sample); }
 };
 
 /// Untyped reader; typed access through DdsReader<T>.
@@ -102,6 +112,11 @@ class ReaderBase {
   /// How many matched writers each participant (GUID prefix, 24 hex digits) has.
   std::map<std::string, int> matched_participants() const;
   const std::string& topic() const { return topic_; }
+  /// Calls `callback` on Fast DDS's receive thread each time data arrives, which saves the
+  /// wake-up of a thread blocked in a WaitSet. The callback must not block: it may run while
+  /// Fast DDS holds this reader's lock, and acknowledgements arrive on the same thread.
+  /// Set it before the reader matches; `nullptr` stops the calls.
+  void on_data_available(std::function<void()> callback);
 
  protected:
   /// Takes one valid sample into `sample`; false when none is left.
@@ -132,17 +147,85 @@ class DdsReader final : public ReaderBase {
   }
 };
 
-/// Blocks until data arrives on any attached reader, or a timeout.
+/// A step-data writer that never waits in write(), for code that runs on a receive thread:
+/// a sample the history has no room for yet is kept, in order, and written by flush() on a
+/// thread that may wait. Not thread-safe: the caller serialises write() and flush().
+class DeferringBase {
+ public:
+  virtual ~DeferringBase() = default;
+  virtual WriterBase& base() = 0;
+  /// Samples kept for flush().
+  virtual std::size_t pending() const = 0;
+  /// Writes the kept samples, waiting for room (up to WriterBase::kBlockLimit each).
+  virtual void flush() = 0;
+};
+
+template <class T>
+class DeferringWriter final : public DeferringBase, public Sink<T> {
+ public:
+  explicit DeferringWriter(std::unique_ptr<DdsWriter<T>> writer) : writer_(std::move(writer)) {}
+  void write(const T& sample) override {
+    if (pending_.empty() && writer_->try_write(sample)) return;
+    pending_.push_back(sample);
+  }
+  WriterBase& base() override { return *writer_; }
+  std::size_t pending() const override { return pending_.size(); }
+  void flush() override {
+    for (; !pending_.empty(); pending_.pop_front()) writer_->write(pending_.front());
+  }
+
+ private:
+  std::unique_ptr<DdsWriter<T>> writer_;
+  std::deque<T> pending_;
+};
+
+/// Runs a piece of work asked for from several threads, one call at a time, and never makes
+/// a caller wait: a caller that finds the work running leaves it to the running thread, which
+/// runs it once more when done. This is how Fast DDS's receive threads must share work with
+/// a thread that may wait for acknowledgements, since those arrive on the receive threads.
+class Coalescer {
+ public:
+  explicit Coalescer(std::function<void()> work) : work_(std::move(work)) {}
+  /// Runs the work now, or has the thread running it run it again.
+  void request() {
+    requested_.store(true);
+    while (requested_.load()) {
+      std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+      if (!lock.owns_lock()) return;  // the holder sees requested_ when it lets go
+      requested_.store(false);
+      work_();
+    }
+  }
+  /// Held by whoever runs the work; a thread that may wait locks it to keep the work from
+  /// running, and runs it itself (run_locked) before letting go if requested() says so.
+  std::mutex& mutex() { return mutex_; }
+  bool requested() const { return requested_.load(); }
+  /// The work, by a thread holding mutex().
+  void run_locked() {
+    requested_.store(false);
+    work_();
+  }
+
+ private:
+  std::function<void()> work_;
+  std::mutex mutex_;
+  std::atomic<bool> requested_{false};
+};
+
+/// Blocks until data arrives on any attached reader, wake() is called, or a timeout.
 class WaitSet {
  public:
   WaitSet();
   ~WaitSet();
   void attach(ReaderBase& reader);
-  /// True if some reader has data; false on timeout.
+  /// True if some reader has data or wake() was called; false on timeout.
   bool wait(std::chrono::microseconds timeout);
+  /// Ends the current (or the next) wait() early; callable from any thread.
+  void wake();
 
  private:
   std::unique_ptr<fdds::WaitSet> waitset_;
+  std::unique_ptr<fdds::GuardCondition> wakeup_;
 };
 
 /// A domain participant and the topics it uses. Deleting it deletes every entity.

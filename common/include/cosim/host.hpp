@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
@@ -111,9 +112,10 @@ class ParticipantHost {
   /// A step-data writer for T, counted against the readers the topology expects.
   template <class T>
   Sink<T>& output() {
-    auto writer = dds_.writer<T>(QosKind::step_data);
+    auto writer = std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data));
     Sink<T>& sink = *writer;
-    expected_.push_back({writer.get(), nullptr, expected_readers(scenario_, writer->topic())});
+    expected_.push_back(
+        {&writer->base(), nullptr, expected_readers(scenario_, writer->base().topic())});
     writers_.push_back(std::move(writer));
     return sink;
   }
@@ -124,7 +126,8 @@ class ParticipantHost {
   void input(InputPort<T>& port) {
     auto reader = dds_.reader<T>(QosKind::step_data, port.topic());
     DdsReader<T>* raw = reader.get();
-    waitset_.attach(*reader);
+    // Steps are taken on the receive thread that delivered their last input (step_now).
+    reader->on_data_available([this] { stepper_.request(); });
     expected_.push_back({nullptr, raw, 1});
     drains_.push_back([this, raw, &port] {
       raw->take_all([&](const T& sample, const SampleOrigin& origin) {
@@ -153,6 +156,12 @@ class ParticipantHost {
   void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
               const std::function<std::string()>& deliver);
   void drain_inputs();
+  /// Takes the inputs and advances as far as they allow; run by stepper_.
+  void step_now();
+  bool writes_pending() const;
+  /// Writes what found no room, waiting for it (back-pressure from a slow reader).
+  void write_pending();
+  Step step_limit() const;
   std::string unmatched() const;
   std::string matched_now() const;
   bool wait_admitted();
@@ -164,7 +173,12 @@ class ParticipantHost {
   std::string name_;
   DdsParticipant dds_;
   WaitSet waitset_;
-  std::vector<std::unique_ptr<WriterBase>> writers_;
+  // Stepping, shared by the main thread and the receive threads (under stepper_.mutex()).
+  Coalescer stepper_{[this] { step_now(); }};
+  LockstepRunner* runner_ = nullptr;  ///< set while the run steps
+  std::chrono::steady_clock::time_point wall_start_, last_progress_;
+  long waits_for_room_ = 0;  ///< how often stepping held for a slow reader
+  std::vector<std::unique_ptr<DeferringBase>> writers_;
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   std::vector<std::function<void()>> drains_;
   std::vector<Expectation> expected_;

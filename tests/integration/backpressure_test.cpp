@@ -1,0 +1,113 @@
+// Back-pressure: a reader that falls behind holds its writers back, and nothing is lost.
+// Steps are taken on Fast DDS's receive threads, which must never wait; a sample that finds
+// its writer's history full is kept and written by the participant's main thread.
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "cosim/dds.hpp"
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+TEST(BackPressure, ADeferringWriterKeepsWhatFindsNoRoomAndWritesItInOrder) {
+  // Writer and reader in one process, as they never are in a run: make Fast DDS deliver
+  // through its transport rather than straight into the reader's history.
+  eprosima::fastrtps::LibrarySettingsAttributes settings;
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  DdsParticipant writing(230, "bp-writer");
+  DdsParticipant reading(230, "bp-reader");
+  DeferringWriter<VehicleKinematics> writer(writing.writer<VehicleKinematics>(QosKind::step_data));
+  auto reader = reading.reader<VehicleKinematics>(QosKind::step_data);
+  WaitSet waitset;
+  waitset.attach(*reader);
+  const auto match_deadline = Clock::now() + std::chrono::seconds(20);
+  while (writer.base().matched_readers() < 1 || reader->matched_writers() < 1) {
+    ASSERT_LT(Clock::now(), match_deadline) << "writer and reader never matched";
+    waitset.wait(std::chrono::milliseconds(10));
+  }
+
+  // Nobody takes: the reader's history (256 samples of the vehicle) and then the writer's
+  // fill, and write() keeps the rest instead of waiting.
+  constexpr std::uint64_t kSamples = 2000;
+  VehicleKinematics sample;
+  sample.vehicle_id("ev1");
+  for (std::uint64_t step = 0; step < kSamples; ++step) {
+    sample.step(step);
+    sample.sim_time_ns(static_cast<std::int64_t>(step) * 1'000'000);
+    writer.write(sample);
+  }
+  EXPECT_GT(writer.pending(), 0u) << "every write found room: nothing was kept";
+  EXPECT_LT(writer.pending(), kSamples) << "nothing was written at once";
+
+  // The reader catches up; flush() waits for room and writes the kept samples behind the
+  // others: every step arrives once, in order.
+  std::thread flushing([&] { writer.flush(); });
+  std::vector<std::uint64_t> received;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (received.size() < kSamples && Clock::now() < deadline) {
+    reader->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
+      received.push_back(s.step());
+    });
+    waitset.wait(std::chrono::milliseconds(50));
+  }
+  flushing.join();
+  EXPECT_EQ(writer.pending(), 0u);
+  ASSERT_EQ(received.size(), kSamples);
+  for (std::uint64_t step = 0; step < kSamples; ++step) ASSERT_EQ(received[step], step);
+}
+
+TEST(BackPressure, AFrozenLoggerHoldsTheRunBackAndLosesNothing) {
+  const std::string dir = fresh_dir("backpressure");
+  const std::string scenario = dir + "/frozen-logger.yaml";
+  // 4000 steps of 1 ms; a frozen process must not count as lost (liveliness_s) nor as
+  // hanging (step_s) while the test holds it.
+  std::ofstream(scenario) << R"(scenario: frozen-logger
+motor: { period_ms: 1, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+vehicle: { period_ms: 1 }
+terrain: { period_ms: 1 }
+drive: { cutoff_s: 3 }
+end: { max_time_s: 4, stop_when_at_rest: false }
+timeouts: { step_s: 120, liveliness_s: 120 }
+)";
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/distributed", "--domain",
+                                   "231", "--service-log-level", "info"});
+  const int logger =
+      wait_until_under_way(run, scenario, "cosim-logger", dir + "/distributed/run.db", 1);
+  ASSERT_GT(logger, 0);
+  ASSERT_EQ(kill(logger, SIGSTOP), 0);
+  // Hold the logger until a writer's history is full and stepping has stopped for it.
+  const std::string held = "is behind and the history is full: stepping waits for room";
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  bool stopped = false;
+  while (!stopped && run.running() && Clock::now() < deadline) {
+    std::ifstream err(run.err_path);
+    const std::string text((std::istreambuf_iterator<char>(err)), {});
+    stopped = text.find(held) != std::string::npos;
+    if (!stopped) std::this_thread::sleep_for(std::chrono::milliseconds(20));  // poll the log
+  }
+  ASSERT_EQ(kill(logger, SIGCONT), 0);
+  const ProcessResult r = run.wait();
+  ASSERT_TRUE(stopped) << "no writer ever waited for the frozen logger:\n" << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stepping waited"), std::string::npos) << r.err;
+
+  const ProcessResult reference =
+      run_cosim({"run", scenario, "--out", dir + "/in-process", "--mode", "in-process"});
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  expect_tables_identical(dir + "/distributed/run.db", dir + "/in-process/run.db", 4000);
+  EXPECT_EQ(integrity_check(dir + "/distributed/run.db"), "ok");
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+}  // namespace
+}  // namespace cosim::testing
