@@ -218,10 +218,14 @@ class Bench {
   void round_trip() {
     Json runs = Json::array();
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
-      const RttRun run = measure_round_trip(context_, o_.round_trips, o_.warmup);
-      Json j = distribution_json(run.round_trip_us, "us");
-      j["round_trips"] = static_cast<long long>(run.round_trip_us.count);
-      note("round trip", rep, std::to_string(run.round_trip_us.median) + " us median");
+      const RttRun waited = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::wait_set);
+      const RttRun heard = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
+      Json j = distribution_json(heard.round_trip_us, "us");
+      j["round_trips"] = static_cast<long long>(heard.round_trip_us.count);
+      j["wait_set"] = distribution_json(waited.round_trip_us, "us");
+      note("round trip", rep,
+           std::to_string(heard.round_trip_us.median) + " us median with listeners, " +
+               std::to_string(waited.round_trip_us.median) + " us with wait sets");
       runs.push_back(j);
     }
     results_["round_trip"] = combine(runs);

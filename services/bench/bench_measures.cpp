@@ -107,21 +107,22 @@ std::map<std::string, std::string> BenchContext::env(
   return extra;
 }
 
-RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup) {
+RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode) {
   const int domain = context.next_domain();
-  const std::string stem = context.next_stem("round-trip");
+  const bool listener = mode == RttMode::listener;
+  const std::string stem = context.next_stem(listener ? "round-trip-listener" : "round-trip");
   DdsParticipant dds(domain, "bench-ping");
-  auto ping = dds.writer<VehicleKinematics>(QosKind::step_data, "bench_ping");
+  DeferringWriter<VehicleKinematics> ping(
+      dds.writer<VehicleKinematics>(QosKind::step_data, "bench_ping"));
   auto pong = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_pong");
   WaitSet waitset;
   waitset.attach(*pong);
-  Process echo({context.node_binary,
-                {"--role", "echo", "--domain", std::to_string(domain)},
-                context.env(),
-                stem + ".log"});
+  std::vector<std::string> echo_args{"--role", "echo", "--domain", std::to_string(domain)};
+  if (listener) echo_args.emplace_back("--listener");
+  Process echo({context.node_binary, echo_args, context.env(), stem + ".log"});
 
   const auto join_deadline = Clock::now() + kJoinTimeout;
-  while (ping->matched_readers() < 1 || pong->matched_writers() < 1) {
+  while (ping.base().matched_readers() < 1 || pong->matched_writers() < 1) {
     if (echo.poll())
       throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
     if (Clock::now() > join_deadline) throw failure("echo never matched", stem + ".log");
@@ -130,10 +131,14 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup) {
   VehicleKinematics sample;
   sample.vehicle_id("ping");
   std::uint64_t sequence = 0;
+  auto send = [&] {
+    sample.step(++sequence);
+    ping.write(sample);
+  };
   // One round trip: true when the answer to this sample came back within `timeout`.
   auto round_trip = [&](std::chrono::microseconds timeout) {
-    sample.step(++sequence);
-    ping->write(sample);
+    send();
+    ping.flush();
     const auto deadline = Clock::now() + timeout;
     bool answered = false;
     while (true) {
@@ -155,11 +160,50 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup) {
   }
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(round_trips));
-  for (int i = 0; i < round_trips; ++i) {
-    const auto start = Clock::now();
-    if (!round_trip(std::chrono::seconds(5)))
-      throw failure("echo stopped answering", stem + ".log");
-    rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  const auto measured = static_cast<std::size_t>(round_trips);
+  if (listener) {
+    // Each answer sends the next ping from the receive thread that delivered it, as the
+    // participants' hosts step: no other thread wakes, unless a ping finds no room.
+    WaitSet wakeup;
+    auto sent = Clock::now();
+    Coalescer answer([&] {
+      bool answered = false;
+      pong->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
+        answered = answered || s.step() == sequence;
+      });
+      if (!answered || rtt_us.size() >= measured) return;
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+      if (rtt_us.size() < measured) {
+        sent = Clock::now();
+        send();
+      }
+      if (rtt_us.size() >= measured || ping.pending() > 0) wakeup.wake();
+    });
+    pong->on_data_available([&] { answer.request(); });
+    const auto deadline = Clock::now() + std::chrono::seconds(5) + measured * milliseconds(10);
+    std::unique_lock<std::mutex> lock(answer.mutex());
+    sent = Clock::now();
+    send();
+    while (rtt_us.size() < measured && Clock::now() < deadline) {
+      ping.flush();
+      if (answer.requested()) {
+        answer.run_locked();
+        continue;
+      }
+      lock.unlock();
+      wakeup.wait(milliseconds(100));
+      lock.lock();
+    }
+    lock.unlock();
+    pong->on_data_available(nullptr);
+    if (rtt_us.size() < measured) throw failure("echo stopped answering", stem + ".log");
+  } else {
+    for (std::size_t i = 0; i < measured; ++i) {
+      const auto start = Clock::now();
+      if (!round_trip(std::chrono::seconds(5)))
+        throw failure("echo stopped answering", stem + ".log");
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    }
   }
   echo.terminate();
   if (echo.wait(std::chrono::seconds(10)) != 0)

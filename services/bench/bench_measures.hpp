@@ -30,11 +30,14 @@ struct BenchContext {
 };
 
 /// The raw limit: Fast DDS ping-pong between this process and a cosim-bench-node echo, with
-/// the project's step-data QoS, a project type (VehicleKinematics) and a wait set.
+/// the project's step-data QoS and a project type (VehicleKinematics). How each end learns
+/// of a sample: a thread blocked in a wait set, or Fast DDS's receive thread itself (a
+/// listener, one thread wake-up per hop fewer, and what the participants' hosts use).
+enum class RttMode { wait_set, listener };
 struct RttRun {
   Distribution round_trip_us;
 };
-RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup);
+RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode);
 
 /// The paper's flat floor at `period_ms` for every participant, to `max_time_s` without
 /// stopping at rest, with `vehicles` vehicles (v0001, ...) and the logger on or off.

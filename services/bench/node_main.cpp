@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <mutex>
 
 #include "bench/federation_participants.hpp"
 #include "cosim/dds.hpp"
@@ -25,6 +26,7 @@ struct NodeArgs {
   SimTimeNs period_ns = 1'000'000;
   HostOptions host;
   std::string log_level = "warn";
+  bool listener = false;
 };
 
 /// What the host needs to know of the run: its end, its timeouts, no logger.
@@ -67,15 +69,26 @@ int run_echo(const NodeArgs& args) {
   setup_logging("echo", "echo", args.log_level);
   DdsParticipant dds(args.host.domain_id, "bench-echo");
   auto ping = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_ping");
-  auto pong = dds.writer<VehicleKinematics>(QosKind::step_data, "bench_pong");
+  DeferringWriter<VehicleKinematics> pong(
+      dds.writer<VehicleKinematics>(QosKind::step_data, "bench_pong"));
   WaitSet waitset;
-  waitset.attach(*ping);
+  Coalescer echo([&] {
+    ping->take_all([&](const VehicleKinematics& sample, const SampleOrigin&) { pong.write(sample); });
+    if (args.listener && pong.pending() > 0) waitset.wake();  // this thread must not wait
+  });
+  if (args.listener) {
+    ping->on_data_available([&] { echo.request(); });  // answers on the receive thread
+  } else {
+    waitset.attach(*ping);
+  }
   while (!interrupt_requested()) {
     waitset.wait(std::chrono::milliseconds(100));
-    ping->take_all(
-        [&](const VehicleKinematics& sample, const SampleOrigin&) { pong->write(sample); });
+    std::lock_guard<std::mutex> lock(echo.mutex());
+    echo.run_locked();
+    pong.flush();
   }
-  pong->wait_for_acknowledgments(std::chrono::milliseconds(500));
+  ping->on_data_available(nullptr);
+  pong.base().wait_for_acknowledgments(std::chrono::milliseconds(500));
   return kExitOk;
 }
 
@@ -98,6 +111,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", args.host.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--run-id", args.host.run_id, "identifier of the run");
   app.add_option("--log-level", args.log_level, kLogLevels);
+  app.add_flag("--listener", args.listener, "echo: answer on the receive thread (no wait set)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
