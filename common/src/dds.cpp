@@ -38,7 +38,13 @@ Duration_t to_duration(std::chrono::microseconds us) {
 // logger) rather than overwrite: RELIABLE + KEEP_ALL, bounded so memory stays bounded.
 constexpr int32_t kStepDataMaxSamples = 262144;
 constexpr int32_t kStepDataMaxInstances = 1024;          // vehicles per topic
-constexpr int32_t kStepDataMaxSamplesPerInstance = 256;  // how far a writer may lead
+// How many samples of a vehicle a reader holds before it stops accepting (the logger takes
+// in batches; the models take at once).
+constexpr int32_t kStepDataMaxSamplesPerInstance = 256;
+// How many a writer keeps until every reader has acknowledged them. Readers acknowledge
+// when the writer's heartbeat asks (every 50 ms on one machine): 1024 lasts those 50 ms up
+// to 20 000 steps/s, so a writer waits only for a reader that is really behind.
+constexpr int32_t kStepWriterMaxSamplesPerInstance = 1024;
 // Status topics are keyed by participant name: Fast DDS's default of 10 instances would
 // hide the eleventh participant of a domain from the orchestrator and the tools.
 constexpr int32_t kStatusMaxInstances = 1024;
@@ -69,6 +75,10 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
                                const NetworkConfig& network) {
   fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   apply_common(qos, kind);
+  if (kind == QosKind::step_data) {
+    qos.resource_limits().max_samples_per_instance = kStepWriterMaxSamplesPerInstance;
+    qos.resource_limits().max_samples = kStepDataMaxInstances * kStepWriterMaxSamplesPerInstance;
+  }
   // Step data never waits inside Fast DDS: write_raw waits between attempts, so that the
   // same writer can also be used, without waiting, from a receive thread (try_write_raw).
   // Status writers keep the last sample per key and never wait.

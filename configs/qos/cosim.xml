@@ -32,10 +32,13 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <!-- A writer keeps a sample until every reader has acknowledged it, which readers
+             do when the heartbeat asks: 1024 per vehicle lasts a 50 ms heartbeat up to
+             20 000 steps/s. A reader holds 256 per vehicle before it stops accepting. -->
         <resourceLimitsQos>
-          <max_samples>262144</max_samples>
+          <max_samples>1048576</max_samples>
           <max_instances>1024</max_instances>
-          <max_samples_per_instance>256</max_samples_per_instance>
+          <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <times>

@@ -1,5 +1,6 @@
 #include "bench/bench_report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -104,14 +105,25 @@ std::string markdown(const Json& r) {
   };
   if (has(r, "round_trip")) {
     const Json& rt = r["round_trip"];
-    row("raw Fast DDS round trip (2 processes, step-data QoS)",
-        number(rt["median_us"]) + " µs median, " + number(rt["p99_us"]) + " µs p99", nullptr);
+    std::string waited;
+    if (has(rt, "runs") && !rt["runs"].empty() && has(rt["runs"].front(), "wait_set")) {
+      std::vector<double> medians;
+      for (const Json& run : rt["runs"]) medians.push_back(run["wait_set"]["median_us"]);
+      std::sort(medians.begin(), medians.end());
+      waited = "; " + number(medians[medians.size() / 2]) + " µs median with wait sets";
+    }
+    row("raw Fast DDS round trip (2 processes, step-data QoS, listeners)",
+        number(rt["median_us"]) + " µs median, " + number(rt["p99_us"]) + " µs p99, " +
+            number(rt["min_us"]) + " µs min" + waited,
+        nullptr);
   }
   if (has(r, "flat_distributed")) {
     const Json& f = r["flat_distributed"];
+    const Json* ratio = find("distributed step / raw");
     row("flat 1 ms, distributed (5 processes): step",
-        number(f["step_median_us"]) + " µs median, " + number(f["step_p99_us"]) + " µs p99",
-        find("distributed step / raw"));
+        number(f["step_median_us"]) + " µs median, " + number(f["step_p99_us"]) + " µs p99" +
+            (ratio != nullptr ? ", " + number((*ratio)["value"], 3) + " × round trip" : ""),
+        ratio);
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
   }

@@ -40,10 +40,11 @@ Scenario federation_scenario(const NodeArgs& args) {
   s.end.stop_when_at_rest = false;
   s.join_timeout_ns = 60 * kNanosPerSecond;
   s.step_timeout_ns = 30 * kNanosPerSecond;
-  // Up to 40 processes on two cores: the default 0.6 s lease (8 announcements a second from
-  // each, to each) was missed under that load, and Fast DDS 2.9 once aborted on an
-  // assertion in its lease check (PDP::check_remote_participant_liveliness).
-  s.network.lease_ns = 3 * kNanosPerSecond;
+  // Up to 40 processes on two cores: with the default 0.6 s lease, and still with 3 s once
+  // stepping got faster, some participant missed its lease under that load, and Fast DDS
+  // 2.9 then aborted on an assertion in its lease check (PDP::check_remote_participant_
+  // liveliness, in 2 of 2 runs of 32 processes at 3 s; none in 3 at 10 s).
+  s.network.lease_ns = 10 * kNanosPerSecond;
   return s;
 }
 
