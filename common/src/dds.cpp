@@ -295,18 +295,32 @@ ReaderBase::~ReaderBase() {
   if (reader_ != nullptr) owner_.subscriber_->delete_datareader(reader_);
 }
 
-bool ReaderBase::take_raw(void* sample, SampleOrigin* origin) {
-  fdds::SampleInfo info;
-  while (reader_->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;  // instance state changes carry no sample
-    if (origin != nullptr) {
-      const auto& guid = info.sample_identity.writer_guid();
-      std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, origin->writer_guid.begin());
-      std::copy(guid.entityId.value, guid.entityId.value + 4, origin->writer_guid.begin() + 12);
+namespace {
+/// A sequence that only borrows samples from Fast DDS (take with loans).
+class LoanedSamples final : public fdds::LoanableCollection {
+ protected:
+  void resize(size_type) override { throw DdsError("a loaned sample sequence cannot grow"); }
+};
+}  // namespace
+
+void ReaderBase::take_each(
+    const std::function<void(const void* sample, const SampleOrigin&)>& each) {
+  while (true) {
+    LoanedSamples samples;
+    fdds::SampleInfoSeq infos;
+    if (reader_->take(samples, infos) != ReturnCode_t::RETCODE_OK) return;
+    // Returned even when `each` throws.
+    std::unique_ptr<LoanedSamples, std::function<void(LoanedSamples*)>> loan(
+        &samples, [&](LoanedSamples* s) { reader_->return_loan(*s, infos); });
+    for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+      if (!infos[i].valid_data) continue;  // instance state changes carry no sample
+      SampleOrigin origin;
+      const auto& guid = infos[i].sample_identity.writer_guid();
+      std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, origin.writer_guid.begin());
+      std::copy(guid.entityId.value, guid.entityId.value + 4, origin.writer_guid.begin() + 12);
+      each(samples.buffer()[i], origin);
     }
-    return true;
   }
-  return false;
 }
 
 std::string SampleOrigin::writer() const {

@@ -181,7 +181,9 @@ void ParticipantHost::accept(const std::string& topic, const SampleOrigin& origi
 }
 
 void ParticipantHost::drain_inputs() {
-  for (auto& drain : drains_) drain();
+  for (auto& in : inputs_) {
+    if (in->ready.exchange(false)) in->drain();
+  }
 }
 
 bool ParticipantHost::writes_pending() const {
@@ -329,6 +331,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   };
   while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
     write_pending();  // waits for room, which the receive threads must never do
+    for (auto& in : inputs_) in->ready.store(true);
     stepper_.run_locked();
     if (!bad_sample_.empty()) {
       spdlog::error("{} (faults.bad_sample: abort)", bad_sample_);

@@ -203,6 +203,25 @@ TEST(InputPort, ReleaseBeforeDropsOnlySamplesNoLaterStepNeeds) {
   EXPECT_EQ(*slow.at(1, 20 * kMs), -2.0);
 }
 
+TEST(InputPort, NamesTheFirstMissingVehicleWhateverOrderTheSamplesArriveIn) {
+  const std::vector<std::string> ids{"ev1", "ev2", "ev3"};
+  InputPort<double> port("in", 10 * kMs, ids);
+  EXPECT_EQ(port.missing_at(0, ids), "in step 0 for ev1");
+  ASSERT_EQ(port.deliver("ev1", 0, 1.0), "");
+  EXPECT_EQ(port.missing_at(0, ids), "in step 0 for ev2");
+  ASSERT_EQ(port.deliver("ev3", 0, 3.0), "");
+  EXPECT_EQ(port.missing_at(0, ids), "in step 0 for ev2");
+  EXPECT_EQ(port.missing_at(10 * kMs, ids), "in step 1 for ev1");  // another instant
+  ASSERT_EQ(port.deliver("ev2", 0, 2.0), "");
+  EXPECT_EQ(port.missing_at(0, ids), "");
+  EXPECT_EQ(port.missing_at(0, ids), "");
+  // Once step 0 is released its samples are gone, and the port says so.
+  port.release_before(10 * kMs);
+  ASSERT_EQ(port.deliver("ev1", 1, 1.5), "");
+  EXPECT_EQ(port.missing_at(10 * kMs, ids), "in step 1 for ev2");
+  EXPECT_EQ(port.at(0, 0), nullptr);
+}
+
 TEST(InputPort, RefusesUnknownVehicleIds) {
   InputPort<double> port("in", 10 * kMs, {"ev1"});
   EXPECT_EQ(port.deliver("ev9", 0, 1.0), "unknown vehicle id 'ev9'");

@@ -119,8 +119,9 @@ class ReaderBase {
   void on_data_available(std::function<void()> callback);
 
  protected:
-  /// Takes one valid sample into `sample`; false when none is left.
-  bool take_raw(void* sample, SampleOrigin* origin);
+  /// Calls `each` with every valid sample available now, taken in batches (loaned from
+  /// Fast DDS, so a sample is deserialised once and a batch costs one history access).
+  void take_each(const std::function<void(const void* sample, const SampleOrigin&)>& each);
 
  private:
   friend class WaitSet;
@@ -141,9 +142,9 @@ class DdsReader final : public ReaderBase {
   /// Calls `on_sample(sample, origin)` for every sample available now.
   template <class F>
   void take_all(F&& on_sample) {
-    T sample;
-    SampleOrigin origin;
-    while (take_raw(&sample, &origin)) on_sample(sample, origin);
+    take_each([&](const void* sample, const SampleOrigin& origin) {
+      on_sample(*static_cast<const T*>(sample), origin);
+    });
   }
 };
 

@@ -126,17 +126,21 @@ class ParticipantHost {
   void input(InputPort<T>& port) {
     auto reader = dds_.reader<T>(QosKind::step_data, port.topic());
     DdsReader<T>* raw = reader.get();
+    auto& in = *inputs_.emplace_back(std::make_unique<Input>());
     // Steps are taken on the receive thread that delivered their last input (step_now).
-    reader->on_data_available([this] { stepper_.request(); });
+    reader->on_data_available([this, &in] {
+      in.ready.store(true);
+      stepper_.request();
+    });
     expected_.push_back({nullptr, raw, 1});
-    drains_.push_back([this, raw, &port] {
+    in.drain = [this, raw, &port] {
       raw->take_all([&](const T& sample, const SampleOrigin& origin) {
         accept(port.topic(), origin, validate_step_sample(sample, port.producer_period_ns()), [&] {
           return port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()),
                               sample);
         });
       });
-    });
+    };
     readers_.push_back(std::move(reader));
   }
 
@@ -180,7 +184,11 @@ class ParticipantHost {
   long waits_for_room_ = 0;  ///< how often stepping held for a slow reader
   std::vector<std::unique_ptr<DeferringBase>> writers_;
   std::vector<std::unique_ptr<ReaderBase>> readers_;
-  std::vector<std::function<void()>> drains_;
+  struct Input {
+    std::function<void()> drain;   ///< takes what the reader holds into the port
+    std::atomic<bool> ready{true};  ///< the reader may hold samples not taken yet
+  };
+  std::vector<std::unique_ptr<Input>> inputs_;
   std::vector<Expectation> expected_;
   ControlChannel control_;
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted

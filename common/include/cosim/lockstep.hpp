@@ -98,16 +98,24 @@ class InputPort {
   /// Drops what no step from `time_ns` on can need.
   void release_before(SimTimeNs time_ns) {
     keep_from_ = std::max(keep_from_, held_step(time_ns, producer_period_ns_));
+    scanned_time_ns_ = -1;  // what missing_at found present may be gone
     for (auto& by_step : samples_) by_step.erase(by_step.begin(), by_step.lower_bound(keep_from_));
   }
 
   /// Names the first vehicle whose sample for `time_ns` is missing ("" when none is), as
   /// "TOPIC step N for VEHICLE".
+  /// Asked again for the same instant, it goes on from the first vehicle that was missing
+  /// (samples are only dropped for earlier steps), so waiting for N vehicles costs O(N)
+  /// per step, not O(N) per arriving sample.
   std::string missing_at(SimTimeNs time_ns, const std::vector<std::string>& vehicle_ids) const {
-    for (std::size_t i = 0; i < samples_.size(); ++i) {
-      if (at(i, time_ns) == nullptr) {
+    if (time_ns != scanned_time_ns_) {
+      scanned_time_ns_ = time_ns;
+      present_ = 0;
+    }
+    for (; present_ < samples_.size(); ++present_) {
+      if (at(present_, time_ns) == nullptr) {
         return topic_ + " step " + std::to_string(held_step(time_ns, producer_period_ns_)) +
-               " for " + vehicle_ids[i];
+               " for " + vehicle_ids[present_];
       }
     }
     return {};
@@ -120,6 +128,9 @@ class InputPort {
   std::vector<std::map<Step, T>> samples_;
   SimTimeNs consumer_period_ns_;
   Step keep_from_ = 0;  ///< steps before this one can no longer be needed
+  // missing_at's progress: vehicles [0, present_) hold their sample for scanned_time_ns_.
+  mutable SimTimeNs scanned_time_ns_ = -1;
+  mutable std::size_t present_ = 0;
 };
 
 enum class StepResult { running, finished };
