@@ -221,7 +221,11 @@ void ParticipantHost::step_now() {
     waitset_.wake();
     return;
   }
-  if (runner_->advance(step_limit()) == LockstepRunner::Progress::advanced) {
+  // One step at a time, so that a participant whose inputs are far ahead stops as soon as a
+  // sample finds no room: what waits for the main thread stays a step's worth.
+  while (!writes_pending() && bad_sample_.empty()) {
+    const Step limit = std::min(step_limit(), runner_->next_step() + 1);
+    if (runner_->advance(limit) != LockstepRunner::Progress::advanced) break;
     last_progress_ = Clock::now();
   }
   if (runner_->done() || writes_pending() || !bad_sample_.empty()) waitset_.wake();
