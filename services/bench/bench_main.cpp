@@ -257,10 +257,17 @@ class Bench {
     results_["flat_distributed_no_logger"] = combine(off);
     const Json& a = results_["flat_distributed"];
     const Json& b = results_["flat_distributed_no_logger"];
+    // The cost from each pair of neighbouring runs, then the median: the machine's load
+    // drifts between repetitions more than between two neighbouring runs.
+    std::vector<double> costs;
+    for (std::size_t i = 0; i < std::min(on.size(), off.size()); ++i) {
+      costs.push_back(1.0 - on[i]["steps_per_s"].get<double>() / off[i]["steps_per_s"].get<double>());
+    }
     results_["logger"] = {
         {"steps_per_s_recording", a["steps_per_s"]},
         {"steps_per_s_not_recording", b["steps_per_s"]},
-        {"cost_fraction", 1.0 - a["steps_per_s"].get<double>() / b["steps_per_s"].get<double>()},
+        {"cost_fraction", median_of(costs)},
+        {"cost_fraction_runs", costs},
         {"recorded_rows", a["recorded_rows"]},
         {"samples_per_s", a["recorded_rows_per_s"]}};
     Json mem = Json::object();

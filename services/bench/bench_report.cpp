@@ -146,10 +146,16 @@ std::string markdown(const Json& r) {
   }
   if (has(r, "logger")) {
     const Json& l = r["logger"];
+    std::string pairs;
+    if (has(l, "cost_fraction_runs")) {
+      for (const Json& c : l["cost_fraction_runs"])
+        pairs += (pairs.empty() ? "" : ", ") + number(100.0 * c.get<double>(), 3) + " %";
+      pairs = "; median of neighbouring pairs " + pairs;
+    }
     row("recording cost",
-        number(100.0 * l["cost_fraction"].get<double>(), 3) + " % (" +
+        number(100.0 * l["cost_fraction"].get<double>(), 3) + " % (medians " +
             number(l["steps_per_s_recording"]) + " vs " + number(l["steps_per_s_not_recording"]) +
-            " steps/s)",
+            " steps/s" + pairs + ")",
         find("recording cost"));
     row("logger into SQLite", number(l["samples_per_s"]) + " samples/s sustained", nullptr);
   }
