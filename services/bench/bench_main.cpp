@@ -245,9 +245,18 @@ class Bench {
     // Alternating with and without the logger, so that drift in the machine's load falls
     // on both alike.
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      // A round trip just before each run, so that the step is compared with the limit as
+      // the machine was at that moment (its load drifts between the parts of the bench).
+      const RttRun limit =
+          measure_round_trip(context_, std::max(o_.round_trips / 5, 10), o_.warmup, RttMode::listener);
       const CosimRun with = run_cosim(context_, flat(true), "distributed", true, "flat");
-      note("flat distributed", rep, std::to_string(with.steps_per_s) + " steps/s");
+      note("flat distributed", rep,
+           std::to_string(with.steps_per_s) + " steps/s, step " +
+               std::to_string(with.step_us.median / limit.round_trip_us.median) +
+               " x the round trip just before");
       on.push_back(cosim_run_json(with));
+      on.back()["round_trip_before_us"] = limit.round_trip_us.median;
+      on.back()["step_to_round_trip"] = with.step_us.median / limit.round_trip_us.median;
       for (const auto& [process, use] : with.memory) memory[process].push_back(use);
       const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");
       note("flat distributed, no logger", rep, std::to_string(without.steps_per_s) + " steps/s");

@@ -30,11 +30,10 @@ Json targets(const Json& r) {
   Json out = Json::array();
   if (has(r, "flat_distributed")) {
     const Json& flat = r["flat_distributed"];
-    if (has(r, "round_trip")) {
-      out.push_back(
-          target("distributed step / raw round trip (medians)",
-                 flat["step_median_us"].get<double>() / r["round_trip"]["median_us"].get<double>(),
-                 "x", "<=", 1.3));
+    // Each run against the round trip measured just before it, then the median.
+    if (has(flat, "step_to_round_trip")) {
+      out.push_back(target("distributed step / raw round trip (medians)",
+                           flat["step_to_round_trip"].get<double>(), "x", "<=", 1.3));
     }
     out.push_back(
         target("distributed step rate (flat, 1 ms)", flat["steps_per_s"], "steps/s", ">=", 5000.0));
@@ -122,7 +121,9 @@ std::string markdown(const Json& r) {
     const Json* ratio = find("distributed step / raw");
     row("flat 1 ms, distributed (5 processes): step",
         number(f["step_median_us"]) + " µs median, " + number(f["step_p99_us"]) + " µs p99" +
-            (ratio != nullptr ? ", " + number((*ratio)["value"], 3) + " × round trip" : ""),
+            (ratio != nullptr ? "; " + number((*ratio)["value"], 3) +
+                                    " × the round trip measured just before (median of runs)"
+                              : ""),
         ratio);
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
