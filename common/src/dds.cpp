@@ -217,17 +217,23 @@ bool WriterBase::try_write_raw(const void* sample) {
   return writer_->write(const_cast<void*>(sample));
 }
 
-void WriterBase::write_raw(const void* sample) {
-  if (try_write_raw(sample)) return;
-  // The history is full of samples a reader has not acknowledged (a slow logger): wait for
-  // acknowledgements, which free room, and try again.
-  const auto deadline = std::chrono::steady_clock::now() + kBlockLimit;
+bool WriterBase::write_within(const void* sample, std::chrono::milliseconds limit) {
+  // While the history is full of samples a reader has not acknowledged (a slow logger),
+  // wait for acknowledgements, which free room, and try again.
+  const auto deadline = std::chrono::steady_clock::now() + limit;
   while (!try_write_raw(sample)) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      throw DdsError("write on " + topic_ + " failed (no reader acknowledged in " +
-                     std::to_string(kBlockLimit.count()) + " s)");
-    }
-    wait_for_acknowledgments(std::chrono::milliseconds(1));
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::steady_clock::duration::zero()) return false;
+    wait_for_acknowledgments(std::min(std::chrono::milliseconds(1),
+                                      std::chrono::ceil<std::chrono::milliseconds>(left)));
+  }
+  return true;
+}
+
+void WriterBase::write_raw(const void* sample) {
+  if (!write_within(sample, kBlockLimit)) {
+    throw DdsError("write on " + topic_ + " failed (no reader acknowledged in " +
+                   std::to_string(kBlockLimit.count()) + " s)");
   }
 }
 

@@ -200,7 +200,8 @@ void ParticipantHost::write_pending() {
       spdlog::info("a reader of {} is behind and the history is full: stepping waits for room",
                    w->base().topic());
     }
-    w->flush();
+    // In slices, so that the run is still watched (STOP, ABORT, interrupt, timeout).
+    w->flush(std::chrono::duration_cast<std::chrono::milliseconds>(kWaitSlice));
   }
 }
 
@@ -291,9 +292,22 @@ bool ParticipantHost::wait_admitted() {
 }
 
 void ParticipantHost::flush_writers(std::chrono::milliseconds timeout) {
+  // One deadline for every writer: a participant being stopped has a grace period, not a
+  // grace period per topic.
+  const auto deadline = Clock::now() + timeout;
+  auto left = [&] {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+  };
   for (auto& w : writers_) {
-    w->flush();
-    if (!w->base().wait_for_acknowledgments(timeout)) {
+    const std::size_t kept = w->pending();
+    if (!w->flush(left())) {
+      spdlog::warn("{}: {} of {} samples that waited for room could not be written before leaving",
+                   w->base().topic(), w->pending(), kept);
+    }
+  }
+  for (auto& w : writers_) {
+    if (!w->base().wait_for_acknowledgments(left())) {
       spdlog::warn("{}: not every sample was acknowledged before leaving", w->base().topic());
     }
   }
@@ -359,7 +373,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     }
     const bool paced = runner.next_step() >= step_limit() && !runner.done();
     if (!runner.done() && !paced && now - last_progress_ > step_timeout) {
-      const std::string waiting = runner.waiting_for();
+      const std::string waiting =
+          writes_pending() ? "room in a writer's history (a reader is behind)" : runner.waiting_for();
       spdlog::error("step {} (t = {} s) timed out after {} s waiting for {}", runner.next_step(),
                     to_seconds(runner.time_of(runner.next_step())),
                     std::chrono::duration<double>(step_timeout).count(), waiting);

@@ -65,11 +65,10 @@ TEST(BackPressure, ADeferringWriterKeepsWhatFindsNoRoomAndWritesItInOrder) {
   for (std::uint64_t step = 0; step < kSamples; ++step) ASSERT_EQ(received[step], step);
 }
 
-TEST(BackPressure, AFrozenLoggerHoldsTheRunBackAndLosesNothing) {
-  const std::string dir = fresh_dir("backpressure");
+/// 4000 steps of 1 ms in DIR/frozen-logger.yaml; a frozen process must not count as lost
+/// (liveliness_s) nor as hanging (step_s) while a test holds it.
+std::string frozen_logger_scenario(const std::string& dir) {
   const std::string scenario = dir + "/frozen-logger.yaml";
-  // 4000 steps of 1 ms; a frozen process must not count as lost (liveliness_s) nor as
-  // hanging (step_s) while the test holds it.
   std::ofstream(scenario) << R"(scenario: frozen-logger
 motor: { period_ms: 1, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
 vehicle: { period_ms: 1 }
@@ -78,26 +77,43 @@ drive: { cutoff_s: 3 }
 end: { max_time_s: 4, stop_when_at_rest: false }
 timeouts: { step_s: 120, liveliness_s: 120 }
 )";
+  return scenario;
+}
+
+/// Starts the run, freezes its logger once under way, and waits (polling the launcher's
+/// log, bounded) until a writer reports that stepping waits for room. Returns the logger's
+/// pid, or -1 after a failed assertion.
+int freeze_logger_until_held(BackgroundProcess& run, const std::string& scenario,
+                             const std::string& db_path) {
+  const int logger = wait_until_under_way(run, scenario, "cosim-logger", db_path, 1);
+  EXPECT_GT(logger, 0);
+  if (logger <= 0) return -1;
+  EXPECT_EQ(kill(logger, SIGSTOP), 0);
+  const std::string held = "is behind and the history is full: stepping waits for room";
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (run.running() && Clock::now() < deadline) {
+    std::ifstream err(run.err_path);
+    const std::string text((std::istreambuf_iterator<char>(err)), {});
+    if (text.find(held) != std::string::npos) return logger;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // poll the log
+  }
+  ADD_FAILURE() << "no writer ever waited for the frozen logger";
+  kill(logger, SIGCONT);
+  return -1;
+}
+
+TEST(BackPressure, AFrozenLoggerHoldsTheRunBackAndLosesNothing) {
+  const std::string dir = fresh_dir("backpressure");
+  const std::string scenario = frozen_logger_scenario(dir);
   BackgroundProcess run =
       start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/distributed", "--domain",
                                    "231", "--service-log-level", "info"});
-  const int logger =
-      wait_until_under_way(run, scenario, "cosim-logger", dir + "/distributed/run.db", 1);
-  ASSERT_GT(logger, 0);
-  ASSERT_EQ(kill(logger, SIGSTOP), 0);
-  // Hold the logger until a writer's history is full and stepping has stopped for it.
-  const std::string held = "is behind and the history is full: stepping waits for room";
-  const auto deadline = Clock::now() + std::chrono::seconds(60);
-  bool stopped = false;
-  while (!stopped && run.running() && Clock::now() < deadline) {
-    std::ifstream err(run.err_path);
-    const std::string text((std::istreambuf_iterator<char>(err)), {});
-    stopped = text.find(held) != std::string::npos;
-    if (!stopped) std::this_thread::sleep_for(std::chrono::milliseconds(20));  // poll the log
+  const int logger = freeze_logger_until_held(run, scenario, dir + "/distributed/run.db");
+  if (logger > 0) {
+    ASSERT_EQ(kill(logger, SIGCONT), 0);
   }
-  ASSERT_EQ(kill(logger, SIGCONT), 0);
   const ProcessResult r = run.wait();
-  ASSERT_TRUE(stopped) << "no writer ever waited for the frozen logger:\n" << r.err;
+  ASSERT_GT(logger, 0) << r.err;
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("stepping waited"), std::string::npos) << r.err;
 
@@ -106,6 +122,28 @@ timeouts: { step_s: 120, liveliness_s: 120 }
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
   expect_tables_identical(dir + "/distributed/run.db", dir + "/in-process/run.db", 4000);
   EXPECT_EQ(integrity_check(dir + "/distributed/run.db"), "ok");
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+TEST(BackPressure, AnInterruptReachesModelsHeldByAFrozenLogger) {
+  const std::string dir = fresh_dir("backpressure-interrupt");
+  const std::string scenario = frozen_logger_scenario(dir);
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "232", "--service-log-level",
+                     "info"});
+  const int logger = freeze_logger_until_held(run, scenario, dir + "/run.db");
+  ASSERT_GT(logger, 0);
+  ASSERT_EQ(kill(run.pid, SIGINT), 0);
+  const ProcessResult r = run.wait();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  // The models, held waiting for room, still see the interrupt and leave (before, they sat
+  // in a write that waited up to 30 s, and the launcher had to kill them). How long Fast DDS
+  // then takes to delete a participant whose peer is frozen is not this test's business: the
+  // launcher kills whatever outlives its grace period.
+  for (const char* model : {"[motor/motor]", "[terrain/terrain]", "[vehicle/vehicle]"}) {
+    EXPECT_NE(r.err.find(std::string(model) + " interrupted at step"), std::string::npos)
+        << model << " did not see the interrupt:\n" << r.err;
+  }
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 

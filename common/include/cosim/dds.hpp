@@ -77,6 +77,8 @@ class WriterBase {
  protected:
   /// Writes, waiting up to kBlockLimit while the history is full of unacknowledged samples.
   void write_raw(const void* sample);
+  /// Writes, waiting up to `limit` for room; false (nothing written) when there was none.
+  bool write_within(const void* sample, std::chrono::milliseconds limit);
   /// Writes only if that need not wait: false (nothing written) while the history is full.
   /// For Fast DDS's receive threads, which must not wait: acknowledgements arrive on them.
   bool try_write_raw(const void* sample);
@@ -98,6 +100,9 @@ class DdsWriter final : public WriterBase, public Sink<T> {
   DdsWriter(DdsParticipant& owner, const std::string& topic, QosKind kind);
   void write(const T& sample) override { write_raw(&sample); }
   bool try_write(const T& sample) { return try_write_raw(&sample); }
+  bool write_within(const T& sample, std::chrono::milliseconds limit) {
+    return WriterBase::write_within(&sample, limit);
+  }
 };
 
 /// Untyped reader; typed access through DdsReader<T>.
@@ -157,8 +162,8 @@ class DeferringBase {
   virtual WriterBase& base() = 0;
   /// Samples kept for flush().
   virtual std::size_t pending() const = 0;
-  /// Writes the kept samples, waiting for room (up to WriterBase::kBlockLimit each).
-  virtual void flush() = 0;
+  /// Writes the kept samples, waiting up to `limit` in all for room; true when none is left.
+  virtual bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) = 0;
 };
 
 template <class T>
@@ -171,8 +176,15 @@ class DeferringWriter final : public DeferringBase, public Sink<T> {
   }
   WriterBase& base() override { return *writer_; }
   std::size_t pending() const override { return pending_.size(); }
-  void flush() override {
-    for (; !pending_.empty(); pending_.pop_front()) writer_->write(pending_.front());
+  bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) override {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    for (; !pending_.empty(); pending_.pop_front()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (!writer_->write_within(pending_.front(), std::max(left, std::chrono::milliseconds(0))))
+        return false;
+    }
+    return true;
   }
 
  private:
