@@ -217,10 +217,9 @@ bool WriterBase::try_write_raw(const void* sample) {
   return writer_->write(const_cast<void*>(sample));
 }
 
-bool WriterBase::write_within(const void* sample, std::chrono::milliseconds limit) {
+bool WriterBase::write_before(const void* sample, std::chrono::steady_clock::time_point deadline) {
   // While the history is full of samples a reader has not acknowledged (a slow logger),
   // wait for acknowledgements, which free room, and try again.
-  const auto deadline = std::chrono::steady_clock::now() + limit;
   while (!try_write_raw(sample)) {
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::steady_clock::duration::zero()) return false;
@@ -231,7 +230,7 @@ bool WriterBase::write_within(const void* sample, std::chrono::milliseconds limi
 }
 
 void WriterBase::write_raw(const void* sample) {
-  if (!write_within(sample, kBlockLimit)) {
+  if (!write_before(sample, std::chrono::steady_clock::now() + kBlockLimit)) {
     throw DdsError("write on " + topic_ + " failed (no reader acknowledged in " +
                    std::to_string(kBlockLimit.count()) + " s)");
   }

@@ -217,13 +217,9 @@ void ParticipantHost::step_now() {
   // Before START nothing is taken: only START says whose samples belong to the run.
   if (runner_ == nullptr || !bad_sample_.empty()) return;
   drain_inputs();
-  // A sample that found no room waits for the main thread; later ones queue behind it.
-  if (!bad_sample_.empty() || writes_pending()) {
-    waitset_.wake();
-    return;
-  }
   // One step at a time, so that a participant whose inputs are far ahead stops as soon as a
-  // sample finds no room: what waits for the main thread stays a step's worth.
+  // sample finds no room: what waits for the main thread stays a step's worth. While one
+  // waits there, no step is taken (later samples would queue behind it anyway).
   while (!writes_pending() && bad_sample_.empty()) {
     const Step limit = std::min(step_limit(), runner_->next_step() + 1);
     if (runner_->advance(limit) != LockstepRunner::Progress::advanced) break;
@@ -337,18 +333,22 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   std::unique_lock<std::mutex> lock(stepper_.mutex());
   wall_start_ = last_progress_ = Clock::now();
   runner_ = &runner;
+  // However run() ends, the receive threads take no more steps: they get the lock only once
+  // this is gone, and then find no runner.
+  struct Unset {
+    LockstepRunner*& runner;
+    ~Unset() { runner = nullptr; }
+  } unset{runner_};
   auto last_report = wall_start_;
   bool reported_done = false;
   // Longer than the orchestrator's watch, so that the orchestrator, which sees everyone,
   // names who is blocking; this is the fallback when it cannot.
   const auto step_timeout =
       2 * std::chrono::nanoseconds(scenario_.step_timeout_ns) + std::chrono::seconds(1);
-  auto leave = [&](int code) {
-    runner_ = nullptr;  // from now on the receive threads take no steps
-    return code;
-  };
   while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
     write_pending();  // waits for room, which the receive threads must never do
+    // Every reader, not only those whose callback said so: should Fast DDS ever fold a data
+    // callback into another, what arrived is still taken within a slice.
     for (auto& in : inputs_) in->ready.store(true);
     stepper_.run_locked();
     if (!bad_sample_.empty()) {
@@ -356,7 +356,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
                        runner.time_of(runner.last_completed_step()), bad_sample_);
       flush_writers(std::chrono::milliseconds(300));
-      return leave(kExitFailed);
+      return kExitFailed;
     }
     const auto now = Clock::now();
     if (runner.done() && !reported_done) {
@@ -382,7 +382,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
                        runner.time_of(runner.last_completed_step()),
                        "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
       flush_writers();
-      return leave(kExitTimeout);
+      return kExitTimeout;
     }
     const bool more = writes_pending() || stepper_.requested();
     lock.unlock();
@@ -393,7 +393,6 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     lock.lock();
     control_.poll();
   }
-  runner_ = nullptr;
   if (interrupt_requested()) {
     spdlog::warn("interrupted at step {}", runner.next_step());
     // Being stopped: a reader that died may never acknowledge, so do not wait for long.

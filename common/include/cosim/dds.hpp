@@ -77,8 +77,8 @@ class WriterBase {
  protected:
   /// Writes, waiting up to kBlockLimit while the history is full of unacknowledged samples.
   void write_raw(const void* sample);
-  /// Writes, waiting up to `limit` for room; false (nothing written) when there was none.
-  bool write_within(const void* sample, std::chrono::milliseconds limit);
+  /// Writes, waiting until `deadline` for room; false (nothing written) when there was none.
+  bool write_before(const void* sample, std::chrono::steady_clock::time_point deadline);
   /// Writes only if that need not wait: false (nothing written) while the history is full.
   /// For Fast DDS's receive threads, which must not wait: acknowledgements arrive on them.
   bool try_write_raw(const void* sample);
@@ -100,8 +100,8 @@ class DdsWriter final : public WriterBase, public Sink<T> {
   DdsWriter(DdsParticipant& owner, const std::string& topic, QosKind kind);
   void write(const T& sample) override { write_raw(&sample); }
   bool try_write(const T& sample) { return try_write_raw(&sample); }
-  bool write_within(const T& sample, std::chrono::milliseconds limit) {
-    return WriterBase::write_within(&sample, limit);
+  bool write_before(const T& sample, std::chrono::steady_clock::time_point deadline) {
+    return WriterBase::write_before(&sample, deadline);
   }
 };
 
@@ -179,10 +179,7 @@ class DeferringWriter final : public DeferringBase, public Sink<T> {
   bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) override {
     const auto deadline = std::chrono::steady_clock::now() + limit;
     for (; !pending_.empty(); pending_.pop_front()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
-      if (!writer_->write_within(pending_.front(), std::max(left, std::chrono::milliseconds(0))))
-        return false;
+      if (!writer_->write_before(pending_.front(), deadline)) return false;
     }
     return true;
   }
