@@ -83,7 +83,8 @@ int run_echo(const NodeArgs& args) {
     waitset.attach(*ping);
   }
   while (!interrupt_requested()) {
-    waitset.wait(std::chrono::milliseconds(100));
+    // A request made while this thread held the work is served at once, not after a wait.
+    if (!echo.requested()) waitset.wait(std::chrono::milliseconds(100));
     std::lock_guard<std::mutex> lock(echo.mutex());
     echo.run_locked();
     pong.flush();
