@@ -45,6 +45,10 @@ constexpr int32_t kStepDataMaxSamplesPerInstance = 256;
 // when the writer's heartbeat asks (every 50 ms on one machine): 1024 lasts those 50 ms up
 // to 20 000 steps/s, so a writer waits only for a reader that is really behind.
 constexpr int32_t kStepWriterMaxSamplesPerInstance = 1024;
+// Batched step data (`network.samples: batched`) has one instance, as its topics have no
+// key; a batch is one step of every vehicle, so these are steps, as per vehicle above.
+constexpr int32_t kStepBatchReaderDepth = kStepDataMaxSamplesPerInstance;
+constexpr int32_t kStepBatchWriterDepth = kStepWriterMaxSamplesPerInstance;
 // Status topics are keyed by participant name: Fast DDS's default of 10 instances would
 // hide the eleventh participant of a domain from the orchestrator and the tools.
 constexpr int32_t kStatusMaxInstances = 1024;
@@ -59,6 +63,12 @@ void apply_common(Qos& qos, QosKind kind) {
     qos.resource_limits().max_samples = kStepDataMaxSamples;
     qos.resource_limits().max_instances = kStepDataMaxInstances;
     qos.resource_limits().max_samples_per_instance = kStepDataMaxSamplesPerInstance;
+  } else if (kind == QosKind::step_batch) {
+    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    qos.resource_limits().max_samples = kStepBatchReaderDepth;
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples_per_instance = kStepBatchReaderDepth;
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;
@@ -67,6 +77,19 @@ void apply_common(Qos& qos, QosKind kind) {
     qos.resource_limits().max_samples_per_instance = kStatusReaderDepth;
     qos.resource_limits().max_samples = kStatusMaxInstances * kStatusReaderDepth;
   }
+}
+
+/// A batch's bound (kBatchItems samples, ~30 kB) is far above its usual size: payloads are
+/// allocated as large as each sample needs and reused, not preallocated at the bound for
+/// every sample of the history. Data-sharing would preallocate them at the bound, and in
+/// Fast DDS 2.9 its listener was seen spinning on both cores once the writers had left;
+/// batches go through the shared-memory transport instead.
+template <class Qos>
+void apply_batch_memory(QosKind kind, Qos& qos) {
+  if (kind != QosKind::step_batch) return;
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.data_sharing().off();
 }
 
 /// The project's writer QoS for `kind`; the heartbeat period comes from the network
@@ -78,12 +101,16 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
   if (kind == QosKind::step_data) {
     qos.resource_limits().max_samples_per_instance = kStepWriterMaxSamplesPerInstance;
     qos.resource_limits().max_samples = kStepDataMaxInstances * kStepWriterMaxSamplesPerInstance;
+  } else if (kind == QosKind::step_batch) {
+    qos.resource_limits().max_samples_per_instance = kStepBatchWriterDepth;
+    qos.resource_limits().max_samples = kStepBatchWriterDepth;
   }
+  apply_batch_memory(kind, qos);
   // Step data never waits inside Fast DDS: write_raw waits between attempts, so that the
   // same writer can also be used, without waiting, from a receive thread (try_write_raw).
   // Status writers keep the last sample per key and never wait.
   qos.reliability().max_blocking_time =
-      kind == QosKind::step_data ? Duration_t(0, 0)
+      is_step(kind) ? Duration_t(0, 0)
                                  : Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0);
   // A reader learns of a loss from the next heartbeat and NACKs at once; the writer resends
   // at once.
@@ -95,6 +122,7 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
 fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
   fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
   apply_common(qos, kind);
+  apply_batch_memory(kind, qos);
   // A reader keeps several samples per key: two writers claiming one name must both be seen.
   if (kind == QosKind::status) qos.history().depth = kStatusReaderDepth;
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
@@ -118,6 +146,22 @@ fdds::TopicDataType* make_type_support<VehicleKinematics>() {
 template <>
 fdds::TopicDataType* make_type_support<VehicleState>() {
   return new RobustType<VehicleStatePubSubType>();
+}
+template <>
+fdds::TopicDataType* make_type_support<MotorStateBatch>() {
+  return new RobustType<MotorStateBatchPubSubType>();
+}
+template <>
+fdds::TopicDataType* make_type_support<TerrainStateBatch>() {
+  return new RobustType<TerrainStateBatchPubSubType>();
+}
+template <>
+fdds::TopicDataType* make_type_support<VehicleKinematicsBatch>() {
+  return new RobustType<VehicleKinematicsBatchPubSubType>();
+}
+template <>
+fdds::TopicDataType* make_type_support<VehicleStateBatch>() {
+  return new RobustType<VehicleStateBatchPubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<ParticipantStatus>() {
@@ -375,8 +419,10 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
       ours.leaseDuration_announcementperiod != xml.leaseDuration_announcementperiod) {
     return "cosim_participant: lease duration/announcement period differ";
   }
-  for (QosKind kind : {QosKind::step_data, QosKind::status}) {
-    const std::string stem = kind == QosKind::step_data ? "cosim_step_data" : "cosim_status";
+  for (QosKind kind : {QosKind::step_data, QosKind::step_batch, QosKind::status}) {
+    const std::string stem = kind == QosKind::step_data    ? "cosim_step_data"
+                             : kind == QosKind::step_batch ? "cosim_step_batch"
+                                                           : "cosim_status";
     fdds::DataWriterQos xml_writer;
     fdds::DataReaderQos xml_reader;
     if (publisher_->get_datawriter_qos_from_profile(stem + "_writer", xml_writer) !=
@@ -394,7 +440,7 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
       difference = stem + "_writer: heartbeat/NACK times differ";
     }
     // Ours never waits inside Fast DDS; write_raw waits up to kBlockLimit, as the XML says.
-    const Duration_t blocking = kind == QosKind::step_data
+    const Duration_t blocking = is_step(kind)
                                     ? Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0)
                                     : ours_writer.reliability().max_blocking_time;
     if (difference.empty() && blocking != xml_writer.reliability().max_blocking_time) {

@@ -36,12 +36,13 @@ std::vector<TopicLink> topology(const Scenario& s) {
     readers.insert(readers.end(), logger.begin(), logger.end());
     return readers;
   };
+  const auto wire = [&](const char* topic) { return wire_topic(topic, s.network.batched()); };
   return {
-      {TopicTraits<VehicleKinematics>::topic, s.vehicle.name,
+      {wire(TopicTraits<VehicleKinematics>::topic), s.vehicle.name,
        with_logger({s.motor.name, s.terrain.name})},
-      {TopicTraits<MotorState>::topic, s.motor.name, with_logger({s.vehicle.name})},
-      {TopicTraits<TerrainState>::topic, s.terrain.name, with_logger({s.vehicle.name})},
-      {TopicTraits<VehicleState>::topic, s.vehicle.name, logger},
+      {wire(TopicTraits<MotorState>::topic), s.motor.name, with_logger({s.vehicle.name})},
+      {wire(TopicTraits<TerrainState>::topic), s.terrain.name, with_logger({s.vehicle.name})},
+      {wire(TopicTraits<VehicleState>::topic), s.vehicle.name, logger},
   };
 }
 
@@ -222,7 +223,9 @@ void ParticipantHost::step_now() {
   // waits there, no step is taken (later samples would queue behind it anyway).
   while (!writes_pending() && bad_sample_.empty()) {
     const Step limit = std::min(step_limit(), runner_->next_step() + 1);
-    if (runner_->advance(limit) != LockstepRunner::Progress::advanced) break;
+    const auto progress = runner_->advance(limit);
+    for (auto& w : writers_) w->seal();  // a batch is what one advance wrote
+    if (progress != LockstepRunner::Progress::advanced) break;
     last_progress_ = Clock::now();
   }
   if (runner_->done() || writes_pending() || !bad_sample_.empty()) waitset_.wake();

@@ -357,7 +357,7 @@ const std::vector<std::string> kReferenceKeys{"source",
 const std::vector<std::string> kIdentityKeys{"implementation", "name", "host"};
 const std::vector<std::string> kNetworkKeys{"transport",           "discovery", "discovery_server",
                                             "discovery_server_id", "peers",     "interfaces",
-                                            "heartbeat_ms"};
+                                            "heartbeat_ms",        "samples"};
 const std::vector<std::string> kHostKeys{"launch"};
 const std::vector<std::string> kOrchestratorKeys{"host"};
 const std::vector<std::pair<std::string, double>> kPeriodUnits{
@@ -765,6 +765,9 @@ NetworkConfig read_network(const Section& s) {
       s.fail("discovery_server_id", "must be a whole number, got " + show(id));
     n.discovery_server_id = static_cast<int>(id);
   }
+  n.samples = s.choice<SampleLayout>(
+      "samples", n.samples,
+      {{"per_vehicle", SampleLayout::per_vehicle}, {"batched", SampleLayout::batched}});
   if (s.has("peers")) n.peers = read_addresses(s, "peers");
   if (s.has("interfaces")) n.interfaces = read_addresses(s, "interfaces");
   return n;

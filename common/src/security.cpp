@@ -311,7 +311,8 @@ std::string show(const Subject& subject) {
 }
 
 void check_permissions(const Checker& check, const std::string& file, const std::string& xml,
-                       X509* cert, const std::string& role, int domain_id) {
+                       X509* cert, const std::string& role, int domain_id,
+                       SampleLayout samples) {
   tinyxml2::XMLDocument document;
   const XMLElement* root = parse_root(check, document, xml, file, "permissions");
   const Subject subject = subject_of(cert);
@@ -343,7 +344,7 @@ void check_permissions(const Checker& check, const std::string& file, const std:
   if (now < *not_before) check.fail(file, "the grant is not valid yet: valid " + window);
   if (now > *not_after) check.fail(file, "the grant has expired: valid " + window);
   if (role.empty()) return;
-  const TopicAccess needed = role_topics(role);
+  const TopicAccess needed = role_topics(role, samples);
   for (const auto& [action, topics] :
        {std::pair{"publish", &needed.publish}, std::pair{"subscribe", &needed.subscribe}}) {
     for (const std::string& topic : *topics) {
@@ -370,11 +371,12 @@ SecurityFiles security_files(const SecurityConfig& config, const std::string& id
           (dir / identity / "permissions.p7s").string()};
 }
 
-TopicAccess role_topics(const std::string& role) {
-  const std::string kinematics = TopicTraits<VehicleKinematics>::topic;
-  const std::string motor = TopicTraits<MotorState>::topic;
-  const std::string terrain = TopicTraits<TerrainState>::topic;
-  const std::string vehicle = TopicTraits<VehicleState>::topic;
+TopicAccess role_topics(const std::string& role, SampleLayout samples) {
+  const bool batched = samples == SampleLayout::batched;
+  const std::string kinematics = wire_topic(TopicTraits<VehicleKinematics>::topic, batched);
+  const std::string motor = wire_topic(TopicTraits<MotorState>::topic, batched);
+  const std::string terrain = wire_topic(TopicTraits<TerrainState>::topic, batched);
+  const std::string vehicle = wire_topic(TopicTraits<VehicleState>::topic, batched);
   const std::string status = kParticipantStatusTopic;
   const std::string control = kRunControlTopic;
   if (role == "orchestrator") return {{control}, {status}};
@@ -389,7 +391,7 @@ TopicAccess role_topics(const std::string& role) {
 }
 
 void validate_identity(const SecurityConfig& config, const std::string& identity,
-                       const std::string& role, int domain_id) {
+                       const std::string& role, int domain_id, SampleLayout samples) {
   const SecurityFiles files = security_files(config, identity);
   const Checker check(identity);
   std::error_code ec;
@@ -418,7 +420,7 @@ void validate_identity(const SecurityConfig& config, const std::string& identity
                    domain_id);
   check_permissions(check, files.permissions,
                     signed_content(check, files.permissions, "permissions", ca.get(), files.ca),
-                    cert.get(), role, domain_id);
+                    cert.get(), role, domain_id, samples);
 }
 
 void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityConfig& config,

@@ -35,7 +35,7 @@ int run_service(int argc, char** argv, const std::string& role,
     const SecurityConfig security =
         args.secure_dir.empty() ? scenario.security : SecurityConfig{args.secure_dir};
     if (security.enabled()) {
-      validate_identity(security, name, role, args.host.domain_id);
+      validate_identity(security, name, role, args.host.domain_id, scenario.network.samples);
       use_security_for_process(security, name);
     }
     install_interrupt_handlers();

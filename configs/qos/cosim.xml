@@ -64,6 +64,48 @@
       </times>
     </data_reader>
 
+    <!-- Batched step topics (<topic>_batch, with the scenario's network.samples: batched):
+         unkeyed, one sample per write carrying every vehicle of a step, so the limits count
+         steps, as per vehicle above. -->
+    <data_writer profile_name="cosim_step_batch_writer">
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>30</sec><nanosec>0</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1024</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="cosim_step_batch_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
     <!-- Control topics (participant_status, run_control). -->
     <data_writer profile_name="cosim_status_writer">
       <qos>

@@ -210,10 +210,13 @@ else
   until=$(date -u -d "+$days days" +%Y%m%d%H%M%SZ)
 fi
 
-topics_xml() {  # INDENT TOPIC...: one <topic> element per topic
+topics_xml() {  # INDENT TOPIC...: one <topic> element per topic; a step topic also batched
   local indent=$1
   shift
-  for t in "$@"; do printf '%s<topic>%s</topic>\n' "$indent" "$t"; done
+  for t in "$@"; do
+    printf '%s<topic>%s</topic>\n' "$indent" "$t"
+    case " $step_topics " in *" $t "*) printf '%s<topic>%s_batch</topic>\n' "$indent" "$t" ;; esac
+  done
 }
 
 for name in "${order[@]}"; do

@@ -260,7 +260,7 @@ void check_security_identities(const Scenario& scenario, int domain_id) {
       identities.emplace_back(config->name, role);
   }
   for (const auto& [name, role] : identities)
-    validate_identity(scenario.security, name, role, domain_id);
+    validate_identity(scenario.security, name, role, domain_id, scenario.network.samples);
 }
 
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,

@@ -129,33 +129,49 @@ class LoggerService {
   }
 
  private:
+  /// Records T from its topic, or from its batched topic with `network.samples: batched`.
   template <class T>
   void add_topic(SimTimeNs period_ns) {
-    auto reader = dds_.reader<T>(QosKind::step_data);
-    DdsReader<T>* raw = reader.get();
-    waitset_.attach(*reader);
     completeness_.emplace_back(TopicTraits<T>::topic,
                                Completeness(period_ns, scenario_.vehicle_ids));
     Completeness* done = &completeness_.back().second;
-    drains_.push_back([this, raw, done, period_ns] {
-      raw->take_all([&](const T& s, const SampleOrigin& origin) {
-        if (!control_.admits(origin)) {
-          if (refused_writers_.insert(origin.participant()).second) {
-            spdlog::warn("rejected samples on {} from writer {}: not an admitted participant",
-                         TopicTraits<T>::topic, origin.writer());
-          }
-          return;
+    auto record = [this, done, period_ns](const T& s, const SampleOrigin& origin,
+                                          const std::string& topic) {
+      if (!control_.admits(origin)) {
+        if (refused_writers_.insert(origin.participant()).second) {
+          spdlog::warn("rejected samples on {} from writer {}: not an admitted participant",
+                       topic, origin.writer());
         }
-        std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
-        if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
-        if (!problem.empty()) {
-          ++rejected_;
-          spdlog::warn("rejected sample on {} from writer {}: {}", TopicTraits<T>::topic,
-                       origin.writer(), problem);
-          return;
-        }
-        done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
+        return;
+      }
+      std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
+      if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
+      if (!problem.empty()) {
+        ++rejected_;
+        spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), problem);
+        return;
+      }
+      done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
+    };
+    if (scenario_.network.batched()) {
+      using Batch = typename TopicTraits<T>::Batch;
+      add_reader<Batch>(QosKind::step_batch, [record](const Batch& batch, const SampleOrigin& origin,
+                                                      const std::string& topic) {
+        for (const T& s : batch.items()) record(s, origin, topic);
       });
+    } else {
+      add_reader<T>(QosKind::step_data, record);
+    }
+  }
+
+  template <class W, class OnSample>
+  void add_reader(QosKind kind, OnSample on_sample) {
+    auto reader = dds_.reader<W>(kind);
+    DdsReader<W>* raw = reader.get();
+    waitset_.attach(*reader);
+    drains_.push_back([raw, on_sample] {
+      raw->take_all(
+          [&](const W& s, const SampleOrigin& origin) { on_sample(s, origin, raw->topic()); });
     });
     readers_.push_back(std::move(reader));
   }

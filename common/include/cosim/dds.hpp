@@ -38,8 +38,10 @@ namespace fdds = eprosima::fastdds::dds;
 /// for external participants).
 enum class QosKind {
   step_data,  ///< RELIABLE, KEEP_ALL, VOLATILE: every step sample, with back-pressure
+  step_batch,  ///< step_data for the unkeyed `<topic>_batch` topics (`network.samples: batched`)
   status,     ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
 };
+inline bool is_step(QosKind kind) { return kind != QosKind::status; }
 
 class DdsError : public std::runtime_error {
  public:
@@ -164,6 +166,9 @@ class DeferringBase {
   virtual std::size_t pending() const = 0;
   /// Writes the kept samples, waiting up to `limit` in all for room; true when none is left.
   virtual bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) = 0;
+  /// Ends a group of writes (what a participant wrote in one advance): a batching writer
+  /// sends what it collected. Never waits.
+  virtual void seal() {}
 };
 
 template <class T>
@@ -187,6 +192,37 @@ class DeferringWriter final : public DeferringBase, public Sink<T> {
  private:
   std::unique_ptr<DdsWriter<T>> writer_;
   std::deque<T> pending_;
+};
+
+/// A step-data writer of T on the batched topic (`network.samples: batched`): the samples
+/// written between two seal() calls go out as one batch (several above kBatchItems), kept,
+/// like DeferringWriter's, when the history has no room. Readers see the same samples as
+/// per vehicle, in fewer DDS samples: a fleet's cost then grows with its steps, not with
+/// its vehicles. Not thread-safe, as DeferringWriter.
+template <class T>
+class BatchingWriter final : public DeferringBase, public Sink<T> {
+ public:
+  using Batch = typename TopicTraits<T>::Batch;
+  explicit BatchingWriter(std::unique_ptr<DdsWriter<Batch>> writer) : batches_(std::move(writer)) {}
+  void write(const T& sample) override {
+    open_.items().push_back(sample);
+    if (open_.items().size() == kBatchItems) seal();
+  }
+  void seal() override {
+    if (open_.items().empty()) return;
+    batches_.write(open_);
+    open_.items().clear();
+  }
+  WriterBase& base() override { return batches_.base(); }
+  std::size_t pending() const override { return batches_.pending(); }
+  bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) override {
+    seal();
+    return batches_.flush(limit);
+  }
+
+ private:
+  DeferringWriter<Batch> batches_;
+  Batch open_;
 };
 
 /// Runs a piece of work asked for from several threads, one call at a time, and never makes

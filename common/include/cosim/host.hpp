@@ -109,39 +109,46 @@ class ParticipantHost {
                   std::string name);
   ~ParticipantHost();
 
-  /// A step-data writer for T, counted against the readers the topology expects.
+  /// A step-data writer for T, counted against the readers the topology expects; on the
+  /// batched topic with `network.samples: batched`.
   template <class T>
   Sink<T>& output() {
-    auto writer = std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data));
-    Sink<T>& sink = *writer;
+    std::unique_ptr<DeferringBase> writer;
+    Sink<T>* sink = nullptr;
+    if (scenario_.network.batched()) {
+      auto batching = std::make_unique<BatchingWriter<T>>(
+          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch));
+      sink = batching.get();
+      writer = std::move(batching);
+    } else {
+      auto deferring = std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data));
+      sink = deferring.get();
+      writer = std::move(deferring);
+    }
     expected_.push_back(
         {&writer->base(), nullptr, expected_readers(scenario_, writer->base().topic())});
     writers_.push_back(std::move(writer));
-    return sink;
+    return *sink;
   }
 
-  /// Feeds `port` from a step-data reader; samples that fail validation are rejected with
-  /// one log line naming topic, writer and reason.
+  /// Feeds `port` from a step-data reader (of batches with `network.samples: batched`);
+  /// samples that fail validation are rejected with one log line naming topic, writer and
+  /// reason.
   template <class T>
   void input(InputPort<T>& port) {
-    auto reader = dds_.reader<T>(QosKind::step_data, port.topic());
-    DdsReader<T>* raw = reader.get();
-    auto& in = *inputs_.emplace_back(std::make_unique<Input>());
-    // Steps are taken on the receive thread that delivered their last input (step_now).
-    reader->on_data_available([this, &in] {
-      in.ready.store(true);
-      stepper_.request();
-    });
-    expected_.push_back({nullptr, raw, 1});
-    in.drain = [this, raw, &port] {
-      raw->take_all([&](const T& sample, const SampleOrigin& origin) {
-        accept(port.topic(), origin, validate_step_sample(sample, port.producer_period_ns()), [&] {
-          return port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()),
-                              sample);
-        });
+    if (scenario_.network.batched()) {
+      using Batch = typename TopicTraits<T>::Batch;
+      add_input<Batch>(QosKind::step_batch, wire_topic(port.topic(), true), [this, &port](const Batch& batch,
+                                                          const SampleOrigin& origin,
+                                                          const std::string& topic) {
+        for (const T& sample : batch.items()) deliver(port, sample, origin, topic);
       });
-    };
-    readers_.push_back(std::move(reader));
+    } else {
+      add_input<T>(QosKind::step_data, port.topic(), [this, &port](const T& sample, const SampleOrigin& origin,
+                                                     const std::string& topic) {
+        deliver(port, sample, origin, topic);
+      });
+    }
   }
 
   /// Runs the participant to the end of the run; returns the process exit code.
@@ -159,6 +166,31 @@ class ParticipantHost {
   };
   void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
               const std::function<std::string()>& deliver);
+  /// A reader of W whose samples go to `on_sample`; steps are taken on the receive thread
+  /// that delivered their last input (step_now).
+  template <class W, class OnSample>
+  void add_input(QosKind kind, const std::string& topic, OnSample on_sample) {
+    auto reader = dds_.reader<W>(kind, topic);
+    DdsReader<W>* raw = reader.get();
+    auto& in = *inputs_.emplace_back(std::make_unique<Input>());
+    reader->on_data_available([this, &in] {
+      in.ready.store(true);
+      stepper_.request();
+    });
+    expected_.push_back({nullptr, raw, 1});
+    in.drain = [raw, on_sample] {
+      raw->take_all(
+          [&](const W& sample, const SampleOrigin& origin) { on_sample(sample, origin, raw->topic()); });
+    };
+    readers_.push_back(std::move(reader));
+  }
+  template <class T>
+  void deliver(InputPort<T>& port, const T& sample, const SampleOrigin& origin,
+               const std::string& topic) {
+    accept(topic, origin, validate_step_sample(sample, port.producer_period_ns()), [&] {
+      return port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
+    });
+  }
   void drain_inputs();
   /// Takes the inputs and advances as far as they allow; run by stepper_.
   void step_now();

@@ -30,6 +30,12 @@ enum class DiscoveryKind {
   unicast,    ///< announcements to fixed peers only; no multicast at all
 };
 
+/// How step samples travel (`network.samples`).
+enum class SampleLayout {
+  per_vehicle,  ///< `per_vehicle`: one keyed sample per vehicle and step on `<topic>`
+  batched,      ///< `batched`: a writer's samples of a step in one sample on `<topic>_batch`
+};
+
 constexpr std::int64_t kNetworkHeartbeatNs = 2'000'000;  ///< a lost packet costs ~1 ms
 constexpr std::int64_t kLocalHeartbeatNs = 50'000'000;   ///< nothing is lost in shared memory
 
@@ -55,6 +61,10 @@ struct NetworkConfig {
   /// on one machine (shared memory, which loses nothing) uses kLocalHeartbeatNs; anything
   /// that crosses a network kNetworkHeartbeatNs (the loader decides; see scenario.cpp).
   std::int64_t heartbeat_ns = kLocalHeartbeatNs;
+  /// `samples:` per vehicle (the default, what external participants speak unless told) or
+  /// batched: a fleet then costs one DDS sample per writer and step, not one per vehicle.
+  SampleLayout samples = SampleLayout::per_vehicle;
+  bool batched() const { return samples == SampleLayout::batched; }
 
   /// True when transports and discovery are Fast DDS's own (no `network:` keys for them).
   bool is_default() const {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cosim/network.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipantQos;
 }  // namespace eprosima::fastdds::dds
@@ -38,8 +40,10 @@ struct TopicAccess {
 };
 /// The topics each role of the project uses: orchestrator, logger, motor, vehicle,
 /// terrain, launcher (the `cosim run` watcher), cli (`cosim topics/participants/echo`) and
-/// replay (`cosim replay`). Throws std::invalid_argument for another role.
-TopicAccess role_topics(const std::string& role);
+/// replay (`cosim replay`), with the step topics under the names `samples` gives them
+/// (`<topic>_batch` when batched). Throws std::invalid_argument for another role.
+TopicAccess role_topics(const std::string& role,
+                        SampleLayout samples = SampleLayout::per_vehicle);
 
 /// A security file that cannot be used. what() is one line: "FILE: IDENTITY: problem".
 class SecurityError : public std::invalid_argument {
@@ -51,10 +55,11 @@ class SecurityError : public std::invalid_argument {
 /// the CA, the certificate valid now; the certificate issued by the CA and matching its
 /// key; governance and permissions signed by the CA itself and verifying; the governance
 /// covering `domain_id`; a grant for the certificate's subject that is valid now and, when
-/// `role` is not empty, allows the role's topics (role_topics) in `domain_id`. Throws
-/// SecurityError.
+/// `role` is not empty, allows the role's topics (role_topics, as `samples` names them) in
+/// `domain_id`. Throws SecurityError.
 void validate_identity(const SecurityConfig& config, const std::string& identity,
-                       const std::string& role, int domain_id);
+                       const std::string& role, int domain_id,
+                       SampleLayout samples = SampleLayout::per_vehicle);
 
 /// Adds the properties that make a participant join with `identity` under DDS-Security.
 void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,

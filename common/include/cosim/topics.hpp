@@ -2,6 +2,7 @@
 // The project's topics: names, IDL types and their fields, in one place. The logger's
 // tables, the exporters and the DDS wrapper all read these traits, so a field added to
 // the IDL is added here once.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -24,6 +25,8 @@ template <>
 struct TopicTraits<MotorState> {
   static constexpr const char* topic = "motor_state";
   static constexpr const char* type_name = "cosim::MotorState";
+  using Batch = MotorStateBatch;
+  static constexpr const char* batch_topic = "motor_state_batch";
   template <class Sample, class Visitor>
   static void fields(Sample& s, Visitor&& v) {
     v("shaft_torque_nm", s.shaft_torque_nm());
@@ -38,6 +41,8 @@ template <>
 struct TopicTraits<TerrainState> {
   static constexpr const char* topic = "terrain_state";
   static constexpr const char* type_name = "cosim::TerrainState";
+  using Batch = TerrainStateBatch;
+  static constexpr const char* batch_topic = "terrain_state_batch";
   template <class Sample, class Visitor>
   static void fields(Sample& s, Visitor&& v) {
     v("slope_rad", s.slope_rad());
@@ -49,6 +54,8 @@ template <>
 struct TopicTraits<VehicleKinematics> {
   static constexpr const char* topic = "vehicle_kinematics";
   static constexpr const char* type_name = "cosim::VehicleKinematics";
+  using Batch = VehicleKinematicsBatch;
+  static constexpr const char* batch_topic = "vehicle_kinematics_batch";
   template <class Sample, class Visitor>
   static void fields(Sample& s, Visitor&& v) {
     v("position_m", s.position_m());
@@ -61,6 +68,8 @@ template <>
 struct TopicTraits<VehicleState> {
   static constexpr const char* topic = "vehicle_state";
   static constexpr const char* type_name = "cosim::VehicleState";
+  using Batch = VehicleStateBatch;
+  static constexpr const char* batch_topic = "vehicle_state_batch";
   template <class Sample, class Visitor>
   static void fields(Sample& s, Visitor&& v) {
     v("position_m", s.position_m());
@@ -73,6 +82,36 @@ struct TopicTraits<VehicleState> {
     v("inertia_force_n", s.inertia_force_n());
   }
 };
+
+/// At most this many samples travel in one batch (the IDL's sequence bound).
+inline constexpr std::size_t kBatchItems = 256;
+
+/// A batch type's traits: its topic (`<topic>_batch`, with `network.samples: batched`) and
+/// the type of its items.
+template <class Item>
+struct BatchTopic {
+  using ItemType = Item;
+  static constexpr const char* topic = TopicTraits<Item>::batch_topic;
+};
+template <>
+struct TopicTraits<MotorStateBatch> : BatchTopic<MotorState> {
+  static constexpr const char* type_name = "cosim::MotorStateBatch";
+};
+template <>
+struct TopicTraits<TerrainStateBatch> : BatchTopic<TerrainState> {
+  static constexpr const char* type_name = "cosim::TerrainStateBatch";
+};
+template <>
+struct TopicTraits<VehicleKinematicsBatch> : BatchTopic<VehicleKinematics> {
+  static constexpr const char* type_name = "cosim::VehicleKinematicsBatch";
+};
+template <>
+struct TopicTraits<VehicleStateBatch> : BatchTopic<VehicleState> {
+  static constexpr const char* type_name = "cosim::VehicleStateBatch";
+};
+
+/// The topic name a step topic travels under: `<topic>_batch` when batched.
+std::string wire_topic(const std::string& topic, bool batched);
 
 /// Visits every column of a step sample, header first: (column, value) with
 /// std::int64_t, std::string_view or double values.
