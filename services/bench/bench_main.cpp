@@ -346,22 +346,33 @@ class Bench {
       FlatScenario f = flat(o_.fleet_logger);
       f.vehicles = vehicles;
       f.max_time_s = static_cast<double>(steps - 1) * f.period_ms / 1e3;
-      Json runs = Json::array();
-      for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const std::string tag = "fleet-" + std::to_string(vehicles);
+      auto distributed = [&](bool batched, int rep) {
+        FlatScenario layout = f;
+        layout.batched = batched;
         const CosimRun run =
-            run_cosim(context_, f, "distributed", false, "fleet-" + std::to_string(vehicles));
-        note(std::to_string(vehicles) + " vehicles", rep,
+            run_cosim(context_, layout, "distributed", false, tag + (batched ? "-batched" : ""));
+        note(std::to_string(vehicles) + " vehicles" + (batched ? ", batched" : ""), rep,
              std::to_string(run.steps_per_s * vehicles) + " vehicle-steps/s");
         Json j = step_json(run.steps, run.steps_per_s, run.step_us);
         j["vehicle_steps_per_s"] = run.steps_per_s * vehicles;
+        return j;
+      };
+      // Per vehicle (one keyed sample per vehicle and step) and batched (one sample per
+      // writer and step), alternately, so that both see the same machine.
+      Json runs = Json::array();
+      Json batched_runs = Json::array();
+      for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+        Json j = distributed(false, rep);
+        batched_runs.push_back(distributed(true, rep));
         // The same models and ports without DDS: what the transport adds per vehicle.
-        const CosimRun local =
-            run_cosim(context_, f, "in-process", false, "fleet-inproc-" + std::to_string(vehicles));
+        const CosimRun local = run_cosim(context_, f, "in-process", false, tag + "-inproc");
         j["in_process_vehicle_steps_per_s"] = local.steps_per_s * vehicles;
         runs.push_back(j);
       }
       Json size = {{"vehicles", vehicles}};
       size.update(combine(runs));
+      size["batched"] = combine(batched_runs);
       sizes.push_back(size);
       results_["fleet"] = sizes;
     }

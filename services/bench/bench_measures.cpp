@@ -221,6 +221,7 @@ std::string write_flat_scenario(const BenchContext& context, const FlatScenario&
   s["vehicles"] = vehicles;
   for (const char* role : {"motor", "vehicle", "terrain"}) s[role]["period_ms"] = flat.period_ms;
   s["logger"]["enabled"] = flat.logger;
+  if (flat.batched) s["network"]["samples"] = "batched";
   char max_time_s[32];  // the shortest text that reads back as the same double
   std::snprintf(max_time_s, sizeof max_time_s, "%.15g", flat.max_time_s);
   s["end"]["max_time_s"] = YAML::Load(max_time_s);

@@ -46,6 +46,7 @@ struct FlatScenario {
   double max_time_s = 10.0;
   int vehicles = 1;
   bool logger = true;
+  bool batched = false;  ///< `network.samples: batched`
 };
 /// Writes it beside the run's other files; returns its path.
 std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,

@@ -45,10 +45,15 @@ Json targets(const Json& r) {
                          largest["step_median_us"].get<double>() / 1e3, "ms", "<=", 1.5));
   }
   if (has(r, "fleet") && !r["fleet"].empty()) {
+    // The target is for the layout meant for fleets (network.samples: batched); per vehicle
+    // is reported beside it.
     const Json& largest = r["fleet"].back();
-    out.push_back(
-        target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) + " vehicles",
-               largest["vehicle_steps_per_s"], "vehicle-steps/s", ">=", 100000.0));
+    const bool batched = has(largest, "batched");
+    out.push_back(target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) +
+                             " vehicles" + (batched ? ", batched" : ""),
+                         batched ? largest["batched"]["vehicle_steps_per_s"]
+                                 : largest["vehicle_steps_per_s"],
+                         "vehicle-steps/s", ">=", 100000.0));
   }
   if (has(r, "logger")) {
     out.push_back(target("recording cost (step rate lost to the logger)",
@@ -141,8 +146,13 @@ std::string markdown(const Json& r) {
               number(last["step_p99_us"].get<double>() / 1e3) + " ms p99",
           find("step time,"));
     } else {
-      row("fleet of " + std::to_string(last["vehicles"].get<int>()) + " vehicles",
-          number(last["vehicle_steps_per_s"]) + " vehicle-steps/s", find("vehicle-steps/s"));
+      const std::string fleet = "fleet of " + std::to_string(last["vehicles"].get<int>()) + " vehicles";
+      if (has(last, "batched")) {
+        row(fleet + ", batched", number(last["batched"]["vehicle_steps_per_s"]) + " vehicle-steps/s",
+            find("vehicle-steps/s"));
+      }
+      row(fleet + ", per vehicle", number(last["vehicle_steps_per_s"]) + " vehicle-steps/s",
+          has(last, "batched") ? nullptr : find("vehicle-steps/s"));
     }
   }
   if (has(r, "logger")) {
@@ -181,14 +191,21 @@ std::string markdown(const Json& r) {
   if (has(r, "fleet")) {
     md << "\nStep time against fleet size (flat 1 ms, distributed, logger "
        << (r["config"]["fleet_logger"].get<bool>() ? "on" : "off") << "):\n\n"
-       << "| vehicles | steps | steps/s | vehicle-steps/s | step median [µs] | step p99 [µs] | "
-          "in-process vehicle-steps/s |\n"
-          "|---|---|---|---|---|---|---|\n";
+       << "| vehicles | steps | per vehicle: vehicle-steps/s | step median [µs] | step p99 [µs] "
+          "| batched: vehicle-steps/s | step median [µs] | step p99 [µs] | in-process "
+          "vehicle-steps/s |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
     for (const Json& f : r["fleet"]) {
-      md << "| " << f["vehicles"] << " | " << f["steps"] << " | " << number(f["steps_per_s"])
-         << " | " << number(f["vehicle_steps_per_s"]) << " | " << number(f["step_median_us"])
-         << " | " << number(f["step_p99_us"]) << " | "
-         << number(f["in_process_vehicle_steps_per_s"]) << " |\n";
+      md << "| " << f["vehicles"] << " | " << f["steps"] << " | " << number(f["vehicle_steps_per_s"])
+         << " | " << number(f["step_median_us"]) << " | " << number(f["step_p99_us"]) << " | ";
+      if (has(f, "batched")) {
+        const Json& b = f["batched"];
+        md << number(b["vehicle_steps_per_s"]) << " | " << number(b["step_median_us"]) << " | "
+           << number(b["step_p99_us"]) << " | ";
+      } else {
+        md << "- | - | - | ";
+      }
+      md << number(f["in_process_vehicle_steps_per_s"]) << " |\n";
     }
   }
   if (has(r, "memory")) {
