@@ -3,6 +3,7 @@
 add_executable(cosim_integration_tests
   run_test.cpp
   backpressure_test.cpp
+  batched_test.cpp
   replay_test.cpp
   inspect_test.cpp
   external_test.cpp

@@ -169,6 +169,27 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
   EXPECT_NO_THROW(motor.writer<TerrainState>(QosKind::step_data));
 }
 
+TEST(SecureRun, ABatchedRunChecksThePermissionsOfTheBatchedTopics) {
+  // make-pki grants each role its topics under both names; the check before the run asks for
+  // the names the scenario's layout uses.
+  const std::string dir = fresh_dir("secure-batched");
+  make_pki(dir + "/pki");
+  make_pki(dir + "/pki", {"motor:terrain"});  // the motor may publish terrain_state only
+  const std::string motor = read_text(dir + "/pki/motor/permissions.xml");
+  EXPECT_NE(motor.find("<topic>terrain_state_batch</topic>"), std::string::npos) << motor;
+  const std::string scenario = dir + "/batched.yaml";
+  std::ofstream(scenario) << read_text(source_path("configs/paper/flat.yaml"))
+                          << "\nnetwork: {samples: batched}\n";
+  const ProcessResult r = run_cosim(
+      {"run", scenario, "--out", dir + "/out", "--domain", "103", "--secure", dir + "/pki"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("motor: the permissions do not allow publishing motor_state_batch"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out/run.db"));
+}
+
 TEST(SecureParticipantProfile, TheXmlTemplateSetsExactlyTheBuiltInSecurityProperties) {
   const std::string dir = fresh_dir("secure-profile");
   std::string xml = read_text(source_path("configs/qos/secure_participant.xml"));
