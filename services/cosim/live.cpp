@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 
 #include "cosim/dds.hpp"
 #include "cosim/discovery.hpp"
@@ -231,7 +232,24 @@ ordered_json sample_json(const RunControl& c) {
   return j;
 }
 
-/// Prints samples of T from `topic` until `count` are printed or `seconds` have passed.
+/// Whether T is a batch type (has the ItemType of BatchTopic).
+template <class T, class = void>
+struct IsBatch : std::false_type {};
+template <class T>
+struct IsBatch<T, std::void_t<typename TopicTraits<T>::ItemType>> : std::true_type {};
+
+/// The samples a DDS sample of T stands for: itself, or a batch's items.
+template <class T, class F>
+void for_each_item(const T& sample, F&& each) {
+  if constexpr (IsBatch<T>::value) {
+    for (const auto& item : sample.items()) each(item);
+  } else {
+    each(sample);
+  }
+}
+
+/// Prints samples of T (each item of a batch) from `topic` until `count` are printed or
+/// `seconds` have passed.
 template <class T>
 int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, long long count,
                  double seconds) {
@@ -244,28 +262,40 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
   while (!enough() && !deadline.over()) {
     waitset.wait(deadline.slice());
     reader->take_all([&](const T& sample, const SampleOrigin&) {
-      if (enough()) return;
-      std::cout << sample_json(sample).dump() << "\n" << std::flush;
-      ++printed;
+      for_each_item(sample, [&](const auto& item) {
+        if (enough()) return;
+        std::cout << sample_json(item).dump() << "\n" << std::flush;
+        ++printed;
+      });
     });
   }
   return kExitOk;
 }
 
+/// Echoes a step topic of T, or its batched topic (`<topic>_batch`), item by item.
+template <class T>
+bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long count,
+                     double seconds, int& code) {
+  if (topic == TopicTraits<T>::topic) {
+    code = echo_samples<T>(dds, QosKind::step_data, topic, count, seconds);
+    return true;
+  }
+  if (topic == TopicTraits<T>::batch_topic) {
+    code = echo_samples<typename TopicTraits<T>::Batch>(dds, QosKind::step_batch, topic, count,
+                                                        seconds);
+    return true;
+  }
+  return false;
+}
+
 int echo_known_topic(const std::string& topic, DdsParticipant& dds, long long count,
                      double seconds) {
-  const QosKind step = QosKind::step_data;
-  if (topic == TopicTraits<VehicleKinematics>::topic) {
-    return echo_samples<VehicleKinematics>(dds, step, topic, count, seconds);
-  }
-  if (topic == TopicTraits<MotorState>::topic) {
-    return echo_samples<MotorState>(dds, step, topic, count, seconds);
-  }
-  if (topic == TopicTraits<TerrainState>::topic) {
-    return echo_samples<TerrainState>(dds, step, topic, count, seconds);
-  }
-  if (topic == TopicTraits<VehicleState>::topic) {
-    return echo_samples<VehicleState>(dds, step, topic, count, seconds);
+  int code = kExitOk;
+  if (echo_step_topic<VehicleKinematics>(topic, dds, count, seconds, code) ||
+      echo_step_topic<MotorState>(topic, dds, count, seconds, code) ||
+      echo_step_topic<TerrainState>(topic, dds, count, seconds, code) ||
+      echo_step_topic<VehicleState>(topic, dds, count, seconds, code)) {
+    return code;
   }
   if (topic == kParticipantStatusTopic) {
     return echo_samples<ParticipantStatus>(dds, QosKind::status, topic, count, seconds);
@@ -280,6 +310,10 @@ const std::vector<std::string>& echo_topics() {
                                                TopicTraits<MotorState>::topic,
                                                TopicTraits<TerrainState>::topic,
                                                TopicTraits<VehicleState>::topic,
+                                               TopicTraits<VehicleKinematics>::batch_topic,
+                                               TopicTraits<MotorState>::batch_topic,
+                                               TopicTraits<TerrainState>::batch_topic,
+                                               TopicTraits<VehicleState>::batch_topic,
                                                kParticipantStatusTopic,
                                                kRunControlTopic};
   return topics;

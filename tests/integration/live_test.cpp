@@ -19,7 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// The paper's flat floor at 50 ms for every role, running long enough to be watched.
-std::string write_long_scenario(const std::string& dir) {
+std::string write_long_scenario(const std::string& dir, const std::string& extra = {}) {
   const std::string path = dir + "/live.yaml";
   std::ofstream(path) << R"(scenario: live-flat
 drivetrain: { gear_ratio: 9.21, efficiency: 1.0, wheel_radius_m: 0.024 }
@@ -30,7 +30,7 @@ terrain:
   segments: [{ start_m: 0, slope_deg: 0.0, rolling_coefficient: 0.136 }]
 drive: { power_on_s: 0, cutoff_s: 15, supply_voltage_v: 6.0 }
 end: { max_time_s: 300, stop_when_at_rest: false }
-)";
+)" << extra;
   return path;
 }
 
@@ -38,8 +38,8 @@ end: { max_time_s: 300, stop_when_at_rest: false }
 /// reaped on leaving the scope unless the test did so itself.
 class LiveRun {
  public:
-  LiveRun(const std::string& name, int domain)
-      : dir_(fresh_dir(name)), scenario_(write_long_scenario(dir_)), run_id_(name) {
+  LiveRun(const std::string& name, int domain, const std::string& extra_yaml = {})
+      : dir_(fresh_dir(name)), scenario_(write_long_scenario(dir_, extra_yaml)), run_id_(name) {
     process_ = start_process(COSIM_BINARY,
                              {"run", scenario_, "--out", dir_, "--domain", std::to_string(domain),
                               "--realtime-factor", "5", "--run-id", run_id_});
@@ -262,13 +262,28 @@ TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
   }
 }
 
+TEST(LiveCommands, EchoOfABatchedTopicPrintsItsSamplesOneByOne) {
+  LiveRun run("live-batched", 106, "network: { samples: batched }\n");
+  const ProcessResult echoed = run_cosim(
+      {"echo", "vehicle_state_batch", "--domain", "106", "--count", "5", "--seconds", "30"});
+  check_echo(echoed);
+  const ProcessResult r = run.interrupt();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  const auto recorded = table_bits(run.dir() + "/run.db", "vehicle_state");
+  for (const auto& row : echoed_rows(echoed)) {
+    EXPECT_NE(std::find(recorded.begin(), recorded.end(), row), recorded.end())
+        << "step " << row[0] << " was echoed but not recorded as echoed";
+  }
+}
+
 TEST(LiveCommands, EchoOfAnUnknownTopicIsOneLineAndExitCode2) {
   const ProcessResult r = run_cosim({"echo", "wheel_state", "--domain", "151"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err,
             "echo: unknown topic 'wheel_state' (known: vehicle_kinematics, motor_state, "
-            "terrain_state, vehicle_state, participant_status, run_control)\n");
+            "terrain_state, vehicle_state, vehicle_kinematics_batch, motor_state_batch, "
+            "terrain_state_batch, vehicle_state_batch, participant_status, run_control)\n");
 }
 
 TEST(LiveCommands, AnEmptyDomainHasNoTopicsParticipantsOrSamples) {
