@@ -162,39 +162,62 @@ class TopicPlayer {
   virtual ~TopicPlayer() = default;
   virtual bool done() const = 0;
   virtual SimTimeNs next_time_ns() const = 0;
-  virtual void publish_next() = 0;
+  /// Publishes the next sample, or with batched samples every sample of the next instant
+  /// (up to kBatchItems); returns how many.
+  virtual std::size_t publish_next() = 0;
   virtual WriterBase& writer() = 0;
 };
 
 template <class T>
 class TypedPlayer final : public TopicPlayer {
  public:
-  TypedPlayer(const Recording& recording, DdsParticipant& dds)
-      : writer_(dds.writer<T>(QosKind::step_data)) {
+  using Batch = typename TopicTraits<T>::Batch;
+  TypedPlayer(const Recording& recording, DdsParticipant& dds, bool batched) {
+    if (batched) {
+      batches_ = dds.writer<Batch>(QosKind::step_batch);
+    } else {
+      samples_writer_ = dds.writer<T>(QosKind::step_data);
+    }
     for_each_recorded<T>(recording, [&](const T& s) { samples_.push_back(s); });
   }
   bool done() const override { return next_ >= samples_.size(); }
   SimTimeNs next_time_ns() const override { return samples_[next_].sim_time_ns(); }
-  void publish_next() override { writer_->write(samples_[next_++]); }
-  WriterBase& writer() override { return *writer_; }
+  std::size_t publish_next() override {
+    if (samples_writer_ != nullptr) {
+      samples_writer_->write(samples_[next_++]);
+      return 1;
+    }
+    batch_.items().clear();
+    const SimTimeNs instant = next_time_ns();
+    while (!done() && next_time_ns() == instant && batch_.items().size() < kBatchItems)
+      batch_.items().push_back(samples_[next_++]);
+    batches_->write(batch_);
+    return batch_.items().size();
+  }
+  WriterBase& writer() override {
+    if (samples_writer_ != nullptr) return *samples_writer_;
+    return *batches_;
+  }
 
  private:
-  std::unique_ptr<DdsWriter<T>> writer_;
+  std::unique_ptr<DdsWriter<T>> samples_writer_;
+  std::unique_ptr<DdsWriter<Batch>> batches_;  ///< network.samples: batched
+  Batch batch_;
   std::vector<T> samples_;
   std::size_t next_ = 0;
 };
 
 std::unique_ptr<TopicPlayer> make_player(const std::string& topic, const Recording& recording,
-                                         DdsParticipant& dds) {
+                                         DdsParticipant& dds, bool batched) {
   recording.topic(topic);  // names the recorded topics if this one is not
   if (topic == TopicTraits<MotorState>::topic)
-    return std::make_unique<TypedPlayer<MotorState>>(recording, dds);
+    return std::make_unique<TypedPlayer<MotorState>>(recording, dds, batched);
   if (topic == TopicTraits<TerrainState>::topic)
-    return std::make_unique<TypedPlayer<TerrainState>>(recording, dds);
+    return std::make_unique<TypedPlayer<TerrainState>>(recording, dds, batched);
   if (topic == TopicTraits<VehicleState>::topic)
-    return std::make_unique<TypedPlayer<VehicleState>>(recording, dds);
+    return std::make_unique<TypedPlayer<VehicleState>>(recording, dds, batched);
   if (topic == TopicTraits<VehicleKinematics>::topic) {
-    return std::make_unique<TypedPlayer<VehicleKinematics>>(recording, dds);
+    return std::make_unique<TypedPlayer<VehicleKinematics>>(recording, dds, batched);
   }
   throw std::invalid_argument("--topics: cannot replay '" + topic + "'");
 }
@@ -210,7 +233,8 @@ int replay_to_domain(const ReplayOptions& options) {
     }
     DdsParticipant dds(options.domain_id, "cosim-replay", options.network);
     std::vector<std::unique_ptr<TopicPlayer>> players;
-    for (const std::string& topic : topics) players.push_back(make_player(topic, recording, dds));
+    for (const std::string& topic : topics)
+      players.push_back(make_player(topic, recording, dds, options.network.batched()));
 
     using Clock = std::chrono::steady_clock;
     const auto wait_until =
@@ -238,8 +262,7 @@ int replay_to_domain(const ReplayOptions& options) {
             start + std::chrono::nanoseconds(static_cast<long long>(
                         static_cast<double>(next->next_time_ns()) / options.realtime_factor)));
       }
-      next->publish_next();
-      ++published;
+      published += next->publish_next();
     }
     for (auto& p : players) p->writer().wait_for_acknowledgments(std::chrono::seconds(5));
     std::cout << "published " << published << " samples of " << topics.size()

@@ -152,5 +152,25 @@ TEST(ReplayCommand, PublishesEveryRecordedSampleIntoALiveDomain) {
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(steps[i], rows[i][0]);
 }
 
+TEST(ReplayCommand, PublishesBatchesWhenTheScenarioOfItsNetworkIsBatched) {
+  const std::string dir = fresh_dir("replay-batched");
+  const std::string scenario = dir + "/batched.yaml";
+  std::ofstream(scenario) << "scenario: batched\nmotor: { max_tractive_force_n: 2.8, "
+                             "wheel_torque_slope_nm_per_mps: 0.0284 }\n"
+                             "network: { samples: batched }\n";
+  DdsParticipant dds(107, "replay-test-reader");
+  auto reader = dds.reader<MotorStateBatch>(QosKind::step_batch);
+  const ProcessResult r = run_cosim({"replay", recording(), "--topics", "motor_state", "--domain",
+                                     "107", "--network-of", scenario});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> steps;
+  reader->take_all([&](const MotorStateBatch& batch, const SampleOrigin&) {
+    for (const MotorState& s : batch.items()) steps.push_back(std::to_string(s.step()));
+  });
+  const auto rows = table_bits(recording(), "motor_state");
+  ASSERT_EQ(steps.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(steps[i], rows[i][0]);
+}
+
 }  // namespace
 }  // namespace cosim::testing
