@@ -108,6 +108,7 @@ void apply_network(const NetworkConfig& network, fdds::DataWriterQos& qos) {
   // 10 % loss, 2 ms made a step cost about 1 ms more (50 ms: 25 ms more); 1 ms gained little
   // over 2 ms and cost a third more CPU without loss (docs/multi-host.md).
   qos.reliable_writer_qos().times.heartbeatPeriod = duration_of(network.heartbeat_ns);
+  qos.reliable_writer_qos().times.nackSupressionDuration = duration_of(network.nack_suppression_ns);
   apply_to_endpoint(network, qos);
 }
 

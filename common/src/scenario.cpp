@@ -885,6 +885,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
       network.has("heartbeat_ms")
           ? network.get("heartbeat_ms").nanoseconds(1e6, Range{0.0, false, 1e4, true})
           : (one_machine ? kLocalHeartbeatNs : kNetworkHeartbeatNs);
+  sc.network.nack_suppression_ns = one_machine ? sc.network.heartbeat_ns : 0;
   sc.orchestrator_host =
       read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;

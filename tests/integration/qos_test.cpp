@@ -18,6 +18,7 @@ TEST(DdsQos, XmlProfileMatchesTheBuiltInQos) {
   // that crosses a network.
   NetworkConfig network;
   network.heartbeat_ns = kNetworkHeartbeatNs;
+  network.nack_suppression_ns = 0;
   DdsParticipant dds(130, "qos-check", network);
   EXPECT_EQ(dds.compare_with_qos_profiles(source_path("configs/qos/cosim.xml")), "");
 }

@@ -430,5 +430,20 @@ TEST(Scenario, HeartbeatIsSlowOnOneMachineAndFastAcrossANetwork) {
   EXPECT_THROW(parse_scenario(base + "network: { heartbeat_ms: 0 }\n", "e.yaml"), ScenarioError);
 }
 
+TEST(Scenario, ResendRequestsAreSuppressedForAHeartbeatOnlyWhereNothingIsLost) {
+  const std::string base = "scenario: ns\nmotor: { max_tractive_force_n: 2.8, "
+                           "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  EXPECT_EQ(parse_scenario(base, "a.yaml").network.nack_suppression_ns, kLocalHeartbeatNs);
+  EXPECT_EQ(parse_scenario(base + "network: { heartbeat_ms: 5, samples: batched }\n", "b.yaml")
+                .network.nack_suppression_ns,
+            5'000'000);
+  EXPECT_EQ(
+      parse_scenario(base + "network: { transport: udp }\n", "c.yaml").network.nack_suppression_ns,
+      0);
+  EXPECT_EQ(parse_scenario(base + "hosts: { h1: { launch: \"ip netns exec h1\" } }\n", "d.yaml")
+                .network.nack_suppression_ns,
+            0);
+}
+
 }  // namespace
 }  // namespace cosim

@@ -61,6 +61,13 @@ struct NetworkConfig {
   /// on one machine (shared memory, which loses nothing) uses kLocalHeartbeatNs; anything
   /// that crosses a network kNetworkHeartbeatNs (the loader decides; see scenario.cpp).
   std::int64_t heartbeat_ns = kLocalHeartbeatNs;
+  /// For how long after sending a sample a writer ignores requests to resend it (Fast DDS's
+  /// nack suppression). 0 repairs a loss at the first request, which is what a network
+  /// needs (the loader's choice there). Where nothing is lost (shared memory on one
+  /// machine) it is the heartbeat period: Fast DDS 2.9 re-arms this timer for every sample
+  /// and reader, and at 0 the timer expires at once, so every sample woke the participant's
+  /// event thread (32 processes on 2 cores: 2.3 against 1.6 ms per step).
+  std::int64_t nack_suppression_ns = kLocalHeartbeatNs;
   /// `samples:` per vehicle (the default, what external participants speak unless told) or
   /// batched: a fleet then costs one DDS sample per writer and step, not one per vehicle.
   SampleLayout samples = SampleLayout::per_vehicle;
