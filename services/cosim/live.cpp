@@ -10,7 +10,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
-#include <type_traits>
 
 #include "cosim/dds.hpp"
 #include "cosim/discovery.hpp"
@@ -232,16 +231,10 @@ ordered_json sample_json(const RunControl& c) {
   return j;
 }
 
-/// Whether T is a batch type (has the ItemType of BatchTopic).
-template <class T, class = void>
-struct IsBatch : std::false_type {};
-template <class T>
-struct IsBatch<T, std::void_t<typename TopicTraits<T>::ItemType>> : std::true_type {};
-
 /// The samples a DDS sample of T stands for: itself, or a batch's items.
 template <class T, class F>
 void for_each_item(const T& sample, F&& each) {
-  if constexpr (IsBatch<T>::value) {
+  if constexpr (is_batch_v<T>) {
     for (const auto& item : sample.items()) each(item);
   } else {
     each(sample);

@@ -1,7 +1,8 @@
 // libFuzzer target: a step sample as it arrives off the wire.
 //
-// Input: byte 0 picks the topic (value % 4: vehicle_kinematics, motor_state, terrain_state,
-// vehicle_state); the other bytes are the serialized payload exactly as a DataWriter puts
+// Input: byte 0 picks the topic (value % 8: vehicle_kinematics, motor_state, terrain_state,
+// vehicle_state, then their batches <topic>_batch, whose items each go the way of one
+// sample); the other bytes are the serialized payload exactly as a DataWriter puts
 // it on the wire (4-byte encapsulation header 00 01 00 00 for CDR little endian, then the
 // CDR body) and go to the fastddsgen-generated <Type>PubSubType::deserialize. A sample that
 // deserializes then goes through what a participant does with it (ParticipantHost::input):
@@ -154,12 +155,9 @@ void exercise_port(const T& sample, cosim::SimTimeNs producer_ns) {
   }
 }
 
-template <class T, class PubSub>
-void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
-  const char* topic = cosim::TopicTraits<T>::topic;
-  T sample;
-  if (!deserialize(type, bytes, size, sample, topic)) return;
-
+/// What a participant does with one step sample (ParticipantHost::deliver).
+template <class T>
+void exercise_sample(const T& sample, const char* topic) {
   for (const cosim::SimTimeNs period_ns : {cosim::SimTimeNs{1}, cosim::SimTimeNs{1'000'000},
                                            cosim::SimTimeNs{200'000'000}}) {
     const std::string problem = cosim::ParticipantHost::validate_step_sample(sample, period_ns);
@@ -167,9 +165,23 @@ void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
       bug(topic, "validate_step_sample's reason is not one line: " + problem);
     if (problem.empty()) exercise_port(sample, period_ns);  // as ParticipantHost::accept
   }
+}
 
-  InstanceHandle_t handle;
-  (void)type.getKey(&sample, &handle, false);
+template <class T, class PubSub>
+void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
+  const char* topic = cosim::TopicTraits<T>::topic;
+  T sample;
+  if (!deserialize(type, bytes, size, sample, topic)) return;
+  if constexpr (cosim::is_batch_v<T>) {
+    // Each item, as ParticipantHost::input does with a batch (network.samples: batched).
+    if (sample.items().size() > cosim::kBatchItems)
+      bug(topic, "a batch above the IDL's bound deserialized");
+    for (const auto& item : sample.items()) exercise_sample(item, topic);
+  } else {
+    exercise_sample(sample, topic);
+    InstanceHandle_t handle;
+    (void)type.getKey(&sample, &handle, false);
+  }
 
   // Round trip: what we send again must read back to the same bytes.
   const std::vector<std::uint8_t> once = serialize(type, sample);
@@ -195,6 +207,23 @@ cosim::RobustType<cosim::TerrainStatePubSubType>& terrain_type() {
 cosim::RobustType<cosim::VehicleStatePubSubType>& vehicle_state_type() {
   static cosim::RobustType<cosim::VehicleStatePubSubType> type;
   return type;
+}
+/// The type support of T's batch (network.samples: batched).
+template <class T>
+auto& batch_type() {
+  if constexpr (std::is_same_v<T, cosim::VehicleKinematics>) {
+    static cosim::RobustType<cosim::VehicleKinematicsBatchPubSubType> type;
+    return type;
+  } else if constexpr (std::is_same_v<T, cosim::MotorState>) {
+    static cosim::RobustType<cosim::MotorStateBatchPubSubType> type;
+    return type;
+  } else if constexpr (std::is_same_v<T, cosim::TerrainState>) {
+    static cosim::RobustType<cosim::TerrainStateBatchPubSubType> type;
+    return type;
+  } else {
+    static cosim::RobustType<cosim::VehicleStateBatchPubSubType> type;
+    return type;
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -262,6 +291,23 @@ void write_seeds(const std::string& dir) {
   cosim::VehicleState u = s;
   u.vehicle_id("intruder_with_a_31_char_long_id");
   write_seed(dir, "vehicle_state_unknown_vehicle", 3, vehicle_state_type(), u);
+
+  // Batches (selectors 4-7): two vehicles of one step.
+  auto pair_of = [](auto first, const char* other) {
+    typename cosim::TopicTraits<decltype(first)>::Batch batch;
+    batch.items().push_back(first);
+    first.vehicle_id(other);
+    batch.items().push_back(first);
+    return batch;
+  };
+  write_seed(dir, "vehicle_kinematics_batch_step3", 4, batch_type<cosim::VehicleKinematics>(),
+             pair_of(k, "ev2"));
+  write_seed(dir, "motor_state_batch_step1250", 5, batch_type<cosim::MotorState>(),
+             pair_of(m, "ev1"));
+  write_seed(dir, "terrain_state_batch_step0", 6, batch_type<cosim::TerrainState>(),
+             pair_of(t, "ev2"));
+  write_seed(dir, "vehicle_state_batch_step50", 7, batch_type<cosim::VehicleState>(),
+             pair_of(s, "ev2"));
 }
 
 }  // namespace
@@ -281,14 +327,27 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  if (size > 4096) return -1;  // samples are < 200 bytes; larger inputs add nothing
+  // Samples are < 200 bytes; a batch of up to 30 of them fits (a full batch is ~30 kB, but
+  // its items are what matters, and the bound is checked at any size).
+  if (size > 4096) return -1;
   const std::uint8_t* body = data + 1;
   const std::size_t body_size = size - 1;
-  switch (data[0] % 4) {
+  switch (data[0] % 8) {
     case 0: run_one<cosim::VehicleKinematics>(kinematics_type(), body, body_size); break;
     case 1: run_one<cosim::MotorState>(motor_type(), body, body_size); break;
     case 2: run_one<cosim::TerrainState>(terrain_type(), body, body_size); break;
-    default: run_one<cosim::VehicleState>(vehicle_state_type(), body, body_size); break;
+    case 3: run_one<cosim::VehicleState>(vehicle_state_type(), body, body_size); break;
+    case 4:
+      run_one<cosim::VehicleKinematicsBatch>(batch_type<cosim::VehicleKinematics>(), body,
+                                             body_size);
+      break;
+    case 5: run_one<cosim::MotorStateBatch>(batch_type<cosim::MotorState>(), body, body_size); break;
+    case 6:
+      run_one<cosim::TerrainStateBatch>(batch_type<cosim::TerrainState>(), body, body_size);
+      break;
+    default:
+      run_one<cosim::VehicleStateBatch>(batch_type<cosim::VehicleState>(), body, body_size);
+      break;
   }
   return 0;
 }

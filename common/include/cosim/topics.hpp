@@ -110,6 +110,18 @@ struct TopicTraits<VehicleStateBatch> : BatchTopic<VehicleState> {
   static constexpr const char* type_name = "cosim::VehicleStateBatch";
 };
 
+/// Whether T is one of the batch types.
+template <class T>
+inline constexpr bool is_batch_v = false;
+template <>
+inline constexpr bool is_batch_v<MotorStateBatch> = true;
+template <>
+inline constexpr bool is_batch_v<TerrainStateBatch> = true;
+template <>
+inline constexpr bool is_batch_v<VehicleKinematicsBatch> = true;
+template <>
+inline constexpr bool is_batch_v<VehicleStateBatch> = true;
+
 /// The topic name a step topic travels under: `<topic>_batch` when batched.
 std::string wire_topic(const std::string& topic, bool batched);
 
