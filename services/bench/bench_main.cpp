@@ -241,14 +241,15 @@ class Bench {
 
   void flat_distributed() {
     Json on = Json::array(), off = Json::array();
+    std::vector<double> limits;  // round-trip medians, measured just before each run
     std::map<std::string, std::vector<MemoryUse>> memory;
     // Alternating with and without the logger, so that drift in the machine's load falls
     // on both alike.
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
       // A round trip just before each run, so that the step is compared with the limit as
       // the machine was at that moment (its load drifts between the parts of the bench).
-      const RttRun limit =
-          measure_round_trip(context_, std::max(o_.round_trips / 5, 10), o_.warmup, RttMode::listener);
+      const RttRun limit = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
+      limits.push_back(limit.round_trip_us.median);
       const CosimRun with = run_cosim(context_, flat(true), "distributed", true, "flat");
       note("flat distributed", rep,
            std::to_string(with.steps_per_s) + " steps/s, step " +
@@ -264,6 +265,19 @@ class Bench {
     }
     results_["flat_distributed"] = combine(on);
     results_["flat_distributed_no_logger"] = combine(off);
+    // The target's ratio: the median step against the median of every listener round trip
+    // of this run (those just before the flat runs, and the round-trip part's). On this
+    // machine a round trip is bimodal, about 20 us while the host keeps the vCPUs polling and
+    // 120 us once they halt, and a short measurement can sit in either mode: one ratio per
+    // run read 1.2 or 6.7 for the same step. The per-run ratios stay in the runs.
+    if (results_.contains("round_trip")) {
+      for (const Json& run : results_["round_trip"]["runs"]) limits.push_back(run["median_us"]);
+    }
+    if (!limits.empty()) {
+      results_["flat_distributed"]["round_trip_us"] = median_of(limits);
+      results_["flat_distributed"]["step_to_round_trip"] =
+          results_["flat_distributed"]["step_median_us"].get<double>() / median_of(limits);
+    }
     const Json& a = results_["flat_distributed"];
     const Json& b = results_["flat_distributed_no_logger"];
     // The cost from each pair of neighbouring runs, then the median: the machine's load

@@ -30,7 +30,7 @@ Json targets(const Json& r) {
   Json out = Json::array();
   if (has(r, "flat_distributed")) {
     const Json& flat = r["flat_distributed"];
-    // Each run against the round trip measured just before it, then the median.
+    // The median step against the median of the run's round trips (bench_main.cpp).
     if (has(flat, "step_to_round_trip")) {
       out.push_back(target("distributed step / raw round trip (medians)",
                            flat["step_to_round_trip"].get<double>(), "x", "<=", 1.3));
@@ -127,7 +127,7 @@ std::string markdown(const Json& r) {
     row("flat 1 ms, distributed (5 processes): step",
         number(f["step_median_us"]) + " µs median, " + number(f["step_p99_us"]) + " µs p99" +
             (ratio != nullptr ? "; " + number((*ratio)["value"], 3) +
-                                    " × the round trip measured just before (median of runs)"
+                                    " × the round trip (median of the run's round trips)"
                               : ""),
         ratio);
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
