@@ -46,6 +46,14 @@ std::vector<TopicLink> topology(const Scenario& s) {
   };
 }
 
+bool ParticipantHost::logger_only(const std::string& topic) const {
+  for (const TopicLink& link : topology(scenario_)) {
+    if (link.topic == topic)
+      return link.readers == std::vector<std::string>{scenario_.logger.name};
+  }
+  return false;
+}
+
 int expected_readers(const Scenario& scenario, const std::string& topic) {
   for (const TopicLink& link : topology(scenario)) {
     if (link.topic == topic) return static_cast<int>(link.readers.size());
@@ -224,10 +232,12 @@ void ParticipantHost::step_now() {
   while (!writes_pending() && bad_sample_.empty()) {
     const Step limit = std::min(step_limit(), runner_->next_step() + 1);
     const auto progress = runner_->advance(limit);
-    for (auto& w : writers_) w->seal();  // a batch is what one advance wrote
+    for (DeferringBase* w : prompt_) w->seal();  // a batch is what one advance wrote
     if (progress != LockstepRunner::Progress::advanced) break;
     last_progress_ = Clock::now();
   }
+  // What only the logger reads goes out once the others have what they wait for.
+  for (DeferringBase* w : held_) w->seal();
   if (runner_->done() || writes_pending() || !bad_sample_.empty()) waitset_.wake();
 }
 

@@ -65,6 +65,56 @@ TEST(BackPressure, ADeferringWriterKeepsWhatFindsNoRoomAndWritesItInOrder) {
   for (std::uint64_t step = 0; step < kSamples; ++step) ASSERT_EQ(received[step], step);
 }
 
+TEST(HeldWriter, WritesNothingUntilSealedThenEverythingInOrderAlsoAsOneBatch) {
+  DdsParticipant writing(108, "held-writer");
+  DdsParticipant reading(108, "held-reader");
+  HeldWriter<VehicleState, DeferringWriter<VehicleState>> held(
+      std::make_unique<DeferringWriter<VehicleState>>(
+          writing.writer<VehicleState>(QosKind::step_data)));
+  HeldWriter<VehicleState, BatchingWriter<VehicleState>> held_batches(
+      std::make_unique<BatchingWriter<VehicleState>>(
+          writing.writer<VehicleStateBatch>(QosKind::step_batch)));
+  auto reader = reading.reader<VehicleState>(QosKind::step_data);
+  auto batch_reader = reading.reader<VehicleStateBatch>(QosKind::step_batch);
+  WaitSet waitset;
+  waitset.attach(*reader);
+  const auto match_deadline = Clock::now() + std::chrono::seconds(20);
+  while (held.base().matched_readers() < 1 || reader->matched_writers() < 1 ||
+         held_batches.base().matched_readers() < 1 || batch_reader->matched_writers() < 1) {
+    ASSERT_LT(Clock::now(), match_deadline) << "writers and readers never matched";
+    waitset.wait(std::chrono::milliseconds(10));
+  }
+  VehicleState sample;
+  sample.vehicle_id("ev1");
+  for (std::uint64_t step : {0, 1, 2}) {
+    sample.step(step);
+    held.write(sample);
+    held_batches.write(sample);
+  }
+  // Whatever was written is acknowledged, i.e. in the readers' histories, once these return.
+  auto delivered = [&] {
+    EXPECT_TRUE(held.base().wait_for_acknowledgments(std::chrono::seconds(10)));
+    EXPECT_TRUE(held_batches.base().wait_for_acknowledgments(std::chrono::seconds(10)));
+    std::vector<std::uint64_t> steps, batched_steps;
+    reader->take_all([&](const VehicleState& s, const SampleOrigin&) { steps.push_back(s.step()); });
+    std::size_t batches = 0;
+    batch_reader->take_all([&](const VehicleStateBatch& b, const SampleOrigin&) {
+      ++batches;
+      for (const VehicleState& s : b.items()) batched_steps.push_back(s.step());
+    });
+    EXPECT_EQ(steps, batched_steps);
+    return std::make_pair(steps, batches);
+  };
+  const auto before = delivered();
+  EXPECT_TRUE(before.first.empty()) << "a held sample went out before seal()";
+  EXPECT_EQ(before.second, 0u) << "a held batch went out before seal()";
+  held.seal();
+  held_batches.seal();
+  const auto after = delivered();
+  EXPECT_EQ(after.first, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(after.second, 1u) << "three samples sealed together are one batch";
+}
+
 /// 4000 steps of 1 ms in DIR/frozen-logger.yaml; a frozen process must not count as lost
 /// (liveliness_s) nor as hanging (step_s) while a test holds it.
 std::string frozen_logger_scenario(const std::string& dir) {

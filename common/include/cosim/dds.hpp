@@ -225,6 +225,32 @@ class BatchingWriter final : public DeferringBase, public Sink<T> {
   Batch open_;
 };
 
+/// Holds the samples written to it until seal(), then hands them to `Inner` (a
+/// DeferringWriter or BatchingWriter of T). For outputs no participant steps on (read by
+/// the logger only): sealed after the outputs the others wait for, they stay off the
+/// critical path. Not thread-safe, as DeferringWriter.
+template <class T, class Inner>
+class HeldWriter final : public DeferringBase, public Sink<T> {
+ public:
+  explicit HeldWriter(std::unique_ptr<Inner> inner) : inner_(std::move(inner)) {}
+  void write(const T& sample) override { held_.push_back(sample); }
+  void seal() override {
+    for (const T& sample : held_) inner_->write(sample);
+    held_.clear();
+    inner_->seal();
+  }
+  WriterBase& base() override { return inner_->base(); }
+  std::size_t pending() const override { return inner_->pending(); }
+  bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) override {
+    seal();
+    return inner_->flush(limit);
+  }
+
+ private:
+  std::unique_ptr<Inner> inner_;
+  std::vector<T> held_;
+};
+
 /// Runs a piece of work asked for from several threads, one call at a time, and never makes
 /// a caller wait: a caller that finds the work running leaves it to the running thread, which
 /// runs it once more when done. This is how Fast DDS's receive threads must share work with

@@ -110,25 +110,15 @@ class ParticipantHost {
   ~ParticipantHost();
 
   /// A step-data writer for T, counted against the readers the topology expects; on the
-  /// batched topic with `network.samples: batched`.
+  /// batched topic with `network.samples: batched`. An output only the logger reads is held
+  /// until the step's other outputs are out (HeldWriter).
   template <class T>
   Sink<T>& output() {
-    std::unique_ptr<DeferringBase> writer;
-    Sink<T>* sink = nullptr;
     if (scenario_.network.batched()) {
-      auto batching = std::make_unique<BatchingWriter<T>>(
-          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch));
-      sink = batching.get();
-      writer = std::move(batching);
-    } else {
-      auto deferring = std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data));
-      sink = deferring.get();
-      writer = std::move(deferring);
+      return add_output<T>(std::make_unique<BatchingWriter<T>>(
+          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch)));
     }
-    expected_.push_back(
-        {&writer->base(), nullptr, expected_readers(scenario_, writer->base().topic())});
-    writers_.push_back(std::move(writer));
-    return *sink;
+    return add_output<T>(std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data)));
   }
 
   /// Feeds `port` from a step-data reader (of batches with `network.samples: batched`);
@@ -166,6 +156,25 @@ class ParticipantHost {
   };
   void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
               const std::function<std::string()>& deliver);
+  template <class T, class Writer>
+  Sink<T>& add_output(std::unique_ptr<Writer> writer) {
+    const std::string topic = writer->base().topic();
+    const int readers = expected_readers(scenario_, topic);
+    expected_.push_back({&writer->base(), nullptr, readers});
+    Sink<T>* sink = writer.get();
+    if (logger_only(topic)) {
+      auto held = std::make_unique<HeldWriter<T, Writer>>(std::move(writer));
+      sink = held.get();
+      held_.push_back(held.get());
+      writers_.push_back(std::move(held));
+    } else {
+      prompt_.push_back(writer.get());
+      writers_.push_back(std::move(writer));
+    }
+    return *sink;
+  }
+  /// Whether the topology's only reader of `topic` is the logger (nobody steps on it).
+  bool logger_only(const std::string& topic) const;
   /// A reader of W whose samples go to `on_sample`; steps are taken on the receive thread
   /// that delivered their last input (step_now).
   template <class W, class OnSample>
@@ -215,6 +224,8 @@ class ParticipantHost {
   std::chrono::steady_clock::time_point wall_start_, last_progress_;
   long waits_for_room_ = 0;  ///< how often stepping held for a slow reader
   std::vector<std::unique_ptr<DeferringBase>> writers_;
+  std::vector<DeferringBase*> prompt_;  ///< writers_ read by participants: sealed per advance
+  std::vector<DeferringBase*> held_;    ///< writers_ read by the logger only (HeldWriter)
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   struct Input {
     std::function<void()> drain;   ///< takes what the reader holds into the port
