@@ -37,9 +37,9 @@ namespace fdds = eprosima::fastdds::dds;
 /// QoS families of the project (docs/participants.md; configs/qos/cosim.xml holds them
 /// for external participants).
 enum class QosKind {
-  step_data,  ///< RELIABLE, KEEP_ALL, VOLATILE: every step sample, with back-pressure
+  step_data,   ///< RELIABLE, KEEP_ALL, VOLATILE: every step sample, with back-pressure
   step_batch,  ///< step_data for the unkeyed `<topic>_batch` topics (`network.samples: batched`)
-  status,     ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
+  status,      ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
 };
 inline bool is_step(QosKind kind) { return kind != QosKind::status; }
 
@@ -228,12 +228,17 @@ class BatchingWriter final : public DeferringBase, public Sink<T> {
 /// Holds the samples written to it until seal(), then hands them to `Inner` (a
 /// DeferringWriter or BatchingWriter of T). For outputs no participant steps on (read by
 /// the logger only): sealed after the outputs the others wait for, they stay off the
-/// critical path. Not thread-safe, as DeferringWriter.
+/// critical path. It holds at most kBatchItems samples (a participant taking many steps at
+/// once, or a fleet, is bound by throughput, not by this latency). Not thread-safe, as
+/// DeferringWriter.
 template <class T, class Inner>
 class HeldWriter final : public DeferringBase, public Sink<T> {
  public:
   explicit HeldWriter(std::unique_ptr<Inner> inner) : inner_(std::move(inner)) {}
-  void write(const T& sample) override { held_.push_back(sample); }
+  void write(const T& sample) override {
+    held_.push_back(sample);
+    if (held_.size() >= kBatchItems) seal();
+  }
   void seal() override {
     for (const T& sample : held_) inner_->write(sample);
     held_.clear();
