@@ -37,7 +37,7 @@ Duration_t to_duration(std::chrono::microseconds us) {
 // Step data: nothing may be lost, and a fast producer must wait for a slow reader (the
 // logger) rather than overwrite: RELIABLE + KEEP_ALL, bounded so memory stays bounded.
 constexpr int32_t kStepDataMaxSamples = 262144;
-constexpr int32_t kStepDataMaxInstances = 1024;          // vehicles per topic
+constexpr int32_t kStepDataMaxInstances = 1024;  // vehicles per topic
 // How many samples of a vehicle a reader holds before it stops accepting (the logger takes
 // in batches; the models take at once).
 constexpr int32_t kStepDataMaxSamplesPerInstance = 256;
@@ -87,8 +87,7 @@ void apply_common(Qos& qos, QosKind kind) {
 template <class Qos>
 void apply_batch_memory(QosKind kind, Qos& qos) {
   if (kind != QosKind::step_batch) return;
-  qos.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
 }
 
@@ -111,7 +110,7 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
   // Status writers keep the last sample per key and never wait.
   qos.reliability().max_blocking_time =
       is_step(kind) ? Duration_t(0, 0)
-                                 : Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0);
+                    : Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0);
   // A reader learns of a loss from the next heartbeat and NACKs at once; the writer resends
   // at once.
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
@@ -267,8 +266,8 @@ bool WriterBase::write_before(const void* sample, std::chrono::steady_clock::tim
   while (!try_write_raw(sample)) {
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::steady_clock::duration::zero()) return false;
-    wait_for_acknowledgments(std::min(std::chrono::milliseconds(1),
-                                      std::chrono::ceil<std::chrono::milliseconds>(left)));
+    wait_for_acknowledgments(
+        std::min(std::chrono::milliseconds(1), std::chrono::ceil<std::chrono::milliseconds>(left)));
   }
   return true;
 }
@@ -440,9 +439,9 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
       difference = stem + "_writer: heartbeat/NACK times differ";
     }
     // Ours never waits inside Fast DDS; write_raw waits up to kBlockLimit, as the XML says.
-    const Duration_t blocking = is_step(kind)
-                                    ? Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0)
-                                    : ours_writer.reliability().max_blocking_time;
+    const Duration_t blocking =
+        is_step(kind) ? Duration_t(static_cast<int32_t>(WriterBase::kBlockLimit.count()), 0)
+                      : ours_writer.reliability().max_blocking_time;
     if (difference.empty() && blocking != xml_writer.reliability().max_blocking_time) {
       difference = stem + "_writer: max_blocking_time differs";
     }
@@ -458,7 +457,8 @@ std::string DdsParticipant::guid_prefix() const {
 }
 
 WaitSet::WaitSet()
-    : waitset_(std::make_unique<fdds::WaitSet>()), wakeup_(std::make_unique<fdds::GuardCondition>()) {
+    : waitset_(std::make_unique<fdds::WaitSet>()),
+      wakeup_(std::make_unique<fdds::GuardCondition>()) {
   waitset_->attach_condition(*wakeup_);
 }
 WaitSet::~WaitSet() { waitset_->detach_condition(*wakeup_); }

@@ -48,8 +48,7 @@ std::vector<TopicLink> topology(const Scenario& s) {
 
 bool ParticipantHost::logger_only(const std::string& topic) const {
   for (const TopicLink& link : topology(scenario_)) {
-    if (link.topic == topic)
-      return link.readers == std::vector<std::string>{scenario_.logger.name};
+    if (link.topic == topic) return link.readers == std::vector<std::string>{scenario_.logger.name};
   }
   return false;
 }
@@ -386,8 +385,9 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     }
     const bool paced = runner.next_step() >= step_limit() && !runner.done();
     if (!runner.done() && !paced && now - last_progress_ > step_timeout) {
-      const std::string waiting =
-          writes_pending() ? "room in a writer's history (a reader is behind)" : runner.waiting_for();
+      const std::string waiting = writes_pending()
+                                      ? "room in a writer's history (a reader is behind)"
+                                      : runner.waiting_for();
       spdlog::error("step {} (t = {} s) timed out after {} s waiting for {}", runner.next_step(),
                     to_seconds(runner.time_of(runner.next_step())),
                     std::chrono::duration<double>(step_timeout).count(), waiting);
@@ -400,8 +400,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     const bool more = writes_pending() || stepper_.requested();
     lock.unlock();
     if (!more) {
-      waitset_.wait(paced ? std::chrono::microseconds(500)
-                          : std::chrono::microseconds(kWaitSlice));
+      waitset_.wait(paced ? std::chrono::microseconds(500) : std::chrono::microseconds(kWaitSlice));
     }
     lock.lock();
     control_.poll();

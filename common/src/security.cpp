@@ -311,8 +311,7 @@ std::string show(const Subject& subject) {
 }
 
 void check_permissions(const Checker& check, const std::string& file, const std::string& xml,
-                       X509* cert, const std::string& role, int domain_id,
-                       SampleLayout samples) {
+                       X509* cert, const std::string& role, int domain_id, SampleLayout samples) {
   tinyxml2::XMLDocument document;
   const XMLElement* root = parse_root(check, document, xml, file, "permissions");
   const Subject subject = subject_of(cert);

@@ -218,8 +218,10 @@ class Bench {
   void round_trip() {
     Json runs = Json::array();
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
-      const RttRun waited = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::wait_set);
-      const RttRun heard = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
+      const RttRun waited =
+          measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::wait_set);
+      const RttRun heard =
+          measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
       Json j = distribution_json(heard.round_trip_us, "us");
       j["round_trips"] = static_cast<long long>(heard.round_trip_us.count);
       j["wait_set"] = distribution_json(waited.round_trip_us, "us");
@@ -248,7 +250,8 @@ class Bench {
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
       // A round trip just before each run, so that the step is compared with the limit as
       // the machine was at that moment (its load drifts between the parts of the bench).
-      const RttRun limit = measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
+      const RttRun limit =
+          measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
       limits.push_back(limit.round_trip_us.median);
       const CosimRun with = run_cosim(context_, flat(true), "distributed", true, "flat");
       note("flat distributed", rep,
@@ -284,15 +287,15 @@ class Bench {
     // drifts between repetitions more than between two neighbouring runs.
     std::vector<double> costs;
     for (std::size_t i = 0; i < std::min(on.size(), off.size()); ++i) {
-      costs.push_back(1.0 - on[i]["steps_per_s"].get<double>() / off[i]["steps_per_s"].get<double>());
+      costs.push_back(1.0 -
+                      on[i]["steps_per_s"].get<double>() / off[i]["steps_per_s"].get<double>());
     }
-    results_["logger"] = {
-        {"steps_per_s_recording", a["steps_per_s"]},
-        {"steps_per_s_not_recording", b["steps_per_s"]},
-        {"cost_fraction", median_of(costs)},
-        {"cost_fraction_runs", costs},
-        {"recorded_rows", a["recorded_rows"]},
-        {"samples_per_s", a["recorded_rows_per_s"]}};
+    results_["logger"] = {{"steps_per_s_recording", a["steps_per_s"]},
+                          {"steps_per_s_not_recording", b["steps_per_s"]},
+                          {"cost_fraction", median_of(costs)},
+                          {"cost_fraction_runs", costs},
+                          {"recorded_rows", a["recorded_rows"]},
+                          {"samples_per_s", a["recorded_rows_per_s"]}};
     Json mem = Json::object();
     for (const auto& [process, uses] : memory) {
       std::vector<double> steady;

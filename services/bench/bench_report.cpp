@@ -49,11 +49,11 @@ Json targets(const Json& r) {
     // is reported beside it.
     const Json& largest = r["fleet"].back();
     const bool batched = has(largest, "batched");
-    out.push_back(target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) +
-                             " vehicles" + (batched ? ", batched" : ""),
-                         batched ? largest["batched"]["vehicle_steps_per_s"]
-                                 : largest["vehicle_steps_per_s"],
-                         "vehicle-steps/s", ">=", 100000.0));
+    out.push_back(
+        target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) + " vehicles" +
+                   (batched ? ", batched" : ""),
+               batched ? largest["batched"]["vehicle_steps_per_s"] : largest["vehicle_steps_per_s"],
+               "vehicle-steps/s", ">=", 100000.0));
   }
   if (has(r, "logger")) {
     out.push_back(target("recording cost (step rate lost to the logger)",
@@ -146,9 +146,11 @@ std::string markdown(const Json& r) {
               number(last["step_p99_us"].get<double>() / 1e3) + " ms p99",
           find("step time,"));
     } else {
-      const std::string fleet = "fleet of " + std::to_string(last["vehicles"].get<int>()) + " vehicles";
+      const std::string fleet =
+          "fleet of " + std::to_string(last["vehicles"].get<int>()) + " vehicles";
       if (has(last, "batched")) {
-        row(fleet + ", batched", number(last["batched"]["vehicle_steps_per_s"]) + " vehicle-steps/s",
+        row(fleet + ", batched",
+            number(last["batched"]["vehicle_steps_per_s"]) + " vehicle-steps/s",
             find("vehicle-steps/s"));
       }
       row(fleet + ", per vehicle", number(last["vehicle_steps_per_s"]) + " vehicle-steps/s",
@@ -196,8 +198,9 @@ std::string markdown(const Json& r) {
           "vehicle-steps/s |\n"
           "|---|---|---|---|---|---|---|---|---|\n";
     for (const Json& f : r["fleet"]) {
-      md << "| " << f["vehicles"] << " | " << f["steps"] << " | " << number(f["vehicle_steps_per_s"])
-         << " | " << number(f["step_median_us"]) << " | " << number(f["step_p99_us"]) << " | ";
+      md << "| " << f["vehicles"] << " | " << f["steps"] << " | "
+         << number(f["vehicle_steps_per_s"]) << " | " << number(f["step_median_us"]) << " | "
+         << number(f["step_p99_us"]) << " | ";
       if (has(f, "batched")) {
         const Json& b = f["batched"];
         md << number(b["vehicle_steps_per_s"]) << " | " << number(b["step_median_us"]) << " | "

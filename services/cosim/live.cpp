@@ -267,8 +267,8 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
 
 /// Echoes a step topic of T, or its batched topic (`<topic>_batch`), item by item.
 template <class T>
-bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long count,
-                     double seconds, int& code) {
+bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long count, double seconds,
+                     int& code) {
   if (topic == TopicTraits<T>::topic) {
     code = echo_samples<T>(dds, QosKind::step_data, topic, count, seconds);
     return true;

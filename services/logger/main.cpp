@@ -139,8 +139,8 @@ class LoggerService {
                                           const std::string& topic) {
       if (!control_.admits(origin)) {
         if (refused_writers_.insert(origin.participant()).second) {
-          spdlog::warn("rejected samples on {} from writer {}: not an admitted participant",
-                       topic, origin.writer());
+          spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
+                       origin.writer());
         }
         return;
       }
@@ -155,10 +155,11 @@ class LoggerService {
     };
     if (scenario_.network.batched()) {
       using Batch = typename TopicTraits<T>::Batch;
-      add_reader<Batch>(QosKind::step_batch, [record](const Batch& batch, const SampleOrigin& origin,
-                                                      const std::string& topic) {
-        for (const T& s : batch.items()) record(s, origin, topic);
-      });
+      add_reader<Batch>(
+          QosKind::step_batch,
+          [record](const Batch& batch, const SampleOrigin& origin, const std::string& topic) {
+            for (const T& s : batch.items()) record(s, origin, topic);
+          });
     } else {
       add_reader<T>(QosKind::step_data, record);
     }

@@ -23,6 +23,10 @@
 //
 // Seed corpus: COSIM_SAMPLE_FUZZER_WRITE_SEEDS=DIR ./sample_fuzzer writes the files of
 // tests/fuzz/corpus/sample/ (valid samples of each topic) into DIR and exits.
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -35,14 +39,10 @@
 #include <typeinfo>
 #include <vector>
 
-#include <fastcdr/exceptions/Exception.h>
-#include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include "cosim/host.hpp"
 #include "cosim/lockstep.hpp"
-#include "cosim/topics.hpp"
 #include "cosim/robust_type.hpp"
+#include "cosim/topics.hpp"
 #include "motor_statePubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
@@ -89,8 +89,8 @@ bool deserialize(PubSub& type, const std::uint8_t* bytes, std::size_t size, T& s
     bug(topic, std::string("fastcdr exception escaped PubSubType::deserialize: ") +
                    typeid(error).name() + ": " + error.what());
   } catch (const std::exception& error) {
-    bug(topic, std::string("exception escaped PubSubType::deserialize: ") +
-                   typeid(error).name() + ": " + error.what());
+    bug(topic, std::string("exception escaped PubSubType::deserialize: ") + typeid(error).name() +
+                   ": " + error.what());
   }
 }
 
@@ -158,8 +158,8 @@ void exercise_port(const T& sample, cosim::SimTimeNs producer_ns) {
 /// What a participant does with one step sample (ParticipantHost::deliver).
 template <class T>
 void exercise_sample(const T& sample, const char* topic) {
-  for (const cosim::SimTimeNs period_ns : {cosim::SimTimeNs{1}, cosim::SimTimeNs{1'000'000},
-                                           cosim::SimTimeNs{200'000'000}}) {
+  for (const cosim::SimTimeNs period_ns :
+       {cosim::SimTimeNs{1}, cosim::SimTimeNs{1'000'000}, cosim::SimTimeNs{200'000'000}}) {
     const std::string problem = cosim::ParticipantHost::validate_step_sample(sample, period_ns);
     if (problem.find('\n') != std::string::npos)
       bug(topic, "validate_step_sample's reason is not one line: " + problem);
@@ -237,7 +237,8 @@ void write_seed(const std::string& dir, const std::string& name, std::uint8_t se
   if (body.empty()) bug(name, "seed does not serialize");
   bytes.insert(bytes.end(), body.begin(), body.end());
   std::ofstream out(dir + "/" + name, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) bug(name, "cannot write seed into " + dir);
   std::printf("%s/%s (%zu bytes)\n", dir.c_str(), name.c_str(), bytes.size());
 }
@@ -313,9 +314,7 @@ void write_seeds(const std::string& dir) {
 }  // namespace
 
 // UB is a bug: stop at the first report (UBSAN_OPTIONS adds to or overrides this).
-extern "C" const char* __ubsan_default_options() {
-  return "halt_on_error=1:print_stacktrace=1";
-}
+extern "C" const char* __ubsan_default_options() { return "halt_on_error=1:print_stacktrace=1"; }
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   if (const char* dir = std::getenv("COSIM_SAMPLE_FUZZER_WRITE_SEEDS")) {
@@ -333,15 +332,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t* body = data + 1;
   const std::size_t body_size = size - 1;
   switch (data[0] % 8) {
-    case 0: run_one<cosim::VehicleKinematics>(kinematics_type(), body, body_size); break;
-    case 1: run_one<cosim::MotorState>(motor_type(), body, body_size); break;
-    case 2: run_one<cosim::TerrainState>(terrain_type(), body, body_size); break;
-    case 3: run_one<cosim::VehicleState>(vehicle_state_type(), body, body_size); break;
+    case 0:
+      run_one<cosim::VehicleKinematics>(kinematics_type(), body, body_size);
+      break;
+    case 1:
+      run_one<cosim::MotorState>(motor_type(), body, body_size);
+      break;
+    case 2:
+      run_one<cosim::TerrainState>(terrain_type(), body, body_size);
+      break;
+    case 3:
+      run_one<cosim::VehicleState>(vehicle_state_type(), body, body_size);
+      break;
     case 4:
       run_one<cosim::VehicleKinematicsBatch>(batch_type<cosim::VehicleKinematics>(), body,
                                              body_size);
       break;
-    case 5: run_one<cosim::MotorStateBatch>(batch_type<cosim::MotorState>(), body, body_size); break;
+    case 5:
+      run_one<cosim::MotorStateBatch>(batch_type<cosim::MotorState>(), body, body_size);
+      break;
     case 6:
       run_one<cosim::TerrainStateBatch>(batch_type<cosim::TerrainState>(), body, body_size);
       break;

@@ -54,9 +54,8 @@ TEST(BackPressure, ADeferringWriterKeepsWhatFindsNoRoomAndWritesItInOrder) {
   std::vector<std::uint64_t> received;
   const auto deadline = Clock::now() + std::chrono::seconds(60);
   while (received.size() < kSamples && Clock::now() < deadline) {
-    reader->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
-      received.push_back(s.step());
-    });
+    reader->take_all(
+        [&](const VehicleKinematics& s, const SampleOrigin&) { received.push_back(s.step()); });
     waitset.wait(std::chrono::milliseconds(50));
   }
   flushing.join();
@@ -96,7 +95,8 @@ TEST(HeldWriter, WritesNothingUntilSealedThenEverythingInOrderAlsoAsOneBatch) {
     EXPECT_TRUE(held.base().wait_for_acknowledgments(std::chrono::seconds(10)));
     EXPECT_TRUE(held_batches.base().wait_for_acknowledgments(std::chrono::seconds(10)));
     std::vector<std::uint64_t> steps, batched_steps;
-    reader->take_all([&](const VehicleState& s, const SampleOrigin&) { steps.push_back(s.step()); });
+    reader->take_all(
+        [&](const VehicleState& s, const SampleOrigin&) { steps.push_back(s.step()); });
     std::size_t batches = 0;
     batch_reader->take_all([&](const VehicleStateBatch& b, const SampleOrigin&) {
       ++batches;
@@ -178,9 +178,8 @@ TEST(BackPressure, AFrozenLoggerHoldsTheRunBackAndLosesNothing) {
 TEST(BackPressure, AnInterruptReachesModelsHeldByAFrozenLogger) {
   const std::string dir = fresh_dir("backpressure-interrupt");
   const std::string scenario = frozen_logger_scenario(dir);
-  BackgroundProcess run = start_process(
-      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "232", "--service-log-level",
-                     "info"});
+  BackgroundProcess run = start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
+                                                       "232", "--service-log-level", "info"});
   const int logger = freeze_logger_until_held(run, scenario, dir + "/run.db");
   ASSERT_GT(logger, 0);
   ASSERT_EQ(kill(run.pid, SIGINT), 0);
@@ -192,7 +191,8 @@ TEST(BackPressure, AnInterruptReachesModelsHeldByAFrozenLogger) {
   // launcher kills whatever outlives its grace period.
   for (const char* model : {"[motor/motor]", "[terrain/terrain]", "[vehicle/vehicle]"}) {
     EXPECT_NE(r.err.find(std::string(model) + " interrupted at step"), std::string::npos)
-        << model << " did not see the interrupt:\n" << r.err;
+        << model << " did not see the interrupt:\n"
+        << r.err;
   }
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }

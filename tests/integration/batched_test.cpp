@@ -67,10 +67,10 @@ TEST(Batched, ProducersAtDifferentPeriodsRecordWhatInProcessRecords) {
   // The motor at 1 ms, the vehicle and the terrain at 10 ms: the vehicle needs every tenth
   // motor step, and takes the others out of the batches and drops them.
   const std::string dir = fresh_dir("batched-multirate");
-  const std::string scenario = fleet_scenario(
-      dir, "multirate",
-      {3, "{ samples: batched }", 0.5, "model: dynamic, period_ms: 1, armature_inductance_h: 0.005",
-       10});
+  const std::string scenario =
+      fleet_scenario(dir, "multirate",
+                     {3, "{ samples: batched }", 0.5,
+                      "model: dynamic, period_ms: 1, armature_inductance_h: 0.005", 10});
   const std::string d = run_ok(scenario, dir + "/d", {"--domain", "102"});
   const std::string i = run_ok(scenario, dir + "/i", {"--mode", "in-process"});
   // 51 steps of 3 vehicles at 10 ms (501 in motor_state).

@@ -417,8 +417,9 @@ namespace cosim {
 namespace {
 
 TEST(Scenario, HeartbeatIsSlowOnOneMachineAndFastAcrossANetwork) {
-  const std::string base = "scenario: hb\nmotor: { max_tractive_force_n: 2.8, "
-                           "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  const std::string base =
+      "scenario: hb\nmotor: { max_tractive_force_n: 2.8, "
+      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
   EXPECT_EQ(parse_scenario(base, "a.yaml").network.heartbeat_ns, kLocalHeartbeatNs);
   EXPECT_EQ(parse_scenario(base + "network: { transport: udp }\n", "b.yaml").network.heartbeat_ns,
             kNetworkHeartbeatNs);
@@ -431,8 +432,9 @@ TEST(Scenario, HeartbeatIsSlowOnOneMachineAndFastAcrossANetwork) {
 }
 
 TEST(Scenario, ResendRequestsAreSuppressedForAHeartbeatOnlyWhereNothingIsLost) {
-  const std::string base = "scenario: ns\nmotor: { max_tractive_force_n: 2.8, "
-                           "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  const std::string base =
+      "scenario: ns\nmotor: { max_tractive_force_n: 2.8, "
+      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
   EXPECT_EQ(parse_scenario(base, "a.yaml").network.nack_suppression_ns, kLocalHeartbeatNs);
   EXPECT_EQ(parse_scenario(base + "network: { heartbeat_ms: 5, samples: batched }\n", "b.yaml")
                 .network.nack_suppression_ns,

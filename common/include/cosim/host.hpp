@@ -128,16 +128,17 @@ class ParticipantHost {
   void input(InputPort<T>& port) {
     if (scenario_.network.batched()) {
       using Batch = typename TopicTraits<T>::Batch;
-      add_input<Batch>(QosKind::step_batch, wire_topic(port.topic(), true), [this, &port](const Batch& batch,
-                                                          const SampleOrigin& origin,
-                                                          const std::string& topic) {
-        for (const T& sample : batch.items()) deliver(port, sample, origin, topic);
-      });
+      add_input<Batch>(
+          QosKind::step_batch, wire_topic(port.topic(), true),
+          [this, &port](const Batch& batch, const SampleOrigin& origin, const std::string& topic) {
+            for (const T& sample : batch.items()) deliver(port, sample, origin, topic);
+          });
     } else {
-      add_input<T>(QosKind::step_data, port.topic(), [this, &port](const T& sample, const SampleOrigin& origin,
-                                                     const std::string& topic) {
-        deliver(port, sample, origin, topic);
-      });
+      add_input<T>(
+          QosKind::step_data, port.topic(),
+          [this, &port](const T& sample, const SampleOrigin& origin, const std::string& topic) {
+            deliver(port, sample, origin, topic);
+          });
     }
   }
 
@@ -188,8 +189,9 @@ class ParticipantHost {
     });
     expected_.push_back({nullptr, raw, 1});
     in.drain = [raw, on_sample] {
-      raw->take_all(
-          [&](const W& sample, const SampleOrigin& origin) { on_sample(sample, origin, raw->topic()); });
+      raw->take_all([&](const W& sample, const SampleOrigin& origin) {
+        on_sample(sample, origin, raw->topic());
+      });
     };
     readers_.push_back(std::move(reader));
   }
@@ -228,7 +230,7 @@ class ParticipantHost {
   std::vector<DeferringBase*> held_;    ///< writers_ read by the logger only (HeldWriter)
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   struct Input {
-    std::function<void()> drain;   ///< takes what the reader holds into the port
+    std::function<void()> drain;    ///< takes what the reader holds into the port
     std::atomic<bool> ready{true};  ///< the reader may hold samples not taken yet
   };
   std::vector<std::unique_ptr<Input>> inputs_;
@@ -244,7 +246,8 @@ std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs pro
   // A step from the wire may be any 64-bit value: the product must not overflow.
   SimTimeNs stamp_ns = 0;
   if (sample.step() > static_cast<std::uint64_t>(std::numeric_limits<SimTimeNs>::max()) ||
-      __builtin_mul_overflow(static_cast<SimTimeNs>(sample.step()), producer_period_ns, &stamp_ns)) {
+      __builtin_mul_overflow(static_cast<SimTimeNs>(sample.step()), producer_period_ns,
+                             &stamp_ns)) {
     return "step " + std::to_string(sample.step()) + " is out of range";
   }
   if (sample.sim_time_ns() != stamp_ns) {

@@ -42,8 +42,7 @@ struct TopicAccess {
 /// terrain, launcher (the `cosim run` watcher), cli (`cosim topics/participants/echo`) and
 /// replay (`cosim replay`), with the step topics under the names `samples` gives them
 /// (`<topic>_batch` when batched). Throws std::invalid_argument for another role.
-TopicAccess role_topics(const std::string& role,
-                        SampleLayout samples = SampleLayout::per_vehicle);
+TopicAccess role_topics(const std::string& role, SampleLayout samples = SampleLayout::per_vehicle);
 
 /// A security file that cannot be used. what() is one line: "FILE: IDENTITY: problem".
 class SecurityError : public std::invalid_argument {
