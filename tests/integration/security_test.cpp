@@ -143,9 +143,12 @@ TEST(SecureRun, AnAuthenticatedCliEchoesTheRunsSamples) {
   const std::string dir = fresh_dir("secure-echo");
   make_pki(dir + "/pki");
   const std::string out = dir + "/secure";
+  // In real time (10.8 s): the echo joins late and must authenticate with every participant
+  // before the run ends, which took more than the 3.6 s of a 3x run when a CPU-heavy test
+  // (Batched*) ran beside it.
   BackgroundProcess run = start_process(
       COSIM_BINARY, {"run", source_path("configs/paper/flat.yaml"), "--out", out, "--domain", "183",
-                     "--secure", dir + "/pki", "--realtime-factor", "3"});
+                     "--secure", dir + "/pki", "--realtime-factor", "1"});
   ASSERT_GT(wait_until_under_way(run, dir + "/pki", "cosim-vehicle", out + "/run.db", 1), 0);
   const ProcessResult echo = run_cosim({"echo", "vehicle_state", "--domain", "183", "--secure",
                                         dir + "/pki", "--count", "3", "--seconds", "20"});
