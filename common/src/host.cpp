@@ -36,13 +36,13 @@ std::vector<TopicLink> topology(const Scenario& s) {
     readers.insert(readers.end(), logger.begin(), logger.end());
     return readers;
   };
-  const auto wire = [&](const char* topic) { return wire_topic(topic, s.network.batched()); };
+  const bool batched = s.network.batched();
   return {
-      {wire(TopicTraits<VehicleKinematics>::topic), s.vehicle.name,
+      {wire_topic<VehicleKinematics>(batched), s.vehicle.name,
        with_logger({s.motor.name, s.terrain.name})},
-      {wire(TopicTraits<MotorState>::topic), s.motor.name, with_logger({s.vehicle.name})},
-      {wire(TopicTraits<TerrainState>::topic), s.terrain.name, with_logger({s.vehicle.name})},
-      {wire(TopicTraits<VehicleState>::topic), s.vehicle.name, logger},
+      {wire_topic<MotorState>(batched), s.motor.name, with_logger({s.vehicle.name})},
+      {wire_topic<TerrainState>(batched), s.terrain.name, with_logger({s.vehicle.name})},
+      {wire_topic<VehicleState>(batched), s.vehicle.name, logger},
   };
 }
 

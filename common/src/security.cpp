@@ -372,10 +372,10 @@ SecurityFiles security_files(const SecurityConfig& config, const std::string& id
 
 TopicAccess role_topics(const std::string& role, SampleLayout samples) {
   const bool batched = samples == SampleLayout::batched;
-  const std::string kinematics = wire_topic(TopicTraits<VehicleKinematics>::topic, batched);
-  const std::string motor = wire_topic(TopicTraits<MotorState>::topic, batched);
-  const std::string terrain = wire_topic(TopicTraits<TerrainState>::topic, batched);
-  const std::string vehicle = wire_topic(TopicTraits<VehicleState>::topic, batched);
+  const std::string kinematics = wire_topic<VehicleKinematics>(batched);
+  const std::string motor = wire_topic<MotorState>(batched);
+  const std::string terrain = wire_topic<TerrainState>(batched);
+  const std::string vehicle = wire_topic<VehicleState>(batched);
   const std::string status = kParticipantStatusTopic;
   const std::string control = kRunControlTopic;
   if (role == "orchestrator") return {{control}, {status}};

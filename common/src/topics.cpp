@@ -24,8 +24,4 @@ std::string_view to_string(ParticipantState state) {
   return "unknown";
 }
 
-std::string wire_topic(const std::string& topic, bool batched) {
-  return batched ? topic + "_batch" : topic;
-}
-
 }  // namespace cosim

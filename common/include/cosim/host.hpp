@@ -129,7 +129,7 @@ class ParticipantHost {
     if (scenario_.network.batched()) {
       using Batch = typename TopicTraits<T>::Batch;
       add_input<Batch>(
-          QosKind::step_batch, wire_topic(port.topic(), true),
+          QosKind::step_batch, TopicTraits<T>::batch_topic,
           [this, &port](const Batch& batch, const SampleOrigin& origin, const std::string& topic) {
             for (const T& sample : batch.items()) deliver(port, sample, origin, topic);
           });

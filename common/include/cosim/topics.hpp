@@ -122,8 +122,11 @@ inline constexpr bool is_batch_v<VehicleKinematicsBatch> = true;
 template <>
 inline constexpr bool is_batch_v<VehicleStateBatch> = true;
 
-/// The topic name a step topic travels under: `<topic>_batch` when batched.
-std::string wire_topic(const std::string& topic, bool batched);
+/// The topic step samples of T travel under: its own, or its batch topic when batched.
+template <class T>
+const char* wire_topic(bool batched) {
+  return batched ? TopicTraits<T>::batch_topic : TopicTraits<T>::topic;
+}
 
 /// Visits every column of a step sample, header first: (column, value) with
 /// std::int64_t, std::string_view or double values.
