@@ -231,16 +231,6 @@ ordered_json sample_json(const RunControl& c) {
   return j;
 }
 
-/// The samples a DDS sample of T stands for: itself, or a batch's items.
-template <class T, class F>
-void for_each_item(const T& sample, F&& each) {
-  if constexpr (is_batch_v<T>) {
-    for (const auto& item : sample.items()) each(item);
-  } else {
-    each(sample);
-  }
-}
-
 /// Prints samples of T (each item of a batch) from `topic` until `count` are printed or
 /// `seconds` have passed.
 template <class T>
@@ -254,12 +244,10 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
   const auto enough = [&] { return count > 0 && printed >= count; };
   while (!enough() && !deadline.over()) {
     waitset.wait(deadline.slice());
-    reader->take_all([&](const T& sample, const SampleOrigin&) {
-      for_each_item(sample, [&](const auto& item) {
-        if (enough()) return;
-        std::cout << sample_json(item).dump() << "\n" << std::flush;
-        ++printed;
-      });
+    reader->take_items([&](const auto& sample, const SampleOrigin&) {
+      if (enough()) return;
+      std::cout << sample_json(sample).dump() << "\n" << std::flush;
+      ++printed;
     });
   }
   return kExitOk;
@@ -269,13 +257,13 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
 template <class T>
 bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long count, double seconds,
                      int& code) {
+  using Batch = typename TopicTraits<T>::Batch;
   if (topic == TopicTraits<T>::topic) {
-    code = echo_samples<T>(dds, QosKind::step_data, topic, count, seconds);
+    code = echo_samples<T>(dds, step_kind<T>, topic, count, seconds);
     return true;
   }
   if (topic == TopicTraits<T>::batch_topic) {
-    code = echo_samples<typename TopicTraits<T>::Batch>(dds, QosKind::step_batch, topic, count,
-                                                        seconds);
+    code = echo_samples<Batch>(dds, step_kind<Batch>, topic, count, seconds);
     return true;
   }
   return false;

@@ -154,25 +154,22 @@ class LoggerService {
       done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
     };
     if (scenario_.network.batched()) {
-      using Batch = typename TopicTraits<T>::Batch;
-      add_reader<Batch>(
-          QosKind::step_batch,
-          [record](const Batch& batch, const SampleOrigin& origin, const std::string& topic) {
-            for (const T& s : batch.items()) record(s, origin, topic);
-          });
+      add_reader<typename TopicTraits<T>::Batch>(record);
     } else {
-      add_reader<T>(QosKind::step_data, record);
+      add_reader<T>(record);
     }
   }
 
+  /// A reader of W (step samples, or their batches) whose step samples go to `on_sample`.
   template <class W, class OnSample>
-  void add_reader(QosKind kind, OnSample on_sample) {
-    auto reader = dds_.reader<W>(kind);
+  void add_reader(OnSample on_sample) {
+    auto reader = dds_.reader<W>(step_kind<W>);
     DdsReader<W>* raw = reader.get();
     waitset_.attach(*reader);
     drains_.push_back([raw, on_sample] {
-      raw->take_all(
-          [&](const W& s, const SampleOrigin& origin) { on_sample(s, origin, raw->topic()); });
+      raw->take_items([&](const auto& s, const SampleOrigin& origin) {
+        on_sample(s, origin, raw->topic());
+      });
     });
     readers_.push_back(std::move(reader));
   }

@@ -42,6 +42,9 @@ enum class QosKind {
   status,      ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
 };
 inline bool is_step(QosKind kind) { return kind != QosKind::status; }
+/// The QoS family of a step-data type W: a batch type's, or a per-vehicle sample's.
+template <class W>
+inline constexpr QosKind step_kind = is_batch_v<W> ? QosKind::step_batch : QosKind::step_data;
 
 class DdsError : public std::runtime_error {
  public:
@@ -151,6 +154,14 @@ class DdsReader final : public ReaderBase {
   void take_all(F&& on_sample) {
     take_each([&](const void* sample, const SampleOrigin& origin) {
       on_sample(*static_cast<const T*>(sample), origin);
+    });
+  }
+  /// take_all with batches opened: `on_item(item, origin)` for each step sample a batch
+  /// carries (for a per-vehicle type, for each sample).
+  template <class F>
+  void take_items(F&& on_item) {
+    take_all([&](const T& sample, const SampleOrigin& origin) {
+      for_each_item(sample, [&](const auto& item) { on_item(item, origin); });
     });
   }
 };

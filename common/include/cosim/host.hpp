@@ -126,19 +126,12 @@ class ParticipantHost {
   /// reason.
   template <class T>
   void input(InputPort<T>& port) {
+    auto to_port = [this, &port](const T& sample, const SampleOrigin& origin,
+                                 const std::string& topic) { deliver(port, sample, origin, topic); };
     if (scenario_.network.batched()) {
-      using Batch = typename TopicTraits<T>::Batch;
-      add_input<Batch>(
-          QosKind::step_batch, TopicTraits<T>::batch_topic,
-          [this, &port](const Batch& batch, const SampleOrigin& origin, const std::string& topic) {
-            for (const T& sample : batch.items()) deliver(port, sample, origin, topic);
-          });
+      add_input<typename TopicTraits<T>::Batch>(TopicTraits<T>::batch_topic, to_port);
     } else {
-      add_input<T>(
-          QosKind::step_data, port.topic(),
-          [this, &port](const T& sample, const SampleOrigin& origin, const std::string& topic) {
-            deliver(port, sample, origin, topic);
-          });
+      add_input<T>(port.topic(), to_port);
     }
   }
 
@@ -176,11 +169,11 @@ class ParticipantHost {
   }
   /// Whether the topology's only reader of `topic` is the logger (nobody steps on it).
   bool logger_only(const std::string& topic) const;
-  /// A reader of W whose samples go to `on_sample`; steps are taken on the receive thread
-  /// that delivered their last input (step_now).
+  /// A reader of W (step samples, or their batches) whose step samples go to `on_sample`;
+  /// steps are taken on the receive thread that delivered their last input (step_now).
   template <class W, class OnSample>
-  void add_input(QosKind kind, const std::string& topic, OnSample on_sample) {
-    auto reader = dds_.reader<W>(kind, topic);
+  void add_input(const std::string& topic, OnSample on_sample) {
+    auto reader = dds_.reader<W>(step_kind<W>, topic);
     DdsReader<W>* raw = reader.get();
     auto& in = *inputs_.emplace_back(std::make_unique<Input>());
     reader->on_data_available([this, &in] {
@@ -189,7 +182,7 @@ class ParticipantHost {
     });
     expected_.push_back({nullptr, raw, 1});
     in.drain = [raw, on_sample] {
-      raw->take_all([&](const W& sample, const SampleOrigin& origin) {
+      raw->take_items([&](const auto& sample, const SampleOrigin& origin) {
         on_sample(sample, origin, raw->topic());
       });
     };

@@ -122,6 +122,17 @@ inline constexpr bool is_batch_v<VehicleKinematicsBatch> = true;
 template <>
 inline constexpr bool is_batch_v<VehicleStateBatch> = true;
 
+/// Calls `each` with the step samples a DDS sample of W stands for: the sample itself, or
+/// a batch's items.
+template <class W, class F>
+void for_each_item(const W& sample, F&& each) {
+  if constexpr (is_batch_v<W>) {
+    for (const auto& item : sample.items()) each(item);
+  } else {
+    each(sample);
+  }
+}
+
 /// The topic step samples of T travel under: its own, or its batch topic when batched.
 template <class T>
 const char* wire_topic(bool batched) {
