@@ -46,18 +46,11 @@ std::vector<TopicLink> topology(const Scenario& s) {
   };
 }
 
-bool ParticipantHost::logger_only(const std::string& topic) const {
-  for (const TopicLink& link : topology(scenario_)) {
-    if (link.topic == topic) return link.readers == std::vector<std::string>{scenario_.logger.name};
-  }
-  return false;
-}
-
-int expected_readers(const Scenario& scenario, const std::string& topic) {
+std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic) {
   for (const TopicLink& link : topology(scenario)) {
-    if (link.topic == topic) return static_cast<int>(link.readers.size());
+    if (link.topic == topic) return link.readers;
   }
-  return 0;
+  return {};
 }
 
 std::string matched_text(

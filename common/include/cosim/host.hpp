@@ -51,8 +51,9 @@ struct TopicLink {
 };
 std::vector<TopicLink> topology(const Scenario& scenario);
 
-/// How many readers of a topic the scenario's topology has.
-int expected_readers(const Scenario& scenario, const std::string& topic);
+/// The readers of a step topic in the scenario's topology (participant names; none for a
+/// topic it does not have).
+std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic);
 
 /// Text for ParticipantStatus.matched from each endpoint's matched participants.
 std::string matched_text(
@@ -152,11 +153,11 @@ class ParticipantHost {
               const std::function<std::string()>& deliver);
   template <class T, class Writer>
   Sink<T>& add_output(std::unique_ptr<Writer> writer) {
-    const std::string topic = writer->base().topic();
-    const int readers = expected_readers(scenario_, topic);
-    expected_.push_back({&writer->base(), nullptr, readers});
+    const std::vector<std::string> readers = topology_readers(scenario_, writer->base().topic());
+    expected_.push_back({&writer->base(), nullptr, static_cast<int>(readers.size())});
     Sink<T>* sink = writer.get();
-    if (logger_only(topic)) {
+    // Read by the logger only: nobody steps on it.
+    if (readers == std::vector<std::string>{scenario_.logger.name}) {
       auto held = std::make_unique<HeldWriter<T, Writer>>(std::move(writer));
       sink = held.get();
       held_.push_back(held.get());
@@ -167,8 +168,6 @@ class ParticipantHost {
     }
     return *sink;
   }
-  /// Whether the topology's only reader of `topic` is the logger (nobody steps on it).
-  bool logger_only(const std::string& topic) const;
   /// A reader of W (step samples, or their batches) whose step samples go to `on_sample`;
   /// steps are taken on the receive thread that delivered their last input (step_now).
   template <class W, class OnSample>
