@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <sstream>
+#include <type_traits>
 
 #include "controlPubSubTypes.h"
 #include "cosim/robust_type.hpp"
@@ -36,7 +37,6 @@ Duration_t to_duration(std::chrono::microseconds us) {
 
 // Step data: nothing may be lost, and a fast producer must wait for a slow reader (the
 // logger) rather than overwrite: RELIABLE + KEEP_ALL, bounded so memory stays bounded.
-constexpr int32_t kStepDataMaxSamples = 262144;
 constexpr int32_t kStepDataMaxInstances = 1024;  // vehicles per topic
 // How many samples of a vehicle a reader holds before it stops accepting (the logger takes
 // in batches; the models take at once).
@@ -45,30 +45,40 @@ constexpr int32_t kStepDataMaxSamplesPerInstance = 256;
 // when the writer's heartbeat asks (every 50 ms on one machine): 1024 lasts those 50 ms up
 // to 20 000 steps/s, so a writer waits only for a reader that is really behind.
 constexpr int32_t kStepWriterMaxSamplesPerInstance = 1024;
-// Batched step data (`network.samples: batched`) has one instance, as its topics have no
-// key; a batch is one step of every vehicle, so these are steps, as per vehicle above.
-constexpr int32_t kStepBatchReaderDepth = kStepDataMaxSamplesPerInstance;
-constexpr int32_t kStepBatchWriterDepth = kStepWriterMaxSamplesPerInstance;
 // Status topics are keyed by participant name: Fast DDS's default of 10 instances would
 // hide the eleventh participant of a domain from the orchestrator and the tools.
 constexpr int32_t kStatusMaxInstances = 1024;
 constexpr int32_t kStatusReaderDepth = 32;
 
+/// A batch's bound (kBatchItems samples, ~30 kB) is far above its usual size: payloads are
+/// allocated as large as each sample needs and reused, not preallocated at the bound for
+/// every sample of the history. Data-sharing would preallocate them at the bound, and in
+/// Fast DDS 2.9 its listener was seen spinning on both cores once the writers had left;
+/// batches go through the shared-memory transport instead.
+template <class Qos>
+void apply_batch_memory(Qos& qos) {
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.data_sharing().off();
+}
+
+/// What writers and readers (Qos: DataWriterQos or DataReaderQos) of `kind` share, with the
+/// history limits of their side.
 template <class Qos>
 void apply_common(Qos& qos, QosKind kind) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  if (kind == QosKind::step_data) {
+  if (is_step(kind)) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    qos.resource_limits().max_samples = kStepDataMaxSamples;
-    qos.resource_limits().max_instances = kStepDataMaxInstances;
-    qos.resource_limits().max_samples_per_instance = kStepDataMaxSamplesPerInstance;
-  } else if (kind == QosKind::step_batch) {
-    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    qos.resource_limits().max_samples = kStepBatchReaderDepth;
-    qos.resource_limits().max_instances = 1;
-    qos.resource_limits().max_samples_per_instance = kStepBatchReaderDepth;
+    // Per vehicle, a history of each vehicle's samples; batched, one instance (the topics
+    // have no key), and as a batch is one step of every vehicle, the depth counts steps too.
+    const int32_t depth = std::is_same_v<Qos, fdds::DataWriterQos>
+                              ? kStepWriterMaxSamplesPerInstance
+                              : kStepDataMaxSamplesPerInstance;
+    const int32_t instances = kind == QosKind::step_batch ? 1 : kStepDataMaxInstances;
+    qos.resource_limits().max_instances = instances;
+    qos.resource_limits().max_samples_per_instance = depth;
+    qos.resource_limits().max_samples = instances * depth;
+    if (kind == QosKind::step_batch) apply_batch_memory(qos);
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;
@@ -79,32 +89,12 @@ void apply_common(Qos& qos, QosKind kind) {
   }
 }
 
-/// A batch's bound (kBatchItems samples, ~30 kB) is far above its usual size: payloads are
-/// allocated as large as each sample needs and reused, not preallocated at the bound for
-/// every sample of the history. Data-sharing would preallocate them at the bound, and in
-/// Fast DDS 2.9 its listener was seen spinning on both cores once the writers had left;
-/// batches go through the shared-memory transport instead.
-template <class Qos>
-void apply_batch_memory(QosKind kind, Qos& qos) {
-  if (kind != QosKind::step_batch) return;
-  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
-  qos.data_sharing().off();
-}
-
 /// The project's writer QoS for `kind`; the heartbeat period comes from the network
 /// (apply_network), as it depends on whether packets can be lost.
 fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
                                const NetworkConfig& network) {
   fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   apply_common(qos, kind);
-  if (kind == QosKind::step_data) {
-    qos.resource_limits().max_samples_per_instance = kStepWriterMaxSamplesPerInstance;
-    qos.resource_limits().max_samples = kStepDataMaxInstances * kStepWriterMaxSamplesPerInstance;
-  } else if (kind == QosKind::step_batch) {
-    qos.resource_limits().max_samples_per_instance = kStepBatchWriterDepth;
-    qos.resource_limits().max_samples = kStepBatchWriterDepth;
-  }
-  apply_batch_memory(kind, qos);
   // Step data never waits inside Fast DDS: write_raw waits between attempts, so that the
   // same writer can also be used, without waiting, from a receive thread (try_write_raw).
   // Status writers keep the last sample per key and never wait.
@@ -121,7 +111,6 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
 fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
   fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
   apply_common(qos, kind);
-  apply_batch_memory(kind, qos);
   // A reader keeps several samples per key: two writers claiming one name must both be seen.
   if (kind == QosKind::status) qos.history().depth = kStatusReaderDepth;
   qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
