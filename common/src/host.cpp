@@ -140,6 +140,15 @@ void ControlChannel::poll() {
   });
 }
 
+bool ControlChannel::admit(const std::string& topic, const SampleOrigin& origin) {
+  if (admits(origin)) return true;
+  if (refused_writers_.insert(origin.participant()).second) {
+    spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
+                 origin.writer());
+  }
+  return false;
+}
+
 bool ControlChannel::admits(const SampleOrigin& origin) const {
   return admitted_.empty() ||
          std::find(admitted_.begin(), admitted_.end(), origin.participant()) != admitted_.end();
@@ -163,18 +172,8 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, 
 
 ParticipantHost::~ParticipantHost() = default;
 
-void ParticipantHost::accept(const std::string& topic, const SampleOrigin& origin,
-                             const std::string& problem,
-                             const std::function<std::string()>& deliver) {
-  if (!control_.admits(origin)) {
-    if (refused_writers_.insert(origin.participant()).second) {
-      spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
-                   origin.writer());
-    }
-    return;
-  }
-  const std::string why = problem.empty() ? deliver() : problem;
-  if (why.empty()) return;
+void ParticipantHost::reject(const std::string& topic, const SampleOrigin& origin,
+                             const std::string& why) {
   spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), why);
   if (scenario_.faults.abort_on_bad_sample && bad_sample_.empty()) {
     bad_sample_ = "bad sample on " + topic + " from writer " + origin.writer() + ": " + why;

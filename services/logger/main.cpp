@@ -137,13 +137,7 @@ class LoggerService {
     Completeness* done = &completeness_.back().second;
     auto record = [this, done, period_ns](const T& s, const SampleOrigin& origin,
                                           const std::string& topic) {
-      if (!control_.admits(origin)) {
-        if (refused_writers_.insert(origin.participant()).second) {
-          spdlog::warn("rejected samples on {} from writer {}: not an admitted participant", topic,
-                       origin.writer());
-        }
-        return;
-      }
+      if (!control_.admit(topic, origin)) return;
       std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
       if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
       if (!problem.empty()) {
@@ -227,7 +221,6 @@ class LoggerService {
   std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
   std::size_t rejected_ = 0;
   bool reported_running_ = false;
-  std::set<std::string> refused_writers_;
 };
 
 }  // namespace

@@ -84,6 +84,8 @@ class ControlChannel {
   bool started() const { return started_; }
   /// Whether a sample's writer belongs to an admitted participant (all do before START).
   bool admits(const SampleOrigin& origin) const;
+  /// admits(), and a writer refused on `topic` is logged once per participant.
+  bool admit(const std::string& topic, const SampleOrigin& origin);
   /// Whether this participant itself was admitted by START.
   bool admitted_self(const std::string& own_guid_prefix) const;
   bool stop_requested() const { return stop_; }
@@ -101,6 +103,7 @@ class ControlChannel {
   SimTimeNs final_time_ns_ = -1;
   std::string abort_reason_;
   std::vector<std::string> admitted_;  ///< GUID prefixes from START
+  std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
   SimTimeNs period_ns_ = 0;
 };
 
@@ -149,8 +152,9 @@ class ParticipantHost {
     ReaderBase* reader;
     int count;
   };
-  void accept(const std::string& topic, const SampleOrigin& origin, const std::string& problem,
-              const std::function<std::string()>& deliver);
+  /// Logs a rejected sample (one line: topic, writer, why) and, with faults.bad_sample:
+  /// abort, keeps the first as the reason to end the run.
+  void reject(const std::string& topic, const SampleOrigin& origin, const std::string& why);
   template <class T, class Writer>
   Sink<T>& add_output(std::unique_ptr<Writer> writer) {
     const std::vector<std::string> readers = topology_readers(scenario_, writer->base().topic());
@@ -190,9 +194,11 @@ class ParticipantHost {
   template <class T>
   void deliver(InputPort<T>& port, const T& sample, const SampleOrigin& origin,
                const std::string& topic) {
-    accept(topic, origin, validate_step_sample(sample, port.producer_period_ns()), [&] {
-      return port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
-    });
+    if (!control_.admit(topic, origin)) return;
+    std::string why = validate_step_sample(sample, port.producer_period_ns());
+    if (why.empty())
+      why = port.deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
+    if (!why.empty()) reject(topic, origin, why);
   }
   void drain_inputs();
   /// Takes the inputs and advances as far as they allow; run by stepper_.
@@ -228,7 +234,6 @@ class ParticipantHost {
   std::vector<std::unique_ptr<Input>> inputs_;
   std::vector<Expectation> expected_;
   ControlChannel control_;
-  std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
   std::string bad_sample_;  ///< the first rejected sample, when the scenario aborts on one
 };
 
