@@ -161,9 +161,8 @@ class LoggerService {
     DdsReader<W>* raw = reader.get();
     waitset_.attach(*reader);
     drains_.push_back([raw, on_sample] {
-      raw->take_items([&](const auto& s, const SampleOrigin& origin) {
-        on_sample(s, origin, raw->topic());
-      });
+      raw->take_items(
+          [&](const auto& s, const SampleOrigin& origin) { on_sample(s, origin, raw->topic()); });
     });
     readers_.push_back(std::move(reader));
   }

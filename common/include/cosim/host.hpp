@@ -102,7 +102,7 @@ class ControlChannel {
   bool abort_ = false;
   SimTimeNs final_time_ns_ = -1;
   std::string abort_reason_;
-  std::vector<std::string> admitted_;  ///< GUID prefixes from START
+  std::vector<std::string> admitted_;      ///< GUID prefixes from START
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
   SimTimeNs period_ns_ = 0;
 };
@@ -131,7 +131,9 @@ class ParticipantHost {
   template <class T>
   void input(InputPort<T>& port) {
     auto to_port = [this, &port](const T& sample, const SampleOrigin& origin,
-                                 const std::string& topic) { deliver(port, sample, origin, topic); };
+                                 const std::string& topic) {
+      deliver(port, sample, origin, topic);
+    };
     if (scenario_.network.batched()) {
       add_input<typename TopicTraits<T>::Batch>(TopicTraits<T>::batch_topic, to_port);
     } else {
