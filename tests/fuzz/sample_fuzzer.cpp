@@ -192,38 +192,11 @@ void run_one(PubSub& type, const std::uint8_t* bytes, std::size_t size) {
   if (serialize(type, again) != once) bug(topic, "serialize/deserialize round trip differs");
 }
 
-cosim::RobustType<cosim::VehicleKinematicsPubSubType>& kinematics_type() {
-  static cosim::RobustType<cosim::VehicleKinematicsPubSubType> type;
+/// The type support the participants register for a generated PubSubType, one per type.
+template <class PubSub>
+cosim::RobustType<PubSub>& type_support() {
+  static cosim::RobustType<PubSub> type;
   return type;
-}
-cosim::RobustType<cosim::MotorStatePubSubType>& motor_type() {
-  static cosim::RobustType<cosim::MotorStatePubSubType> type;
-  return type;
-}
-cosim::RobustType<cosim::TerrainStatePubSubType>& terrain_type() {
-  static cosim::RobustType<cosim::TerrainStatePubSubType> type;
-  return type;
-}
-cosim::RobustType<cosim::VehicleStatePubSubType>& vehicle_state_type() {
-  static cosim::RobustType<cosim::VehicleStatePubSubType> type;
-  return type;
-}
-/// The type support of T's batch (network.samples: batched).
-template <class T>
-auto& batch_type() {
-  if constexpr (std::is_same_v<T, cosim::VehicleKinematics>) {
-    static cosim::RobustType<cosim::VehicleKinematicsBatchPubSubType> type;
-    return type;
-  } else if constexpr (std::is_same_v<T, cosim::MotorState>) {
-    static cosim::RobustType<cosim::MotorStateBatchPubSubType> type;
-    return type;
-  } else if constexpr (std::is_same_v<T, cosim::TerrainState>) {
-    static cosim::RobustType<cosim::TerrainStateBatchPubSubType> type;
-    return type;
-  } else {
-    static cosim::RobustType<cosim::VehicleStateBatchPubSubType> type;
-    return type;
-  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -253,7 +226,8 @@ void write_seeds(const std::string& dir) {
   k.position_m(0.4213);
   k.velocity_mps(0.7311);
   k.shaft_speed_radps(280.55);
-  write_seed(dir, "vehicle_kinematics_ev1_step3", 0, kinematics_type(), k);
+  write_seed(dir, "vehicle_kinematics_ev1_step3", 0,
+             type_support<cosim::VehicleKinematicsPubSubType>(), k);
 
   cosim::MotorState m;
   m.vehicle_id("ev2");
@@ -264,7 +238,7 @@ void write_seeds(const std::string& dir) {
   m.current_a(0.41);
   m.voltage_v(6.0);
   m.torque_speed_slope_nm_per_radps(-8.04e-6);
-  write_seed(dir, "motor_state_ev2_step1250", 1, motor_type(), m);
+  write_seed(dir, "motor_state_ev2_step1250", 1, type_support<cosim::MotorStatePubSubType>(), m);
 
   cosim::TerrainState t;
   t.vehicle_id("ev1");
@@ -272,7 +246,7 @@ void write_seeds(const std::string& dir) {
   t.sim_time_ns(0);
   t.slope_rad(0.0872664626);
   t.rolling_coefficient(0.136);
-  write_seed(dir, "terrain_state_ev1_step0", 2, terrain_type(), t);
+  write_seed(dir, "terrain_state_ev1_step0", 2, type_support<cosim::TerrainStatePubSubType>(), t);
 
   cosim::VehicleState s;
   s.vehicle_id("ev1");
@@ -286,12 +260,13 @@ void write_seeds(const std::string& dir) {
   s.grade_resistance_n(0.0);
   s.aero_drag_n(0.0);
   s.inertia_force_n(-0.00012);
-  write_seed(dir, "vehicle_state_ev1_step50", 3, vehicle_state_type(), s);
+  write_seed(dir, "vehicle_state_ev1_step50", 3, type_support<cosim::VehicleStatePubSubType>(), s);
 
   // An unknown vehicle (refused by the port) with the longest id the type holds.
   cosim::VehicleState u = s;
   u.vehicle_id("intruder_with_a_31_char_long_id");
-  write_seed(dir, "vehicle_state_unknown_vehicle", 3, vehicle_state_type(), u);
+  write_seed(dir, "vehicle_state_unknown_vehicle", 3, type_support<cosim::VehicleStatePubSubType>(),
+             u);
 
   // Batches (selectors 4-7): two vehicles of one step.
   auto pair_of = [](auto first, const char* other) {
@@ -301,14 +276,14 @@ void write_seeds(const std::string& dir) {
     batch.items().push_back(first);
     return batch;
   };
-  write_seed(dir, "vehicle_kinematics_batch_step3", 4, batch_type<cosim::VehicleKinematics>(),
-             pair_of(k, "ev2"));
-  write_seed(dir, "motor_state_batch_step1250", 5, batch_type<cosim::MotorState>(),
+  write_seed(dir, "vehicle_kinematics_batch_step3", 4,
+             type_support<cosim::VehicleKinematicsBatchPubSubType>(), pair_of(k, "ev2"));
+  write_seed(dir, "motor_state_batch_step1250", 5, type_support<cosim::MotorStateBatchPubSubType>(),
              pair_of(m, "ev1"));
-  write_seed(dir, "terrain_state_batch_step0", 6, batch_type<cosim::TerrainState>(),
-             pair_of(t, "ev2"));
-  write_seed(dir, "vehicle_state_batch_step50", 7, batch_type<cosim::VehicleState>(),
-             pair_of(s, "ev2"));
+  write_seed(dir, "terrain_state_batch_step0", 6,
+             type_support<cosim::TerrainStateBatchPubSubType>(), pair_of(t, "ev2"));
+  write_seed(dir, "vehicle_state_batch_step50", 7,
+             type_support<cosim::VehicleStateBatchPubSubType>(), pair_of(s, "ev2"));
 }
 
 }  // namespace
@@ -333,29 +308,33 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t body_size = size - 1;
   switch (data[0] % 8) {
     case 0:
-      run_one<cosim::VehicleKinematics>(kinematics_type(), body, body_size);
+      run_one<cosim::VehicleKinematics>(type_support<cosim::VehicleKinematicsPubSubType>(), body,
+                                        body_size);
       break;
     case 1:
-      run_one<cosim::MotorState>(motor_type(), body, body_size);
+      run_one<cosim::MotorState>(type_support<cosim::MotorStatePubSubType>(), body, body_size);
       break;
     case 2:
-      run_one<cosim::TerrainState>(terrain_type(), body, body_size);
+      run_one<cosim::TerrainState>(type_support<cosim::TerrainStatePubSubType>(), body, body_size);
       break;
     case 3:
-      run_one<cosim::VehicleState>(vehicle_state_type(), body, body_size);
+      run_one<cosim::VehicleState>(type_support<cosim::VehicleStatePubSubType>(), body, body_size);
       break;
     case 4:
-      run_one<cosim::VehicleKinematicsBatch>(batch_type<cosim::VehicleKinematics>(), body,
-                                             body_size);
+      run_one<cosim::VehicleKinematicsBatch>(
+          type_support<cosim::VehicleKinematicsBatchPubSubType>(), body, body_size);
       break;
     case 5:
-      run_one<cosim::MotorStateBatch>(batch_type<cosim::MotorState>(), body, body_size);
+      run_one<cosim::MotorStateBatch>(type_support<cosim::MotorStateBatchPubSubType>(), body,
+                                      body_size);
       break;
     case 6:
-      run_one<cosim::TerrainStateBatch>(batch_type<cosim::TerrainState>(), body, body_size);
+      run_one<cosim::TerrainStateBatch>(type_support<cosim::TerrainStateBatchPubSubType>(), body,
+                                        body_size);
       break;
     default:
-      run_one<cosim::VehicleStateBatch>(batch_type<cosim::VehicleState>(), body, body_size);
+      run_one<cosim::VehicleStateBatch>(type_support<cosim::VehicleStateBatchPubSubType>(), body,
+                                        body_size);
       break;
   }
   return 0;
