@@ -2,6 +2,7 @@
 # shared memory). Every test uses its own DDS domain, so `ctest -j` stays correct.
 add_executable(cosim_integration_tests
   run_test.cpp
+  baseline_test.cpp
   backpressure_test.cpp
   batched_test.cpp
   replay_test.cpp
