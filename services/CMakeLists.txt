@@ -4,6 +4,9 @@ add_library(cosim_models STATIC
   motor/motor_model.cpp
   vehicle/vehicle_model.cpp
   terrain/terrain_model.cpp
+  battery/battery_model.cpp
+  speed_controller/speed_controller_model.cpp
+  position_sensor/position_sensor_model.cpp
 )
 target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/common/include)

@@ -17,14 +17,18 @@ QuasiStaticMotor::QuasiStaticMotor(const MotorConfig& config)
 MotorOutputs QuasiStaticMotor::evaluate(const MotorInputs& inputs) const {
   MotorOutputs out;
   out.shaft_speed_radps = inputs.shaft_speed_radps;
-  out.voltage_v = inputs.voltage_v;
-  if (inputs.voltage_v <= 0.0) return out;  // cut off: open circuit, no current, no torque
-  // Eq. 4: T = T_max - K * omega, T_max scaled with the supply voltage.
-  out.shaft_torque_nm = stall_torque_nm_ * (inputs.voltage_v / rated_voltage_v_) -
+  // PWM stage: at duty 1, 1.0 * V is exactly V, so the paper's results are unchanged.
+  const double duty = clamp_duty(inputs.duty);
+  const double voltage_v = duty * inputs.voltage_v;
+  out.voltage_v = voltage_v;
+  if (voltage_v <= 0.0) return out;  // cut off: open circuit, no current, no torque
+  // Eq. 4: T = T_max - K * omega, T_max scaled with the (applied) voltage.
+  out.shaft_torque_nm = stall_torque_nm_ * (voltage_v / rated_voltage_v_) -
                         torque_slope_nm_per_radps_ * inputs.shaft_speed_radps;
   out.torque_speed_slope_nm_per_radps = -torque_slope_nm_per_radps_;
   out.current_a =
       torque_constant_nm_per_a_ > 0.0 ? out.shaft_torque_nm / torque_constant_nm_per_a_ : 0.0;
+  out.supply_current_a = duty * out.current_a;
   return out;
 }
 
@@ -41,17 +45,20 @@ DynamicMotor::DynamicMotor(const MotorConfig& config)
 MotorOutputs DynamicMotor::step(const MotorInputs& inputs, double step_s) {
   MotorOutputs out;
   out.shaft_speed_radps = inputs.shaft_speed_radps;
-  out.voltage_v = inputs.voltage_v;
-  if (inputs.voltage_v <= 0.0) {
+  // PWM stage: at duty 1, 1.0 * V is exactly V, so the results are unchanged.
+  const double duty = clamp_duty(inputs.duty);
+  const double voltage_v = duty * inputs.voltage_v;
+  out.voltage_v = voltage_v;
+  if (voltage_v <= 0.0) {
     current_a_ = 0.0;  // cut off: the circuit opens (the flyback transient is not modelled)
     return out;
   }
   out.current_a = current_a_;
   out.shaft_torque_nm = torque_constant_nm_per_a_ * current_a_;
+  out.supply_current_a = duty * current_a_;
   // L di/dt = V - R i - k_e omega with V, omega held: i relaxes exponentially to i_ss.
   const double steady_current_a =
-      (inputs.voltage_v - back_emf_constant_v_per_radps_ * inputs.shaft_speed_radps) /
-      resistance_ohm_;
+      (voltage_v - back_emf_constant_v_per_radps_ * inputs.shaft_speed_radps) / resistance_ohm_;
   const double decay = std::exp(-resistance_ohm_ * step_s / inductance_h_);
   current_a_ = steady_current_a + (current_a_ - steady_current_a) * decay;
   return out;
@@ -60,6 +67,11 @@ MotorOutputs DynamicMotor::step(const MotorInputs& inputs, double step_s) {
 std::unique_ptr<MotorModel> make_motor(const MotorConfig& config) {
   if (config.model == MotorModelKind::dynamic) return std::make_unique<DynamicMotor>(config);
   return std::make_unique<QuasiStaticMotor>(config);
+}
+
+double clamp_duty(double duty) {
+  if (duty >= 1.0) return 1.0;
+  return duty > 0.0 ? duty : 0.0;  // also NaN (every comparison false) -> 0, off
 }
 
 double shaft_speed_radps(const DrivetrainConfig& drivetrain, double velocity_mps) {

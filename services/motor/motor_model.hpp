@@ -7,6 +7,13 @@
 // Dynamic: the armature circuit  L di/dt = V - R i - k_e omega,  T_shaft = k_t i.
 //   Its steady state (di/dt = 0) is T = k_t V / R - (k_t k_e / R) omega, the quasi-static
 //   line with T_stall = k_t V / R and K = k_t k_e / R.
+//
+// Both are fed through an ideal (lossless, averaged) PWM stage between the supply (a
+// battery connection) and the armature: with duty cycle d in [0, 1],
+//   V = d * V_supply              voltage applied to the armature (V above),
+//   I_supply = d * i              current drawn from the supply,
+// so that V_supply * I_supply = V * i. At V <= 0 (supply cut off, or d = 0) the armature
+// circuit is open: no current, no torque.
 #include <memory>
 
 #include "motor/motor_config.hpp"
@@ -15,15 +22,24 @@ namespace cosim {
 
 struct MotorInputs {
   double shaft_speed_radps = 0.0;  ///< omega
-  double voltage_v = 0.0;          ///< supply voltage; 0 means cut off (open circuit)
+  /// Supply voltage V_supply (the battery connection, before the PWM stage); 0 means cut
+  /// off (open circuit).
+  double voltage_v = 0.0;
+  /// PWM duty cycle d (from a speed controller): the armature sees d * voltage_v. Clamped
+  /// into [0, 1] by the model (NaN counts as 0, off); the host validates inputs. The
+  /// default 1 passes the supply voltage through unchanged (bit for bit).
+  double duty = 1.0;
 };
 
 struct MotorOutputs {
   double shaft_torque_nm = 0.0;
   double shaft_speed_radps = 0.0;
-  double current_a = 0.0;
+  double current_a = 0.0;  ///< armature current i
+  /// Voltage applied to the armature: d * V_supply (at d = 1 exactly the supply voltage).
   double voltage_v = 0.0;
   double torque_speed_slope_nm_per_radps = 0.0;  ///< dT/domega holding for this step
+  /// Current drawn from the supply: d * current_a (at d = 1 exactly current_a).
+  double supply_current_a = 0.0;
 };
 
 /// Life cycle: construct from a validated config, then call step() once per motor step
@@ -34,13 +50,22 @@ class MotorModel {
   virtual ~MotorModel() = default;
   virtual MotorOutputs step(const MotorInputs& inputs, double step_s) = 0;
   /// True when the output at a step depends on that step's inputs (an ordering constraint).
+  /// Per output, for the inputs of the same step (speed omega, supply voltage V_s, duty d):
+  ///   QuasiStaticMotor (true): shaft_speed <- omega; voltage <- V_s, d; torque, current
+  ///     and supply_current <- omega, V_s, d; torque_speed_slope <- V_s, d (on/off only).
+  ///   DynamicMotor (false): shaft_speed <- omega; voltage <- V_s, d; supply_current <- d
+  ///     (times the present current, which is state); torque, current and
+  ///     torque_speed_slope (always 0) <- none; omega, V_s and d only move the next state.
+  ///     Exception: at cut-off (d * V_s <= 0) the circuit opens at once and torque, current
+  ///     and supply_current are 0 at that very step (a switching event, not a loop path).
   virtual bool direct_feedthrough() const = 0;
 };
 
 class QuasiStaticMotor final : public MotorModel {
  public:
   explicit QuasiStaticMotor(const MotorConfig& config);
-  /// Eq. 4, evaluated for the given inputs.
+  /// Eq. 4, evaluated for the given inputs with V = duty * supply voltage; the current
+  /// follows the applied voltage at once (T / k_t), the supply current is duty * that.
   MotorOutputs evaluate(const MotorInputs& inputs) const;
   MotorOutputs step(const MotorInputs& inputs, double step_s) override;
   bool direct_feedthrough() const override { return true; }
@@ -56,7 +81,8 @@ class DynamicMotor final : public MotorModel {
  public:
   explicit DynamicMotor(const MotorConfig& config);
   /// Torque k_t * i from the present current; the current then advances over step_s with
-  /// omega and V held (exact solution of the linear circuit, stable for any step).
+  /// omega and V = duty * supply voltage held (exact solution of the linear circuit, stable
+  /// for any step). The supply current is duty * the present current.
   MotorOutputs step(const MotorInputs& inputs, double step_s) override;
   bool direct_feedthrough() const override { return false; }
   double current_a() const { return current_a_; }
@@ -70,6 +96,9 @@ class DynamicMotor final : public MotorModel {
 };
 
 std::unique_ptr<MotorModel> make_motor(const MotorConfig& config);
+
+/// The duty cycle the PWM stage applies: duty clamped into [0, 1], NaN as 0 (off).
+double clamp_duty(double duty);
 
 /// omega = G * v / r (eq. 5): shaft speed for a vehicle speed.
 double shaft_speed_radps(const DrivetrainConfig& drivetrain, double velocity_mps);

@@ -10,7 +10,28 @@ namespace {
 
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+std::size_t extra_drives_of(const VehicleInputs& inputs) {
+  return inputs.extra_drive_count < inputs.extra_drives.size() ? inputs.extra_drive_count
+                                                               : inputs.extra_drives.size();
+}
+
 }  // namespace
+
+bool VehicleInputs::set_drives(const MotorDrive* drives, std::size_t count) {
+  if (count > kMaxMotorDrives) return false;
+  const MotorDrive first = count > 0 ? drives[0] : MotorDrive{};
+  shaft_torque_nm = first.shaft_torque_nm;
+  torque_speed_slope_nm_per_radps = first.torque_speed_slope_nm_per_radps;
+  extra_drive_count = count > 0 ? count - 1 : 0;
+  for (std::size_t i = 0; i < extra_drive_count; ++i) extra_drives[i] = drives[i + 1];
+  return true;
+}
+
+bool VehicleInputs::add_drive(const MotorDrive& drive) {
+  if (extra_drive_count >= extra_drives.size()) return false;
+  extra_drives[extra_drive_count++] = drive;
+  return true;
+}
 
 VehicleModel::VehicleModel(const VehicleConfig& vehicle, const DrivetrainConfig& drivetrain)
     : config_(vehicle),
@@ -23,14 +44,37 @@ double VehicleModel::drag_n(double velocity_mps) const {
          velocity_mps * std::abs(velocity_mps);
 }
 
+double VehicleModel::total_tractive_force_n(const VehicleInputs& inputs) const {
+  // The first motor's force exactly as for a single motor (no 0.0 + F, which would turn a
+  // -0.0 into +0.0), then the others added to it.
+  double sum = tractive_force_n(drivetrain_, inputs.shaft_torque_nm);
+  const std::size_t extra = extra_drives_of(inputs);
+  for (std::size_t i = 0; i < extra; ++i)
+    sum += tractive_force_n(drivetrain_, inputs.extra_drives[i].shaft_torque_nm);
+  return sum;
+}
+
+double VehicleModel::total_tractive_slope_n_per_mps(const VehicleInputs& inputs) const {
+  // dF_t/dv = eta G^2 / r^2 * dT/domega: the motor's line, continued inside the step.
+  double sum = tractive_force_n(
+      drivetrain_, shaft_speed_radps(drivetrain_, 1.0) * inputs.torque_speed_slope_nm_per_radps);
+  const std::size_t extra = extra_drives_of(inputs);
+  for (std::size_t i = 0; i < extra; ++i) {
+    sum +=
+        tractive_force_n(drivetrain_, shaft_speed_radps(drivetrain_, 1.0) *
+                                          inputs.extra_drives[i].torque_speed_slope_nm_per_radps);
+  }
+  return sum;
+}
+
 VehicleForces VehicleModel::forces(const VehicleInputs& inputs) const {
   const double m = config_.mass_kg;
   const double g = config_.gravity_mps2;
   const double v = velocity_mps();
   VehicleForces f;
-  f.tractive_force_n = tractive_force_n(drivetrain_, inputs.shaft_torque_nm);  // eq. 3
-  f.grade_resistance_n = m * g * std::sin(inputs.slope_rad);                   // eq. 9
-  f.aero_drag_n = drag_n(v);                                                   // eq. 8
+  f.tractive_force_n = total_tractive_force_n(inputs);        // eq. 3
+  f.grade_resistance_n = m * g * std::sin(inputs.slope_rad);  // eq. 9
+  f.aero_drag_n = drag_n(v);                                  // eq. 8
   const double rolling_max_n =
       inputs.rolling_coefficient * m * g * std::cos(inputs.slope_rad);  // eq. 7
   const double driving_n = f.tractive_force_n - f.grade_resistance_n;
@@ -55,9 +99,8 @@ VehicleModel::State VehicleModel::advance(const State& from, double h, const Veh
                                           double friction_n, double tractive_n) const {
   const double m = config_.mass_kg;
   const double v0 = from(1);
-  // dF_t/dv = eta G^2 / r^2 * dT/domega: the motor's line, continued inside the step.
-  const double tractive_slope = tractive_force_n(
-      drivetrain_, shaft_speed_radps(drivetrain_, 1.0) * inputs.torque_speed_slope_nm_per_radps);
+  // dF_t/dv = eta G^2 / r^2 * dT/domega: the motors' lines, continued inside the step.
+  const double tractive_slope = total_tractive_slope_n_per_mps(inputs);
   const double grade_n = m * config_.gravity_mps2 * std::sin(inputs.slope_rad);
   auto derivative = [&](const State& x) {
     const double v = x(1);

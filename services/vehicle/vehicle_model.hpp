@@ -15,18 +15,44 @@
 // speed (from the motor's dT/domega) times (v - v_k), so Euler gives eq. 19-20 exactly and
 // RK4 is exact for the paper's linear motor. A step in which the speed would change sign
 // ends at rest: the stop is located inside the step (Euler: at v_k / -a_k).
+//
+// Several motors (e.g. one per driven wheel) each drive through the same drivetrain; their
+// tractive forces and force slopes add up: F_t = sum_i eta G T_i / r.
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 
 #include "motor/motor_config.hpp"
 #include "vehicle/vehicle_config.hpp"
 
 namespace cosim {
 
-struct VehicleInputs {
+/// One motor's shaft torque and its dT/domega, as the motor reports them.
+struct MotorDrive {
   double shaft_torque_nm = 0.0;
   double torque_speed_slope_nm_per_radps = 0.0;
+};
+
+struct VehicleInputs {
+  /// Most motors one vehicle takes: the first plus kMaxMotorDrives - 1 extra drives.
+  static constexpr std::size_t kMaxMotorDrives = 8;
+
+  double shaft_torque_nm = 0.0;                  ///< the first (or only) motor
+  double torque_speed_slope_nm_per_radps = 0.0;  ///< the first (or only) motor
   double slope_rad = 0.0;
   double rolling_coefficient = 0.0;
+  /// Further motors, extra_drives[0, extra_drive_count); their tractive forces are added to
+  /// the first motor's. Fixed capacity: no allocation. A count above the capacity is
+  /// taken as the capacity.
+  std::array<MotorDrive, kMaxMotorDrives - 1> extra_drives{};
+  std::size_t extra_drive_count = 0;
+
+  /// Sets all motors at once: drives[0] becomes the first motor (shaft_torque_nm,
+  /// torque_speed_slope_nm_per_radps), the others the extra drives; count 0 means no
+  /// torque. Returns false, changing nothing, when count exceeds kMaxMotorDrives.
+  bool set_drives(const MotorDrive* drives, std::size_t count);
+  /// Adds one further motor; returns false, changing nothing, when full.
+  bool add_drive(const MotorDrive& drive);
 };
 
 struct VehicleForces {
@@ -68,6 +94,10 @@ class VehicleModel {
   State advance(const State& from, double h, const VehicleInputs& inputs, double friction_n,
                 double tractive_n) const;
   double drag_n(double velocity_mps) const;
+  /// Sum of the motors' tractive forces (eq. 3), starting from the first motor's.
+  double total_tractive_force_n(const VehicleInputs& inputs) const;
+  /// Sum of the motors' dF_t/dv, starting from the first motor's.
+  double total_tractive_slope_n_per_mps(const VehicleInputs& inputs) const;
 
   VehicleConfig config_;
   DrivetrainConfig drivetrain_;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "motor/motor_model.hpp"
 #include "test_helpers.hpp"
@@ -272,6 +273,168 @@ TEST(VehicleAtRest, WithStallTorqueBreaksAwayForwards) {
       EXPECT_GE(vehicle.position_m(), 0.0);  // Euler: S_1 = S_0 + V_0 dt = 0 (eq. 20)
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// Several motors (one per driven wheel): their tractive forces add up.
+
+void expect_same_step(const VehicleStepOutputs& a, const VehicleStepOutputs& b,
+                      const std::string& where) {
+  EXPECT_EQ(a.position_m, b.position_m) << where;
+  EXPECT_EQ(a.velocity_mps, b.velocity_mps) << where;
+  EXPECT_EQ(a.forces.tractive_force_n, b.forces.tractive_force_n) << where;
+  EXPECT_EQ(std::signbit(a.forces.tractive_force_n), std::signbit(b.forces.tractive_force_n))
+      << where;
+  EXPECT_EQ(a.forces.rolling_resistance_n, b.forces.rolling_resistance_n) << where;
+  EXPECT_EQ(a.forces.grade_resistance_n, b.forces.grade_resistance_n) << where;
+  EXPECT_EQ(a.forces.aero_drag_n, b.forces.aero_drag_n) << where;
+  EXPECT_EQ(a.forces.inertia_force_n, b.forces.inertia_force_n) << where;
+  EXPECT_EQ(a.forces.acceleration_mps2, b.forces.acceleration_mps2) << where;
+  EXPECT_EQ(a.stop_fraction, b.stop_fraction) << where;
+}
+
+/// How a run hands the motors' torques to the vehicle.
+enum class Drives { single_fields, set_drives_one, two_half_motors };
+
+/// A full run of the paper's flat floor (Table 1, 200 ms steps, 10 s powered, then coasting
+/// until at rest): the vehicle's step outputs, and its state after the last step.
+std::vector<VehicleStepOutputs> flat_floor_run(Drives drives, Integrator integrator,
+                                               VehicleModel::State* final_state) {
+  const Scenario sc = paper_scenario("flat");
+  EXPECT_EQ(sc.terrain.segments.size(), 1u);
+  const FloorSegment floor = sc.terrain.segments.front();
+  VehicleConfig vehicle_config = sc.vehicle;
+  vehicle_config.integrator = integrator;
+  VehicleModel vehicle(vehicle_config, sc.drivetrain);
+  const QuasiStaticMotor whole(sc.motor);
+  MotorConfig half_config = sc.motor;  // each of two motors gives half the torque
+  half_config.stall_torque_nm *= 0.5;
+  half_config.torque_slope_nm_per_radps *= 0.5;
+  const QuasiStaticMotor half_left(half_config), half_right(half_config);
+  std::vector<VehicleStepOutputs> run;
+  for (SimTimeNs t = 0; t <= sc.end.max_time_ns; t += sc.vehicle.period_ns) {
+    const MotorInputs motor_in{shaft_speed_radps(sc.drivetrain, vehicle.velocity_mps()),
+                               sc.drive.voltage_at(t)};
+    VehicleInputs in;
+    in.slope_rad = floor.slope_rad;
+    in.rolling_coefficient = floor.rolling_coefficient;
+    if (drives == Drives::two_half_motors) {
+      const MotorOutputs left = half_left.evaluate(motor_in);
+      const MotorOutputs right = half_right.evaluate(motor_in);
+      const MotorDrive both[] = {{left.shaft_torque_nm, left.torque_speed_slope_nm_per_radps},
+                                 {right.shaft_torque_nm, right.torque_speed_slope_nm_per_radps}};
+      EXPECT_TRUE(in.set_drives(both, 2));
+    } else {
+      const MotorOutputs m = whole.evaluate(motor_in);
+      if (drives == Drives::set_drives_one) {
+        const MotorDrive one{m.shaft_torque_nm, m.torque_speed_slope_nm_per_radps};
+        EXPECT_TRUE(in.set_drives(&one, 1));
+      } else {
+        in = VehicleInputs{m.shaft_torque_nm, m.torque_speed_slope_nm_per_radps, floor.slope_rad,
+                           floor.rolling_coefficient};
+      }
+    }
+    const VehicleStepOutputs out = vehicle.step(in, to_seconds(sc.vehicle.period_ns));
+    run.push_back(out);
+    if (t >= sc.drive.cutoff_ns && out.velocity_mps == 0.0 && out.forces.acceleration_mps2 == 0.0)
+      break;  // held at rest after cut-off: the run's end (end.stop_when_at_rest)
+  }
+  *final_state = VehicleModel::State(vehicle.position_m(), vehicle.velocity_mps());
+  return run;
+}
+
+TEST(VehicleMultiMotor, TwoMotorsWithHalfTheTorqueEachFollowTheOneMotorTrajectory) {
+  for (Integrator integrator : {Integrator::euler, Integrator::rk4}) {
+    VehicleModel::State one_end, two_end;
+    const auto one = flat_floor_run(Drives::single_fields, integrator, &one_end);
+    const auto two = flat_floor_run(Drives::two_half_motors, integrator, &two_end);
+    ASSERT_EQ(one.size(), two.size());
+    ASSERT_GT(one.size(), 50u);   // 10 s powered at 200 ms, then the stop
+    ASSERT_LT(one.size(), 300u);  // and it did stop before max_time
+    EXPECT_GT(one_end(0), 9.0);   // Table 2: 9.57 m in all
+    EXPECT_EQ(one_end(1), 0.0);
+    for (std::size_t n = 0; n < one.size(); ++n) {
+      const VehicleStepOutputs& a = one[n];
+      const VehicleStepOutputs& b = two[n];
+      EXPECT_NEAR(a.position_m, b.position_m, 1e-12) << "step " << n;
+      EXPECT_NEAR(a.velocity_mps, b.velocity_mps, 1e-12) << "step " << n;
+      EXPECT_NEAR(a.forces.tractive_force_n, b.forces.tractive_force_n, 1e-12) << "step " << n;
+      EXPECT_NEAR(a.forces.rolling_resistance_n, b.forces.rolling_resistance_n, 1e-12);
+      EXPECT_NEAR(a.forces.acceleration_mps2, b.forces.acceleration_mps2, 1e-12) << "step " << n;
+      EXPECT_NEAR(a.stop_fraction, b.stop_fraction, 1e-12) << "step " << n;
+    }
+    EXPECT_NEAR(one_end(0), two_end(0), 1e-12);
+    EXPECT_NEAR(one_end(1), two_end(1), 1e-12);
+  }
+}
+
+TEST(VehicleMultiMotor, OneMotorThroughTheDrivesInterfaceIsBitIdenticalToTheSingleFields) {
+  for (Integrator integrator : {Integrator::euler, Integrator::rk4}) {
+    VehicleModel::State old_end, new_end;
+    const auto old_way = flat_floor_run(Drives::single_fields, integrator, &old_end);
+    const auto new_way = flat_floor_run(Drives::set_drives_one, integrator, &new_end);
+    ASSERT_EQ(old_way.size(), new_way.size());
+    for (std::size_t n = 0; n < old_way.size(); ++n)
+      expect_same_step(old_way[n], new_way[n], "step " + std::to_string(n));
+    EXPECT_EQ(old_end(0), new_end(0));
+    EXPECT_EQ(old_end(1), new_end(1));
+  }
+  // A motor's -0.0 torque stays a -0.0 force: the sum starts from the first motor's force.
+  const VehicleModel vehicle(paper_vehicle(Integrator::euler, 0.5), paper_drivetrain());
+  VehicleInputs negative_zero = coasting_inputs(0.0);
+  const MotorDrive drive{-0.0, 0.0};
+  ASSERT_TRUE(negative_zero.set_drives(&drive, 1));
+  EXPECT_TRUE(std::signbit(vehicle.forces(negative_zero).tractive_force_n));
+  EXPECT_TRUE(std::signbit(vehicle.forces({-0.0, 0.0, 0.0, kRolling}).tractive_force_n));
+}
+
+TEST(VehicleMultiMotor, SumsTheTractiveForcesAndForceSlopesOfUpToEightMotors) {
+  const DrivetrainConfig drivetrain = paper_drivetrain();
+  const double torques[] = {0.001, 0.0007, -0.0002, 0.0011, 0.0003, 0.0009, 0.0004, 0.0006};
+  const double slopes[] = {-1e-6, -2e-6, -3e-6, -1.5e-6, -0.5e-6, -2.5e-6, -1e-6, -4e-6};
+  MotorDrive drives[VehicleInputs::kMaxMotorDrives];
+  double torque_sum = 0.0, slope_sum = 0.0;
+  for (std::size_t i = 0; i < VehicleInputs::kMaxMotorDrives; ++i) {
+    drives[i] = {torques[i], slopes[i]};
+    torque_sum += torques[i];
+    slope_sum += slopes[i];
+  }
+  VehicleInputs eight = coasting_inputs(kSlopeRad);
+  ASSERT_TRUE(eight.set_drives(drives, VehicleInputs::kMaxMotorDrives));
+  EXPECT_EQ(eight.extra_drive_count, VehicleInputs::kMaxMotorDrives - 1);
+  EXPECT_FALSE(eight.add_drive({1.0, 0.0}));  // full
+  const VehicleInputs too_many_before = eight;
+  MotorDrive nine[VehicleInputs::kMaxMotorDrives + 1] = {};
+  EXPECT_FALSE(eight.set_drives(nine, VehicleInputs::kMaxMotorDrives + 1));
+  EXPECT_EQ(eight.shaft_torque_nm, too_many_before.shaft_torque_nm);  // unchanged
+  EXPECT_EQ(eight.extra_drive_count, too_many_before.extra_drive_count);
+
+  // The same as one motor giving the summed torque and slope (eq. 3 is linear in T).
+  const VehicleInputs one{torque_sum, slope_sum, kSlopeRad, kRolling};
+  for (Integrator integrator : {Integrator::euler, Integrator::rk4}) {
+    VehicleModel a(paper_vehicle(integrator, 0.6), drivetrain);
+    VehicleModel b(paper_vehicle(integrator, 0.6), drivetrain);
+    EXPECT_NEAR(a.forces(eight).tractive_force_n, tractive_force_n(drivetrain, torque_sum), 1e-12);
+    for (int n = 0; n < 20; ++n) {
+      const VehicleStepOutputs x = a.step(eight, 0.2);
+      const VehicleStepOutputs y = b.step(one, 0.2);
+      EXPECT_NEAR(x.forces.acceleration_mps2, y.forces.acceleration_mps2, 1e-12) << n;
+    }
+    EXPECT_NEAR(a.velocity_mps(), b.velocity_mps(), 1e-12);
+    EXPECT_NEAR(a.position_m(), b.position_m(), 1e-12);
+    EXPECT_GT(a.position_m(), 0.6 * 0.2);  // it moved, and the slope term mattered in RK4
+  }
+
+  // add_drive puts a further motor beside the single fields; a count beyond the capacity
+  // counts as the capacity.
+  VehicleInputs two = coasting_inputs(0.0);
+  two.shaft_torque_nm = 0.001;
+  ASSERT_TRUE(two.add_drive({0.002, 0.0}));
+  const VehicleModel vehicle(paper_vehicle(Integrator::euler, 0.5), drivetrain);
+  EXPECT_NEAR(vehicle.forces(two).tractive_force_n, tractive_force_n(drivetrain, 0.003), 1e-15);
+  VehicleInputs overfull = eight;
+  overfull.extra_drive_count = 1000;
+  EXPECT_EQ(vehicle.forces(overfull).tractive_force_n, vehicle.forces(eight).tractive_force_n);
 }
 
 }  // namespace
