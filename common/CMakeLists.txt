@@ -2,6 +2,9 @@
 # results); cosim_dds: the one wrapper around Fast DDS and the lockstep host built on it.
 add_library(cosim_core STATIC
   src/scenario.cpp
+  src/scenario_error.cpp
+  src/system.cpp
+  src/components.cpp
   src/logging.cpp
   src/recorder.cpp
   src/summary.cpp
@@ -14,6 +17,9 @@ target_include_directories(cosim_core PUBLIC include ${PROJECT_SOURCE_DIR}/servi
 target_link_libraries(cosim_core PUBLIC cosim_idl Eigen3::Eigen spdlog::spdlog yaml-cpp
   nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads)
 target_compile_options(cosim_core PRIVATE ${COSIM_WARNINGS})
+# The scenario loader finds component kinds through the registry that services/kinds.cpp
+# fills (register_builtin_kinds): the two static libraries refer to each other.
+target_link_libraries(cosim_core PUBLIC cosim_kinds)
 
 add_library(cosim_dds STATIC
   src/dds.cpp

@@ -13,6 +13,17 @@ target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(cosim_models PUBLIC Eigen3::Eigen)
 target_compile_options(cosim_models PRIVATE ${COSIM_WARNINGS})
 
+# The component kinds of the registry (cosim/components.hpp): each in its own folder, all
+# registered in kinds.cpp.
+add_library(cosim_kinds STATIC
+  kinds.cpp
+  battery/battery_kind.cpp
+  position_sensor/position_sensor_kind.cpp
+  speed_controller/speed_controller_kind.cpp
+)
+target_link_libraries(cosim_kinds PUBLIC cosim_models cosim_core)
+target_compile_options(cosim_kinds PRIVATE ${COSIM_WARNINGS})
+
 add_library(cosim_participants STATIC
   motor/motor_participant.cpp
   vehicle/vehicle_participant.cpp

@@ -30,20 +30,20 @@ void install_interrupt_handlers() {
 }
 
 std::vector<TopicLink> topology(const Scenario& s) {
-  std::vector<std::string> logger;
-  if (s.logger.enabled) logger.push_back(s.logger.name);
-  auto with_logger = [&](std::vector<std::string> readers) {
-    readers.insert(readers.end(), logger.begin(), logger.end());
-    return readers;
+  const auto participant = [&s](const std::string& component) {
+    const ComponentDecl* c = s.structure.find(component);
+    return c->participant.empty() ? c->name : c->participant;
   };
   const bool batched = s.network.batched();
-  return {
-      {wire_topic<VehicleKinematics>(batched), s.vehicle.name,
-       with_logger({s.motor.name, s.terrain.name})},
-      {wire_topic<MotorState>(batched), s.motor.name, with_logger({s.vehicle.name})},
-      {wire_topic<TerrainState>(batched), s.terrain.name, with_logger({s.vehicle.name})},
-      {wire_topic<VehicleState>(batched), s.vehicle.name, logger},
-  };
+  std::vector<TopicLink> links;
+  for (const TopicPlan& plan : s.structure.topics()) {
+    TopicLink link{batched ? batch_topic_name(plan.topic) : plan.topic, participant(plan.writer),
+                   {}};
+    for (const std::string& reader : plan.readers) link.readers.push_back(participant(reader));
+    if (s.logger.enabled) link.readers.push_back(s.logger.name);
+    links.push_back(std::move(link));
+  }
+  return links;
 }
 
 std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic) {

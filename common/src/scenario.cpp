@@ -6,6 +6,8 @@
 // file, the dotted key and, where yaml-cpp knows it, the line.
 #include "cosim/scenario.hpp"
 
+#include "cosim/parameters.hpp"
+
 #include <arpa/inet.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -21,18 +23,16 @@
 #include <system_error>
 #include <utility>
 
+#include "motor/motor_ports.hpp"
+#include "terrain/terrain_ports.hpp"
+#include "vehicle/vehicle_ports.hpp"
+
 namespace cosim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxNs = 9.0e18;  ///< durations must fit SimTimeNs with room to spare
-
-std::string one_line(std::string text) {
-  std::replace_if(
-      text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-  return text;
-}
 
 int line_of(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -41,8 +41,7 @@ int line_of(const YAML::Node& node) {
 
 [[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& problem,
                        int line) {
-  throw ScenarioError(file, key,
-                      line > 0 ? problem + " (line " + std::to_string(line) + ")" : problem);
+  fail_scenario(file, key, problem, line);
 }
 
 std::string show(double value) {
@@ -71,36 +70,6 @@ std::vector<std::string> concat(std::initializer_list<std::vector<std::string>> 
   std::vector<std::string> out;
   for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
   return out;
-}
-
-/// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-/// "; did you mean `X`?" for the closest candidate within distance 2, else "".
-std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-  const std::string* best = nullptr;
-  std::size_t best_distance = 3;
-  for (const auto& candidate : candidates) {
-    const std::size_t distance = edit_distance(word, candidate);
-    if (distance < best_distance) {
-      best = &candidate;
-      best_distance = distance;
-    }
-  }
-  return best ? "; did you mean " + ticked(*best) + "?" : "";
 }
 
 /// The numbers a key accepts: an interval, each end open or closed (infinite = unbounded).
@@ -204,7 +173,7 @@ class Value {
       if (raw == option.first) return option.second;
       names.push_back(option.first);
     }
-    fail("must be one of " + join(names) + ", got " + ticked(raw) + suggestion(raw, names));
+    fail("must be one of " + join(names) + ", got " + ticked(raw) + did_you_mean(raw, names));
   }
 
  private:
@@ -315,7 +284,7 @@ class Section {
   }
 
   std::string unknown_hint(const std::string& name) const {
-    const std::string hint = suggestion(name, known_);
+    const std::string hint = did_you_mean(name, known_);
     return hint.empty() ? " (known keys: " + join(known_) + ")" : hint;
   }
 
@@ -338,7 +307,8 @@ class Section {
 const std::vector<std::string> kTopKeys{
     "scenario",  "description", "vehicles", "drivetrain", "motor",        "vehicle",
     "terrain",   "logger",      "drive",    "end",        "analysis",     "timeouts",
-    "reference", "faults",      "network",  "hosts",      "orchestrator", "security"};
+    "reference", "faults",      "network",  "hosts",      "orchestrator", "security",
+    "components", "connections"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 const std::vector<std::string> kSecurityKeys{"dir"};
 // Published values that the results table puts beside ours (keys of the table's rows).
@@ -571,11 +541,13 @@ void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m
       m.torque_constant_nm_per_a * m.back_emf_constant_v_per_radps / m.armature_resistance_ohm;
 }
 
-MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double supply_voltage_v,
-                       std::vector<Participant>& participants) {
+/// `id` holds who plays the role and its period; `s` the model's keys (the same section in
+/// the role form, `parameters:` in the components form).
+MotorConfig read_motor(const Section& id, const Section& s, const DrivetrainConfig& d,
+                       double supply_voltage_v, std::vector<Participant>& participants) {
   MotorConfig m;
-  Participant who = read_identity(s, m, {true, true});
-  read_period(s, m.period_ns, who);
+  Participant who = read_identity(id, m, {true, true});
+  read_period(id, m.period_ns, who);
   participants.push_back(who);
   m.rated_voltage_v = supply_voltage_v;
   m.model = s.choice<MotorModelKind>(
@@ -594,10 +566,11 @@ MotorConfig read_motor(const Section& s, const DrivetrainConfig& d, double suppl
   return m;
 }
 
-VehicleConfig read_vehicle(const Section& s, std::vector<Participant>& participants) {
+VehicleConfig read_vehicle(const Section& id, const Section& s,
+                           std::vector<Participant>& participants) {
   VehicleConfig v;
-  Participant who = read_identity(s, v, {false, true});
-  read_period(s, v.period_ns, who);
+  Participant who = read_identity(id, v, {false, true});
+  read_period(id, v.period_ns, who);
   participants.push_back(who);
   v.mass_kg = s.number("mass_kg", v.mass_kg, kPositive);
   v.gravity_mps2 = s.number("gravity_mps2", v.gravity_mps2, kPositive);
@@ -640,10 +613,11 @@ std::vector<FloorSegment> read_segments(const Section& terrain) {
   return out;
 }
 
-TerrainConfig read_terrain(const Section& s, std::vector<Participant>& participants) {
+TerrainConfig read_terrain(const Section& id, const Section& s,
+                           std::vector<Participant>& participants) {
   TerrainConfig t;
-  Participant who = read_identity(s, t, {true, true});
-  read_period(s, t.period_ns, who);
+  Participant who = read_identity(id, t, {true, true});
+  read_period(id, t.period_ns, who);
   participants.push_back(who);
   if (s.has("segments")) t.segments = read_segments(s);
   return t;
@@ -808,7 +782,7 @@ std::string read_host(const Section& s, const std::map<std::string, HostConfig>&
     for (const auto& entry : hosts) names.push_back(entry.first);
     v.fail("no host " + ticked(name) + " in `hosts:`" +
            (names.empty() ? std::string(" (there is no `hosts:` section)")
-                          : " (known: " + join(names) + ")" + suggestion(name, names)));
+                          : " (known: " + join(names) + ")" + did_you_mean(name, names)));
   }
   return name;
 }
@@ -866,6 +840,219 @@ EndCondition read_end(const Section& s, SimTimeNs largest_period_ns) {
 }
 
 // ---------------------------------------------------------------------------------------
+// The components form (docs/scenario.md "System structure").
+
+const std::vector<std::string> kComponentKeys =
+    concat({{"kind", "implementation", "host", "exec", "replay", "parameters"}, kPeriodKeys});
+const std::vector<std::string> kConnectionKeys{"from", "to"};
+/// The kinds whose participants and IDL types are the paper's.
+const std::vector<std::string> kPaperKinds{"vehicle", "motor", "terrain"};
+
+/// A role's keys without those the components form gives at the component's level.
+std::vector<std::string> model_keys(const std::vector<std::string>& role_keys) {
+  std::vector<std::string> out;
+  for (const auto& key : role_keys) {
+    const std::vector<std::string> identity = concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
+    if (std::find(identity.begin(), identity.end(), key) == identity.end()) out.push_back(key);
+  }
+  return out;
+}
+
+/// The paper's wiring, as the paper's participants read their inputs.
+struct Wire {
+  const char* from;
+  const char* to;
+};
+constexpr Wire kPaperWiring[] = {
+    {"vehicle.shaft_speed_radps", "motor.shaft_speed_radps"},
+    {"vehicle.position_m", "terrain.position_m"},
+    {"motor.shaft_torque_nm", "vehicle.shaft_torque_nm"},
+    {"motor.torque_speed_slope_nm_per_radps", "vehicle.torque_speed_slope_nm_per_radps"},
+    {"terrain.slope_rad", "vehicle.slope_rad"},
+    {"terrain.rolling_coefficient", "vehicle.rolling_coefficient"},
+};
+
+/// The role form (sections motor, vehicle, terrain) as a system structure: the paper's
+/// system, the vehicle's kinematics to the motor and the terrain, their states back.
+SystemStructure role_structure(const Scenario& sc, const Section& top) {
+  SystemStructure system;
+  auto add = [&](const std::string& name, const std::string& kind, const ParticipantConfig& role,
+                 SimTimeNs period_ns, ComponentInterface interface) {
+    ComponentDecl c;
+    c.name = name;
+    c.participant = role.name;
+    c.kind = kind;
+    c.implementation = role.implementation;
+    c.period_ns = period_ns;
+    c.host = role.host;
+    c.interface = std::move(interface);
+    c.at = {name, top.has(name) ? top.get(name).line() : 0};
+    c.period_at = {name + ".period_ms", c.at.line};
+    system.components.push_back(std::move(c));
+  };
+  add("vehicle", "vehicle", sc.vehicle, sc.vehicle.period_ns, vehicle_interface("vehicle"));
+  add("motor", "motor", sc.motor, sc.motor.period_ns, motor_interface("motor", sc.motor));
+  add("terrain", "terrain", sc.terrain, sc.terrain.period_ns, terrain_interface("terrain"));
+  for (const Wire& wire : kPaperWiring) {
+    Connection k;
+    parse_port_ref(wire.from, k.from);
+    parse_port_ref(wire.to, k.to);
+    k.from.at = k.to.at = {k.to.component, 0};
+    system.connections.push_back(std::move(k));
+  }
+  return system;
+}
+
+/// Every connection into the paper's kinds is the paper's, and each of those is given: their
+/// participants read their inputs from the paper's topics.
+void check_paper_wiring(const SystemStructure& system, const std::string& file,
+                        const Value& components) {
+  auto wired = [](const Connection& k) {
+    for (const Wire& wire : kPaperWiring)
+      if (k.from.text() == wire.from && k.to.text() == wire.to) return true;
+    return false;
+  };
+  for (const Connection& k : system.connections) {
+    const ComponentDecl* to = system.find(k.to.component);
+    if (to == nullptr ||
+        std::find(kPaperKinds.begin(), kPaperKinds.end(), to->kind) == kPaperKinds.end())
+      continue;
+    if (!wired(k)) {
+      std::string allowed;
+      for (const Wire& wire : kPaperWiring)
+        if (k.to.text() == wire.to) allowed = wire.from;
+      cosim::fail(file, k.to.at.key,
+                  ticked(k.to.text()) + " is read only from " + ticked(allowed) +
+                      " (the paper's vehicle, motor and terrain are wired as in the paper; "
+                      "inputs of the other kinds take any output)",
+                  k.to.at.line);
+    }
+  }
+  for (const Wire& wire : kPaperWiring) {
+    const bool given = std::any_of(system.connections.begin(), system.connections.end(),
+                                   [&](const Connection& k) {
+                                     return k.from.text() == wire.from && k.to.text() == wire.to;
+                                   });
+    if (!given)
+      components.fail("missing the connection {from: " + std::string(wire.from) +
+                      ", to: " + wire.to + "} (the paper's vehicle, motor and terrain are "
+                      "wired as in the paper)");
+  }
+}
+
+/// `from: COMPONENT.PORT` or one item of `to:`.
+PortRef read_port_ref(const Value& v) {
+  PortRef ref;
+  const std::string problem = parse_port_ref(v.text(), ref);
+  if (!problem.empty()) v.fail(problem);
+  ref.at = {v.path(), v.line()};
+  return ref;
+}
+
+std::vector<Connection> read_connections(const Section& top) {
+  std::vector<Connection> out;
+  if (!top.has("connections")) return out;
+  for (const Value& item : top.items("connections")) {
+    const Section k(item, kConnectionKeys);
+    if (!k.has("from")) k.fail("from", "missing (the output: COMPONENT.PORT)");
+    if (!k.has("to")) k.fail("to", "missing (the input, or a list of inputs: COMPONENT.PORT)");
+    const PortRef from = read_port_ref(k.get("from"));
+    const Value& to = k.get("to");
+    if (to.node().IsSequence()) {
+      if (to.node().size() == 0) to.fail("must not be empty");
+      for (std::size_t i = 0; i < to.node().size(); ++i)
+        out.push_back({from, read_port_ref(Value(to.file(), to.node()[i],
+                                                 to.path() + "[" + std::to_string(i) + "]",
+                                                 line_of(to.node()[i])))});
+    } else {
+      out.push_back({from, read_port_ref(to)});
+    }
+  }
+  return out;
+}
+
+/// `components:`: the paper's kinds into the role fields, the others into sc.components.
+void read_components(const Section& top, Scenario& sc, std::vector<Participant>& participants) {
+  const Value& all = top.get("components");
+  if (!all.node().IsMap() || all.node().size() == 0)
+    all.fail("expected a map of component names to {kind: KIND, ...}, got " +
+             (all.node().IsMap() ? std::string("an empty map") : kind_of(all.node())));
+  for (const auto& item : all.node()) {
+    const Value key(top.file(), item.first, all.path(), line_of(item.first));
+    const std::string name = key.identifier(31);
+    const std::string path = all.path() + "." + name;
+    const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
+    if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(concat({kPaperKinds, kind_registry().names()})) + ")");
+    const std::string kind = c.get("kind").text();
+    ComponentDecl decl;
+    decl.name = name;
+    decl.kind = kind;
+    decl.at = {path, key.line()};
+    if (std::find(kPaperKinds.begin(), kPaperKinds.end(), kind) != kPaperKinds.end()) {
+      if (name != kind)
+        c.fail("kind", "the paper's " + ticked(kind) + " must be the component named " +
+                           ticked(kind) + " (its topics carry that name), got " + ticked(name));
+      if (sc.structure.find(name) != nullptr) c.fail("kind", "given twice");
+      ParticipantConfig* role = nullptr;
+      if (kind == "motor") {
+        const Section params = c.child("parameters", model_keys(kMotorKeys));
+        sc.motor = read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants);
+        decl.interface = motor_interface(name, sc.motor);
+        decl.period_ns = sc.motor.period_ns;
+        role = &sc.motor;
+      } else if (kind == "vehicle") {
+        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
+        decl.interface = vehicle_interface(name);
+        decl.period_ns = sc.vehicle.period_ns;
+        role = &sc.vehicle;
+      } else {
+        sc.terrain = read_terrain(c, c.child("parameters", model_keys(kTerrainKeys)), participants);
+        decl.interface = terrain_interface(name);
+        decl.period_ns = sc.terrain.period_ns;
+        role = &sc.terrain;
+      }
+      role->name = name;
+      role->host = read_host(c, sc.hosts, role->implementation);
+      decl.participant = role->name;
+      decl.implementation = role->implementation;
+      decl.host = role->host;
+    } else {
+      const ComponentKind* registered = kind_registry().find(kind);
+      if (registered == nullptr) {
+        const std::vector<std::string> kinds = concat({kPaperKinds, kind_registry().names()});
+        c.fail("kind", "unknown kind " + ticked(kind) + " (kinds: " + join(kinds) + ")" +
+                           did_you_mean(kind, kinds));
+      }
+      ComponentConfig component;
+      component.name = name;
+      component.kind = kind;
+      Participant who = read_identity(c, component, {false, true});
+      component.period_ns = registered->default_period_ns;
+      read_period(c, component.period_ns, who);
+      if (component.period_ns == 0) c.fail("", "missing a period (period_ms, or period_ns/us/s)");
+      participants.push_back(who);
+      component.host = read_host(c, sc.hosts, component.implementation);
+      const Section params = c.child("parameters", registered->parameter_keys);
+      component.setup = std::make_shared<const ComponentSetup>(
+          registered->configure(Parameters(std::make_shared<const Parameters::Impl>(params))));
+      decl.participant = name;
+      decl.implementation = component.implementation;
+      decl.host = component.host;
+      decl.period_ns = component.period_ns;
+      decl.interface = component.setup->interface;
+      sc.components.push_back(std::move(component));
+    }
+    const std::vector<std::string> period_keys = c.present(kPeriodKeys);
+    decl.period_at = period_keys.empty()
+                         ? SourceRef{path, key.line()}
+                         : SourceRef{c.path(period_keys[0]), c.get(period_keys[0]).line()};
+    sc.structure.components.push_back(std::move(decl));
+  }
+  for (const std::string& kind : kPaperKinds)
+    if (sc.structure.find(kind) == nullptr)
+      all.fail("missing the component " + ticked(kind) + " (kind " + ticked(kind) +
+               "): the run needs the paper's vehicle, motor and terrain");
+}
 
 Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section top(Value(file, root, "", 0), kTopKeys);
@@ -889,20 +1076,37 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   sc.orchestrator_host =
       read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;
-  const Section motor = top.child("motor", kMotorKeys);
-  sc.motor = read_motor(motor, sc.drivetrain, sc.drive.supply_voltage_v, participants);
-  sc.motor.host = read_host(motor, sc.hosts, sc.motor.implementation);
-  const Section vehicle = top.child("vehicle", kVehicleKeys);
-  sc.vehicle = read_vehicle(vehicle, participants);
-  sc.vehicle.host = read_host(vehicle, sc.hosts, sc.vehicle.implementation);
-  const Section terrain = top.child("terrain", kTerrainKeys);
-  sc.terrain = read_terrain(terrain, participants);
-  sc.terrain.host = read_host(terrain, sc.hosts, sc.terrain.implementation);
+  const bool components_form = top.has("components");
+  if (components_form) {
+    forbid(top, {"motor", "vehicle", "terrain"},
+           "give the system either as `components:` and `connections:` or as the sections "
+           "motor, vehicle and terrain, not both");
+    read_components(top, sc, participants);
+  } else {
+    forbid(top, {"connections"}, "only used with `components:`");
+    const Section motor = top.child("motor", kMotorKeys);
+    sc.motor = read_motor(motor, motor, sc.drivetrain, sc.drive.supply_voltage_v, participants);
+    sc.motor.host = read_host(motor, sc.hosts, sc.motor.implementation);
+    const Section vehicle = top.child("vehicle", kVehicleKeys);
+    sc.vehicle = read_vehicle(vehicle, vehicle, participants);
+    sc.vehicle.host = read_host(vehicle, sc.hosts, sc.vehicle.implementation);
+    const Section terrain = top.child("terrain", kTerrainKeys);
+    sc.terrain = read_terrain(terrain, terrain, participants);
+    sc.terrain.host = read_host(terrain, sc.hosts, sc.terrain.implementation);
+  }
   const Section logger = top.child("logger", kLoggerKeys);
   sc.logger = read_logger(logger, participants);
   sc.logger.host = read_host(logger, sc.hosts, sc.logger.implementation);
   const SimTimeNs largest_period_ns = check_periods(file, participants);
   check_names(file, participants);
+  if (components_form) {
+    sc.structure.connections = read_connections(top);
+    check_structure(sc.structure, file);
+    check_paper_wiring(sc.structure, file, top.get("components"));
+  } else {
+    sc.structure = role_structure(sc, top);
+    check_structure(sc.structure, file);
+  }
   sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);
   const Section analysis = top.child("analysis", kAnalysisKeys);
   sc.analysis.cruise_speed_fraction = analysis.number(
@@ -985,12 +1189,6 @@ YAML::Node parse_document(const std::string& text, const std::string& file) {
 
 }  // namespace
 
-ScenarioError::ScenarioError(const std::string& file, const std::string& key,
-                             const std::string& problem)
-    : std::runtime_error(one_line(file + ": " + key + ": " + problem)),
-      file_(file),
-      key_(one_line(key)) {}
-
 Scenario parse_scenario(const std::string& text, const std::string& file) {
   Scenario sc = read_scenario(parse_document(text, file), file);
   sc.file = file;
@@ -1011,5 +1209,69 @@ Scenario load_scenario(const std::string& path) {
   if (in.bad()) throw ScenarioError(path, "-", "cannot read file");
   return parse_scenario(text.str(), path);
 }
+
+// ---------------------------------------------------------------------------------------
+// Parameters (cosim/parameters.hpp): a component's `parameters:` over the reading layer.
+
+class Parameters::Impl {
+ public:
+  explicit Impl(Section parameters) : section(std::move(parameters)) {}
+  Section section;
+};
+
+namespace {
+
+Range range_of(const NumberRange& r) { return Range{r.lo, !r.lo_open, r.hi, !r.hi_open}; }
+
+}  // namespace
+
+Parameters::Parameters(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+bool Parameters::has(const std::string& key) const { return impl_->section.has(key); }
+
+double Parameters::number(const std::string& key, double fallback, NumberRange range) const {
+  return impl_->section.number(key, fallback, range_of(range));
+}
+
+double Parameters::required_number(const std::string& key, NumberRange range) const {
+  if (!has(key)) fail(key, "missing (required)");
+  return impl_->section.get(key).number(range_of(range));
+}
+
+std::vector<double> Parameters::numbers(const std::string& key, std::vector<double> fallback,
+                                        NumberRange range) const {
+  if (!has(key)) return fallback;
+  std::vector<double> out;
+  for (const Value& item : impl_->section.items(key)) out.push_back(item.number(range_of(range)));
+  return out;
+}
+
+unsigned long long Parameters::whole_number(const std::string& key,
+                                            unsigned long long fallback) const {
+  if (!has(key)) return fallback;
+  const Value& v = impl_->section.get(key);
+  const std::string raw = v.scalar("a whole number");
+  const bool digits = !raw.empty() && raw.size() <= 19 &&
+                      std::all_of(raw.begin(), raw.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits) v.fail("expected a whole number >= 0 (at most 19 digits), got " + ticked(raw));
+  return std::stoull(raw);
+}
+
+std::string Parameters::text(const std::string& key, const std::string& fallback) const {
+  return impl_->section.text(key, fallback);
+}
+
+std::string Parameters::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& options) const {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& option : options) pairs.emplace_back(option, option);
+  return impl_->section.choice<std::string>(key, fallback, pairs);
+}
+
+void Parameters::fail(const std::string& key, const std::string& problem) const {
+  impl_->section.fail(key, problem);
+}
+
+std::string Parameters::path(const std::string& key) const { return impl_->section.path(key); }
 
 }  // namespace cosim

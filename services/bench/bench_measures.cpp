@@ -219,7 +219,14 @@ std::string write_flat_scenario(const BenchContext& context, const FlatScenario&
   YAML::Node vehicles(YAML::NodeType::Sequence);
   for (int i = 1; i <= flat.vehicles; ++i) vehicles.push_back(vehicle_id(i));
   s["vehicles"] = vehicles;
-  for (const char* role : {"motor", "vehicle", "terrain"}) s[role]["period_ms"] = flat.period_ms;
+  // The paper's components, in either form of the scenario.
+  for (const char* role : {"motor", "vehicle", "terrain"}) {
+    if (s["components"]) {
+      s["components"][role]["period_ms"] = flat.period_ms;
+    } else {
+      s[role]["period_ms"] = flat.period_ms;
+    }
+  }
   s["logger"]["enabled"] = flat.logger;
   if (flat.batched) s["network"]["samples"] = "batched";
   char max_time_s[32];  // the shortest text that reads back as the same double

@@ -389,6 +389,15 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 int run_scenarios(const RunOptions& options) {
   std::vector<Scenario> scenarios;
   for (const auto& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
+  for (const Scenario& scenario : scenarios) {
+    if (!scenario.components.empty()) {
+      const ComponentConfig& c = scenario.components.front();
+      throw ScenarioError(scenario.file, "components." + c.name,
+                          "kind `" + c.kind +
+                              "` is checked, but not yet run: `cosim run` runs the paper's "
+                              "vehicle, motor and terrain only");
+    }
+  }
   const int base_domain = options.domain_id >= 0 ? options.domain_id : 1 + getpid() % 200;
   const auto domain_of = [&](std::size_t i) { return (base_domain + static_cast<int>(i)) % 233; };
   // Every identity of every run is checked before the first process starts.

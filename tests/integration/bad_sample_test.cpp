@@ -34,7 +34,7 @@ std::string corrupted_replay(const std::string& dir, const std::string& extra) {
   sqlite3_exec(db, "UPDATE terrain_state SET sim_time_ns = sim_time_ns + 1 WHERE step = 7", nullptr,
                nullptr, nullptr);
   sqlite3_close(db);
-  std::string scenario = read_file(source_path("configs/paper/flat.yaml"));
+  std::string scenario = read_file(source_path("tests/fixtures/role_form/flat.yaml"));
   scenario.replace(scenario.find("terrain:\n"), 9,
                    "terrain:\n  replay: " + dir + "/original/run.db\n");
   const std::string path = dir + "/corrupted.yaml";

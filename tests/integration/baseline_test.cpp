@@ -65,7 +65,9 @@ TEST_P(PaperBaseline, EveryTableIsBitIdenticalToTheRecordingBeforeTheOpenStructu
   }
 }
 
-// Taken with the code at 4b2aa24 (in-process; the distributed runs are equal to it).
+// Taken with the code at 4b2aa24 (in-process; the distributed runs are equal to it). The
+// paper's floors are given in the components form (configs/paper) and in the role form
+// (tests/fixtures/role_form): both must give these tables.
 INSTANTIATE_TEST_SUITE_P(
     Floors, PaperBaseline,
     ::testing::Values(FloorBaseline{"configs/paper/flat.yaml",
@@ -92,7 +94,22 @@ INSTANTIATE_TEST_SUITE_P(
                                     {{"motor_state", 429, "66fb7d21caec2e41"},
                                      {"terrain_state", 429, "8b9d0b177758c647"},
                                      {"vehicle_state", 429, "530c5bbff562fb65"},
-                                     {"vehicle_kinematics", 429, "85cd01547b4f539e"}}}));
+                                     {"vehicle_kinematics", 429, "85cd01547b4f539e"}}},
+                      FloorBaseline{"tests/fixtures/role_form/flat.yaml",
+                                    {{"motor_state", 55, "31b80df2ed9e9e0a"},
+                                     {"terrain_state", 55, "6fe571c96d30336f"},
+                                     {"vehicle_state", 55, "4c33a16eac363e7e"},
+                                     {"vehicle_kinematics", 55, "28a623e7570d1a5d"}}},
+                      FloorBaseline{"tests/fixtures/role_form/upslope.yaml",
+                                    {{"motor_state", 53, "388ee9499a6ba0ec"},
+                                     {"terrain_state", 53, "9df5fc87f8ed0818"},
+                                     {"vehicle_state", 53, "26ad306be6096892"},
+                                     {"vehicle_kinematics", 53, "353a567c171c2ad3"}}},
+                      FloorBaseline{"tests/fixtures/role_form/downslope.yaml",
+                                    {{"motor_state", 61, "3018ee09a6fa3e68"},
+                                     {"terrain_state", 61, "d198f24d143baadc"},
+                                     {"vehicle_state", 61, "cf3609e4270e81cc"},
+                                     {"vehicle_kinematics", 61, "1b43ba6d41c418c4"}}}));
 
 }  // namespace
 }  // namespace cosim::testing

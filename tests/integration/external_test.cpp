@@ -11,11 +11,11 @@
 namespace cosim::testing {
 namespace {
 
-/// configs/paper/flat.yaml with `terrain_keys` added to the terrain section and
+/// The paper's flat floor in the role form (tests/fixtures/role_form) with `terrain_keys` added to the terrain section and
 /// `extra` appended.
 std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
                               const std::string& extra = "") {
-  std::ifstream in(source_path("configs/paper/flat.yaml"));
+  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
   std::stringstream text;
   text << in.rdbuf();
   std::string scenario = text.str();

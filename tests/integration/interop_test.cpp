@@ -63,9 +63,9 @@ TEST_P(CycloneTerrain, GivesTheSameVehicleStateAsTheBuiltInTerrain) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, CycloneTerrain,
-                         ::testing::Values(Floor{"configs/paper/flat.yaml", 0.0, 131},
-                                           Floor{"configs/paper/downslope.yaml", -3.0, 132},
-                                           Floor{"configs/paper/upslope.yaml", 3.0, 133}),
+                         ::testing::Values(Floor{"tests/fixtures/role_form/flat.yaml", 0.0, 131},
+                                           Floor{"tests/fixtures/role_form/downslope.yaml", -3.0, 132},
+                                           Floor{"tests/fixtures/role_form/upslope.yaml", 3.0, 133}),
                          [](const auto& test) { return std::to_string(test.param.domain); });
 
 }  // namespace

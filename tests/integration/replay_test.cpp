@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 /// The paper's flat scenario with the motor replayed from `recording`.
 std::string write_replay_scenario(const std::string& dir, const std::string& recording) {
-  std::ifstream in(source_path("configs/paper/flat.yaml"));
+  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
   std::stringstream text;
   text << in.rdbuf();
   std::string scenario = text.str();
@@ -78,7 +78,7 @@ TEST(Replay, InProcessReplayMatchesTheOriginalToo) {
                        "--mode", "in-process"})
                 .exit_code,
             0);
-  std::ifstream in(source_path("configs/paper/upslope.yaml"));
+  std::ifstream in(source_path("tests/fixtures/role_form/upslope.yaml"));
   std::stringstream text;
   text << in.rdbuf();
   std::string scenario = text.str();

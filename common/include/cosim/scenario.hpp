@@ -3,31 +3,23 @@
 // Every key of the file maps to one field here; docs/scenario.md lists them with units.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cosim/scenario_error.hpp"
 #include "cosim/security.hpp"
+#include "cosim/components.hpp"
 #include "cosim/network.hpp"
 #include "cosim/sim_time.hpp"
+#include "cosim/system.hpp"
 #include "logger/logger_config.hpp"
 #include "motor/motor_config.hpp"
 #include "terrain/terrain_config.hpp"
 #include "vehicle/vehicle_config.hpp"
 
 namespace cosim {
-
-/// A scenario that cannot be used. what() is one line: "FILE: KEY: problem".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& file, const std::string& key, const std::string& problem);
-  const std::string& file() const { return file_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  std::string key_;
-};
 
 /// Supply voltage against time: on from power_on to cutoff, off otherwise.
 struct DriveSchedule {
@@ -58,12 +50,27 @@ struct AnalysisConfig {
   double cruise_speed_fraction = 0.99;
 };
 
+/// A component of a registered kind (cosim/components.hpp): who plays it, its period, its
+/// ports and how to make its models.
+struct ComponentConfig : ParticipantConfig {
+  ComponentConfig() : ParticipantConfig("") {}
+  std::string kind;
+  SimTimeNs period_ns = 0;
+  std::shared_ptr<const ComponentSetup> setup;
+};
+
 struct Scenario {
   std::string file;  ///< path it was loaded from
   std::string text;  ///< the file's text, recorded in run.db
   std::string name;  ///< `scenario:` key
   std::string description;
   std::vector<std::string> vehicle_ids{"ev1"};
+  /// The components and their connections (for the role form: vehicle, motor and terrain
+  /// wired as the paper's system), checked before anything starts.
+  SystemStructure structure;
+  /// The components of registered kinds (`components:`), in file order; the paper's
+  /// vehicle, motor and terrain are the fields below.
+  std::vector<ComponentConfig> components;
   DrivetrainConfig drivetrain;
   MotorConfig motor;
   VehicleConfig vehicle;

@@ -133,6 +133,9 @@ void for_each_item(const W& sample, F&& each) {
   }
 }
 
+/// The topic that carries the batches of `topic`'s samples (`network.samples: batched`).
+inline std::string batch_topic_name(const std::string& topic) { return topic + "_batch"; }
+
 /// The topic step samples of T travel under: its own, or its batch topic when batched.
 template <class T>
 const char* wire_topic(bool batched) {

@@ -1,0 +1,54 @@
+#pragma once
+// A component's `parameters:` map as its kind reads it: typed values with defaults, each
+// bad value a ScenarioError naming the file, the dotted key and the line. Unknown keys are
+// refused (with did-you-mean) before the kind sees the map.
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cosim/scenario_error.hpp"
+
+namespace cosim {
+
+/// The numbers a parameter accepts: an interval, each end open or closed.
+struct NumberRange {
+  double lo = -std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  double hi = std::numeric_limits<double>::infinity();
+  bool hi_open = false;
+  static NumberRange positive() { return {0.0, true}; }
+  static NumberRange non_negative() { return {0.0, false}; }
+  static NumberRange closed(double lo, double hi) { return {lo, false, hi, false}; }
+};
+
+class Parameters {
+ public:
+  class Impl;
+  explicit Parameters(std::shared_ptr<const Impl> impl);
+
+  bool has(const std::string& key) const;
+  /// A finite number in `range`; `fallback` when absent.
+  double number(const std::string& key, double fallback, NumberRange range = {}) const;
+  /// A number that must be given.
+  double required_number(const std::string& key, NumberRange range = {}) const;
+  /// A list of finite numbers in `range` (at least one); `fallback` when absent.
+  std::vector<double> numbers(const std::string& key, std::vector<double> fallback,
+                              NumberRange range = {}) const;
+  /// A non-negative whole number; `fallback` when absent.
+  unsigned long long whole_number(const std::string& key, unsigned long long fallback) const;
+  std::string text(const std::string& key, const std::string& fallback) const;
+  /// One of `options`; `fallback` when absent.
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& options) const;
+  /// An error about `key` ("" for the map itself), on its line when known.
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+  /// The dotted path of `key` ("components.battery.parameters.capacity_ah").
+  std::string path(const std::string& key) const;
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace cosim

@@ -1,0 +1,16 @@
+// The one registration of the project's builtin component kinds. A new kind lives in its
+// own folder (services/<kind>/: model, ports, parameters) and adds one line here.
+#include "battery/battery_kind.hpp"
+#include "cosim/components.hpp"
+#include "position_sensor/position_sensor_kind.hpp"
+#include "speed_controller/speed_controller_kind.hpp"
+
+namespace cosim {
+
+void register_builtin_kinds(KindRegistry& registry) {
+  registry.add(battery_kind());
+  registry.add(position_sensor_kind());
+  registry.add(speed_controller_kind());
+}
+
+}  // namespace cosim
