@@ -5,6 +5,7 @@ add_library(cosim_core STATIC
   src/scenario_error.cpp
   src/system.cpp
   src/components.cpp
+  src/component_participant.cpp
   src/logging.cpp
   src/recorder.cpp
   src/summary.cpp

@@ -43,6 +43,7 @@ cosim_service(vehicle vehicle/main.cpp)
 cosim_service(terrain terrain/main.cpp)
 cosim_service(logger logger/main.cpp)
 cosim_service(orchestrator orchestrator/main.cpp)
+cosim_service(component component/main.cpp)
 
 add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosim/results.cpp
   cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp cosim/live.cpp)

@@ -21,6 +21,7 @@
 #include "cosim/robust_type.hpp"
 #include "hex.hpp"
 #include "motor_statePubSubTypes.h"
+#include "signalsPubSubTypes.h"
 #include "terrain_statePubSubTypes.h"
 #include "vehicle_statePubSubTypes.h"
 
@@ -122,6 +123,10 @@ fdds::DataReaderQos reader_qos(fdds::Subscriber* subscriber, QosKind kind) {
 template <>
 fdds::TopicDataType* make_type_support<MotorState>() {
   return new RobustType<MotorStatePubSubType>();
+}
+template <>
+fdds::TopicDataType* make_type_support<SignalSample>() {
+  return new RobustType<SignalSamplePubSubType>();
 }
 template <>
 fdds::TopicDataType* make_type_support<TerrainState>() {

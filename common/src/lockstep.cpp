@@ -16,6 +16,7 @@ LockstepRunner::Progress LockstepRunner::advance(Step step_limit) {
       state_outputs_published_ = true;
       progressed = true;
     }
+    if (participant_.publish_ready_outputs(next_step_, time_ns)) progressed = true;
     if (!participant_.missing_inputs(time_ns).empty()) break;
     const StepResult result = participant_.step(next_step_, time_ns);
     progressed = true;

@@ -14,19 +14,11 @@ std::string sqlite_message(sqlite3* db, const std::string& what) {
   return what + ": " + (db != nullptr ? sqlite3_errmsg(db) : "out of memory");
 }
 
-template <class T>
-std::string create_table_sql(const std::string& table) {
-  std::string sql = "CREATE TABLE " + table + " (";
-  struct Declare {
-    std::string& sql;
-    void add(const char* column, const char* type) {
-      sql += std::string(column) + " " + type + " NOT NULL, ";
-    }
-    void operator()(const char* c, std::int64_t) { add(c, "INTEGER"); }
-    void operator()(const char* c, double) { add(c, "REAL"); }
-    void operator()(const char* c, std::string_view) { add(c, "TEXT"); }
-  };
-  visit_sample(T{}, Declare{sql});
+std::string create_table_sql(const TopicInfo& t) {
+  std::string sql = "CREATE TABLE " + t.topic +
+                    " (step INTEGER NOT NULL, sim_time_ns INTEGER NOT NULL, vehicle_id TEXT NOT "
+                    "NULL, ";
+  for (const std::string& column : t.columns) sql += column + " REAL NOT NULL, ";
   return sql + "PRIMARY KEY (step, vehicle_id)) WITHOUT ROWID";
 }
 
@@ -69,16 +61,26 @@ bool RowInserter::insert() {
 }
 
 std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
-  return {
-      {TopicTraits<VehicleKinematics>::topic, TopicTraits<VehicleKinematics>::type_name,
-       s.vehicle.name, s.vehicle.period_ns},
-      {TopicTraits<MotorState>::topic, TopicTraits<MotorState>::type_name, s.motor.name,
-       s.motor.period_ns},
-      {TopicTraits<TerrainState>::topic, TopicTraits<TerrainState>::type_name, s.terrain.name,
-       s.terrain.period_ns},
-      {TopicTraits<VehicleState>::topic, TopicTraits<VehicleState>::type_name, s.vehicle.name,
-       s.vehicle.period_ns},
-  };
+  std::vector<TopicInfo> out;
+  for (const TopicPlan& plan : s.structure.topics()) {
+    const ComponentDecl& writer = *s.structure.find(plan.writer);
+    TopicInfo t;
+    t.topic = plan.topic;
+    t.type_name = plan.type_name.empty() ? TopicTraits<SignalSample>::type_name : plan.type_name;
+    t.writer = writer.participant.empty() ? writer.name : writer.participant;
+    t.period_ns = writer.period_ns;
+    t.columns = plan.outputs;
+    for (const std::string& column : plan.outputs)
+      t.units.push_back(writer.interface.output(column)->unit);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+std::size_t Recorder::table_of(const std::string& topic) const {
+  for (std::size_t i = 0; i < topics_.size(); ++i)
+    if (topics_[i].topic == topic) return i;
+  throw RecorderError("the recording has no table for topic " + topic);
 }
 
 Recorder::Recorder(const std::string& path, const Scenario& scenario, const std::string& mode)
@@ -100,21 +102,34 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
   exec(
       "CREATE TABLE topics (topic TEXT PRIMARY KEY NOT NULL, type_name TEXT NOT NULL, "
       "writer TEXT NOT NULL, period_ns INTEGER NOT NULL)");
-  exec(create_table_sql<VehicleKinematics>(TopicTraits<VehicleKinematics>::topic));
-  exec(create_table_sql<MotorState>(TopicTraits<MotorState>::topic));
-  exec(create_table_sql<TerrainState>(TopicTraits<TerrainState>::topic));
-  exec(create_table_sql<VehicleState>(TopicTraits<VehicleState>::topic));
-  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<VehicleKinematics>::topic,
-                                                     topic_columns<VehicleKinematics>()));
-  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<MotorState>::topic,
-                                                     topic_columns<MotorState>()));
-  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<TerrainState>::topic,
-                                                     topic_columns<TerrainState>()));
-  inserters_.push_back(std::make_unique<RowInserter>(db_, TopicTraits<VehicleState>::topic,
-                                                     topic_columns<VehicleState>()));
+  exec(
+      "CREATE TABLE columns (topic TEXT NOT NULL, name TEXT NOT NULL, unit TEXT NOT NULL, "
+      "PRIMARY KEY (topic, name))");
+  topics_ = topics_of(scenario);
+  for (const TopicInfo& t : topics_) {
+    exec(create_table_sql(t));
+    std::vector<std::string> columns{"step", "sim_time_ns", "vehicle_id"};
+    columns.insert(columns.end(), t.columns.begin(), t.columns.end());
+    inserters_.push_back(std::make_unique<RowInserter>(db_, t.topic, columns));
+  }
+  const char* const typed[] = {TopicTraits<VehicleKinematics>::topic,
+                               TopicTraits<MotorState>::topic, TopicTraits<TerrainState>::topic,
+                               TopicTraits<VehicleState>::topic};
+  for (std::size_t i = 0; i < 4; ++i) typed_[i] = table_of(typed[i]);
+  {
+    RowInserter column_row(db_, "columns", {"topic", "name", "unit"});
+    for (const TopicInfo& t : topics_) {
+      for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        column_row("topic", std::string_view(t.topic));
+        column_row("name", std::string_view(t.columns[c]));
+        column_row("unit", std::string_view(t.units[c]));
+        column_row.insert();
+      }
+    }
+  }
   {
     RowInserter topic_row(db_, "topics", {"topic", "type_name", "writer", "period_ns"});
-    for (const TopicInfo& t : topics_of(scenario)) {
+    for (const TopicInfo& t : topics_) {
       topic_row("topic", std::string_view(t.topic));
       topic_row("type_name", std::string_view(t.type_name));
       topic_row("writer", std::string_view(t.writer));
@@ -126,6 +141,8 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
   participants.push_back({{"role", "motor"}, {"name", scenario.motor.name}});
   participants.push_back({{"role", "vehicle"}, {"name", scenario.vehicle.name}});
   participants.push_back({{"role", "terrain"}, {"name", scenario.terrain.name}});
+  for (const ComponentConfig& c : scenario.components)
+    participants.push_back({{"role", c.kind}, {"name", c.name}});
   participants.push_back({{"role", "logger"}, {"name", scenario.logger.name}});
   set_metadata("schema_version", std::to_string(kRecordingSchemaVersion));
   set_metadata("tool_version", kVersion);
@@ -182,7 +199,7 @@ void Recorder::commit() {
 }
 
 void Recorder::finish(SimTimeNs final_time_ns, const std::string& outcome) {
-  for (const TopicInfo& t : topics_of(Scenario{})) {
+  for (const TopicInfo& t : topics_) {
     exec("DELETE FROM " + t.topic + " WHERE sim_time_ns > " + std::to_string(final_time_ns));
   }
   set_metadata("final_time_ns", std::to_string(final_time_ns));

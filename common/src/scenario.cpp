@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
@@ -980,6 +981,11 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
   for (const auto& item : all.node()) {
     const Value key(top.file(), item.first, all.path(), line_of(item.first));
     const std::string name = key.identifier(31);
+    // Its name starts its topics' names, which are the recording's table names.
+    if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') ||
+        name.find('-') != std::string::npos)
+      key.fail("a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
+               "got " + ticked(name));
     const std::string path = all.path() + "." + name;
     const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
     if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(concat({kPaperKinds, kind_registry().names()})) + ")");

@@ -8,8 +8,8 @@
 namespace cosim {
 
 int run_service(int argc, char** argv, const std::string& role,
-                const std::function<std::string(const Scenario&)>& name_of, const ServiceBody& body,
-                bool wants_db) {
+                const std::function<std::string(const Scenario&, const ServiceArgs&)>& name_of,
+                const ServiceBody& body, bool wants_db) {
   CLI::App app{"cosim " + role + " service (normally started by `cosim run`)"};
   ServiceArgs args;
   app.add_option("--scenario", args.scenario_path, "scenario file")->required();
@@ -23,6 +23,9 @@ int run_service(int argc, char** argv, const std::string& role,
                  "DDS-Security folder (deploy/security/make-pki.sh; default: the scenario's "
                  "security.dir)");
   if (wants_db) app.add_option("--db", args.db_path, "recording to write")->required();
+  if (role == "component")
+    app.add_option("--component", args.component, "the component of the scenario to play")
+        ->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,7 +33,7 @@ int run_service(int argc, char** argv, const std::string& role,
   }
   return run_reporting_errors([&] {
     const Scenario scenario = load_scenario(args.scenario_path);
-    const std::string name = name_of(scenario);
+    const std::string name = name_of(scenario, args);
     setup_logging(role, name, args.log_level);
     const SecurityConfig security =
         args.secure_dir.empty() ? scenario.security : SecurityConfig{args.secure_dir};

@@ -2,6 +2,7 @@
 #include "cosim/system.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <map>
 #include <set>
@@ -52,6 +53,18 @@ void check_interface(const SystemStructure& system, const ComponentDecl& c,
         fail_at(file, c.at,
                 "kind " + ticked(c.kind) + ": output " + ticked(output.name) +
                     " depends on an undeclared input " + ticked(input));
+  for (const auto& output : i.outputs) {
+    const std::string& n = output.name;
+    const bool plain = !n.empty() && (std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_') &&
+                       std::all_of(n.begin(), n.end(), [](char ch) {
+                         return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+                       });
+    if (!plain || n == "step" || n == "sim_time_ns" || n == "vehicle_id")
+      fail_at(file, c.at,
+              "kind " + ticked(c.kind) + ": output " + ticked(n) +
+                  " cannot be a column name (A-Z a-z 0-9 _, not step, sim_time_ns or "
+                  "vehicle_id)");
+  }
   std::set<std::string> carried;
   for (const TopicSpec& topic : system.topics_of(c)) {
     for (const auto& output : topic.outputs) {
@@ -308,7 +321,7 @@ const ComponentDecl* SystemStructure::find(const std::string& name) const {
 std::vector<TopicSpec> SystemStructure::topics_of(const ComponentDecl& component) const {
   if (!component.interface.topics.empty()) return component.interface.topics;
   if (component.interface.outputs.empty()) return {};
-  return {TopicSpec{component.name + "_state", names_of(component.interface.outputs)}};
+  return {TopicSpec{component.name + "_state", names_of(component.interface.outputs), ""}};
 }
 
 std::string SystemStructure::topic_of(const ComponentDecl& component,
@@ -331,7 +344,7 @@ std::vector<TopicPlan> SystemStructure::topics() const {
   std::vector<TopicPlan> plans;
   for (const ComponentDecl& c : components) {
     for (const TopicSpec& topic : topics_of(c)) {
-      TopicPlan plan{topic.name, c.name, topic.outputs, {}};
+      TopicPlan plan{topic.name, topic.type_name, c.name, topic.outputs, {}};
       std::set<std::string> readers;
       for (const auto& k : connections)
         if (k.from.component == c.name && topic_of(c, k.from.port) == topic.name)

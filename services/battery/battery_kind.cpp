@@ -9,12 +9,14 @@ namespace {
 class BatteryComponent final : public ComponentModel {
  public:
   explicit BatteryComponent(const BatteryConfig& config) : model_(config) {}
-  void step(Step, SimTimeNs, double step_s, const std::vector<double>& inputs,
-            std::vector<double>& outputs) override {
-    const BatteryOutputs o = model_.step({inputs[0]}, step_s);
+  // One topic whose outputs depend on the current: outputs() may advance the model.
+  void outputs(const StepContext& at, const std::vector<double>& inputs,
+               std::vector<double>& outputs) override {
+    const BatteryOutputs o = model_.step({inputs[0]}, at.step_s);
     outputs = {o.terminal_voltage_v, o.soc,          o.current_a,         o.open_circuit_voltage_v,
                o.rc_voltage_v,       o.empty ? 1.0 : 0.0, o.full ? 1.0 : 0.0};
   }
+  void advance(const StepContext&, const std::vector<double>&) override {}
 
  private:
   BatteryModel model_;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
+#include "cosim/component_participant.hpp"
 #include "cosim/host.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/recorder.hpp"
@@ -22,18 +25,57 @@ namespace {
 template <class T>
 class LocalTopic final : public Sink<T> {
  public:
-  explicit LocalTopic(Recorder* recorder) : recorder_(recorder) {}
+  /// `table`: the recorder's table of the topic (for types whose topic the structure names).
+  explicit LocalTopic(Recorder* recorder, std::size_t table = 0)
+      : recorder_(recorder), table_(table) {}
   void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
   void write(const T& sample) override {
     for (InputPort<T>* port : ports_) {
       port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
     }
-    if (recorder_ != nullptr) recorder_->record(sample);
+    if (recorder_ == nullptr) return;
+    if constexpr (std::is_same_v<T, SignalSample>) {
+      recorder_->record(table_, sample);
+    } else {
+      recorder_->record(sample);
+    }
   }
 
  private:
   Recorder* recorder_;
+  std::size_t table_;
   std::vector<InputPort<T>*> ports_;
+};
+
+/// The in-memory topics, where component participants subscribe their ports.
+class LocalBus final : public InputHub {
+ public:
+  LocalBus(LocalTopic<VehicleKinematics>& kinematics, LocalTopic<VehicleState>& vehicle_state,
+           LocalTopic<MotorState>& motor_state, LocalTopic<TerrainState>& terrain_state)
+      : kinematics_(kinematics),
+        vehicle_state_(vehicle_state),
+        motor_state_(motor_state),
+        terrain_state_(terrain_state) {}
+  LocalTopic<SignalSample>& signal_topic(const std::string& topic, Recorder* recorder) {
+    auto& slot = signals_[topic];
+    if (!slot) slot = std::make_unique<LocalTopic<SignalSample>>(
+                   recorder, recorder ? recorder->table_of(topic) : 0);
+    return *slot;
+  }
+  void add(InputPort<VehicleKinematics>& port) override { kinematics_.subscribe(port); }
+  void add(InputPort<VehicleState>& port) override { vehicle_state_.subscribe(port); }
+  void add(InputPort<MotorState>& port) override { motor_state_.subscribe(port); }
+  void add(InputPort<TerrainState>& port) override { terrain_state_.subscribe(port); }
+  void add(InputPort<SignalSample>& port) override {
+    signals_.at(port.topic())->subscribe(port);
+  }
+
+ private:
+  LocalTopic<VehicleKinematics>& kinematics_;
+  LocalTopic<VehicleState>& vehicle_state_;
+  LocalTopic<MotorState>& motor_state_;
+  LocalTopic<TerrainState>& terrain_state_;
+  std::map<std::string, std::unique_ptr<LocalTopic<SignalSample>>> signals_;
 };
 
 }  // namespace
@@ -62,6 +104,19 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
   StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, scenario.vehicle.period_ns));
   std::vector<SteppedParticipant*> participants{&timed.participant(), motor.get(), terrain.get()};
+  // The components of registered kinds: every topic first, then who reads what.
+  LocalBus bus(kinematics, vehicle_state, motor_state, terrain_state);
+  std::vector<std::unique_ptr<ComponentParticipant>> components;
+  for (const ComponentConfig& c : scenario.components) {
+    std::vector<Sink<SignalSample>*> sinks;
+    for (const TopicSpec& topic : scenario.structure.topics_of(*scenario.structure.find(c.name)))
+      sinks.push_back(&bus.signal_topic(topic.name, recorder.get()));
+    components.push_back(std::make_unique<ComponentParticipant>(scenario, c, sinks));
+  }
+  for (auto& c : components) {
+    c->attach_inputs(bus);
+    participants.push_back(c.get());
+  }
   std::vector<LockstepRunner> runners;
   for (SteppedParticipant* p : participants) {
     runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));

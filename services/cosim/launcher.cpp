@@ -248,6 +248,11 @@ std::vector<std::string> on_host(const Scenario& scenario, const std::string& ho
 
 void check_security_identities(const Scenario& scenario, int domain_id) {
   if (!scenario.security.enabled()) return;
+  if (!scenario.components.empty())
+    throw ScenarioError(scenario.file, "components." + scenario.components.front().name,
+                        "components of kind `" + scenario.components.front().kind +
+                            "` cannot run under DDS-Security yet (the permissions cover the "
+                            "paper's vehicle, motor and terrain)");
   std::vector<std::pair<std::string, std::string>> identities{{"orchestrator", "orchestrator"},
                                                               {"cosim-launcher", "launcher"}};
   if (scenario.logger.enabled) identities.emplace_back(scenario.logger.name, "logger");
@@ -334,6 +339,19 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     start_role("motor", scenario.motor, scenario.motor.period_ns);
     start_role("terrain", scenario.terrain, scenario.terrain.period_ns);
     start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
+    for (const ComponentConfig& c : scenario.components) {
+      if (c.implementation != Implementation::builtin) {
+        start_role(c.kind, c, c.period_ns);
+        continue;
+      }
+      const fs::path binary = service_binary("component");
+      if (!fs::exists(binary))
+        throw std::runtime_error("missing service binary " + binary.string());
+      std::vector<std::string> command{binary.string()};
+      command.insert(command.end(), common.begin(), common.end());
+      command.insert(command.end(), {"--component", c.name});
+      launch(c.kind, c.name, c.host, command);
+    }
   } catch (const std::exception& e) {
     stop_all(children, std::chrono::milliseconds(2000));
     throw;
@@ -389,15 +407,6 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 int run_scenarios(const RunOptions& options) {
   std::vector<Scenario> scenarios;
   for (const auto& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
-  for (const Scenario& scenario : scenarios) {
-    if (!scenario.components.empty()) {
-      const ComponentConfig& c = scenario.components.front();
-      throw ScenarioError(scenario.file, "components." + c.name,
-                          "kind `" + c.kind +
-                              "` is checked, but not yet run: `cosim run` runs the paper's "
-                              "vehicle, motor and terrain only");
-    }
-  }
   const int base_domain = options.domain_id >= 0 ? options.domain_id : 1 + getpid() % 200;
   const auto domain_of = [&](std::size_t i) { return (base_domain + static_cast<int>(i)) % 233; };
   // Every identity of every run is checked before the first process starts.

@@ -75,6 +75,9 @@ class LoggerService {
     add_topic<MotorState>(scenario.motor.period_ns);
     add_topic<TerrainState>(scenario.terrain.period_ns);
     add_topic<VehicleState>(scenario.vehicle.period_ns);
+    for (const TopicInfo& t : Recorder::topics_of(scenario))
+      if (t.type_name == TopicTraits<SignalSample>::type_name)
+        add_signal_topic(t.topic, t.period_ns, t.columns.size());
   }
 
   int run() {
@@ -154,10 +157,37 @@ class LoggerService {
     }
   }
 
-  /// A reader of W (step samples, or their batches) whose step samples go to `on_sample`.
+  /// Records the SignalSample topic of a component of a registered kind (per vehicle in
+  /// either layout), each sample carrying `values` numbers.
+  void add_signal_topic(const std::string& topic, SimTimeNs period_ns, std::size_t values) {
+    completeness_.emplace_back(topic, Completeness(period_ns, scenario_.vehicle_ids));
+    Completeness* done = &completeness_.back().second;
+    const std::size_t table = recorder_.table_of(topic);
+    add_reader<SignalSample>(
+        [this, done, period_ns, values, table](const SignalSample& s, const SampleOrigin& origin,
+                                               const std::string& from) {
+          if (!control_.admit(from, origin)) return;
+          std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
+          if (problem.empty() && s.values().size() != values)
+            problem = "carries " + std::to_string(s.values().size()) + " values, expected " +
+                      std::to_string(values);
+          if (problem.empty() && !recorder_.record(table, s)) problem = "duplicate step";
+          if (!problem.empty()) {
+            ++rejected_;
+            spdlog::warn("rejected sample on {} from writer {}: {}", from, origin.writer(),
+                         problem);
+            return;
+          }
+          done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
+        },
+        topic);
+  }
+
+  /// A reader of W (step samples, or their batches) on `topic` (default: W's own) whose
+  /// step samples go to `on_sample`.
   template <class W, class OnSample>
-  void add_reader(OnSample on_sample) {
-    auto reader = dds_.reader<W>(step_kind<W>);
+  void add_reader(OnSample on_sample, const std::string& topic = TopicTraits<W>::topic) {
+    auto reader = dds_.reader<W>(step_kind<W>, topic);
     DdsReader<W>* raw = reader.get();
     waitset_.attach(*reader);
     drains_.push_back([raw, on_sample] {
@@ -228,7 +258,7 @@ class LoggerService {
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "logger", [](const Scenario& s) { return s.logger.name; },
+      argc, argv, "logger", [](const Scenario& s, const ServiceArgs&) { return s.logger.name; },
       [](const Scenario& s, const ServiceArgs& args) { return LoggerService(s, args).run(); },
       /*wants_db=*/true);
 }

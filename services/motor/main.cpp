@@ -5,7 +5,7 @@
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "motor", [](const Scenario& s) { return s.motor.name; },
+      argc, argv, "motor", [](const Scenario& s, const ServiceArgs&) { return s.motor.name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "motor", s.motor.name);
         InputPort<VehicleKinematics>* kinematics = nullptr;

@@ -35,7 +35,8 @@ inline ComponentInterface motor_interface(const std::string& component, const Mo
   };
   i.topics = {{component + "_state",
                {"shaft_torque_nm", "shaft_speed_radps", "current_a", "voltage_v",
-                "torque_speed_slope_nm_per_radps"}}};
+                "torque_speed_slope_nm_per_radps"},
+               "cosim::MotorState"}};
   return i;
 }
 

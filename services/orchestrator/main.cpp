@@ -55,6 +55,8 @@ class Orchestrator {
     expected_[scenario.motor.name] = Expected("motor", true, scenario.motor.host);
     expected_[scenario.vehicle.name] = Expected("vehicle", true, scenario.vehicle.host);
     expected_[scenario.terrain.name] = Expected("terrain", true, scenario.terrain.host);
+    for (const ComponentConfig& c : scenario.components)
+      expected_[c.name] = Expected(c.kind, true, c.host);
     if (scenario.logger.enabled)
       expected_[scenario.logger.name] = Expected("logger", false, scenario.logger.host);
   }
@@ -283,8 +285,9 @@ class Orchestrator {
   std::string diagnose_hang() const {
     const auto now = Clock::now();
     // A paced run takes period / factor of wall time per step by design.
-    const SimTimeNs largest_period_ns = std::max(
-        {scenario_.motor.period_ns, scenario_.vehicle.period_ns, scenario_.terrain.period_ns});
+    SimTimeNs largest_period_ns = 0;
+    for (const ComponentDecl& c : scenario_.structure.components)
+      largest_period_ns = std::max(largest_period_ns, c.period_ns);
     const double paced_s = args_.host.realtime_factor > 0.0
                                ? to_seconds(largest_period_ns) / args_.host.realtime_factor
                                : 0.0;
@@ -371,6 +374,6 @@ class Orchestrator {
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "orchestrator", [](const Scenario&) { return std::string("orchestrator"); },
+      argc, argv, "orchestrator", [](const Scenario&, const ServiceArgs&) { return std::string("orchestrator"); },
       [](const Scenario& s, const ServiceArgs& args) { return Orchestrator(s, args).run(); });
 }

@@ -10,11 +10,13 @@ class PositionSensorComponent final : public ComponentModel {
  public:
   PositionSensorComponent(const PositionSensorConfig& config, std::size_t vehicle_index)
       : model_(config, vehicle_index) {}
-  void step(Step, SimTimeNs, double step_s, const std::vector<double>& inputs,
-            std::vector<double>& outputs) override {
-    const PositionSensorOutputs o = model_.step({inputs[0]}, step_s);
+  // One topic whose outputs depend on the position: outputs() may advance the model.
+  void outputs(const StepContext& at, const std::vector<double>& inputs,
+               std::vector<double>& outputs) override {
+    const PositionSensorOutputs o = model_.step({inputs[0]}, at.step_s);
     outputs = {o.measured_position_m, o.estimated_speed_mps};
   }
+  void advance(const StepContext&, const std::vector<double>&) override {}
 
  private:
   PositionSensorModel model_;

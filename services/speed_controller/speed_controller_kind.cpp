@@ -9,11 +9,14 @@ namespace {
 class SpeedControllerComponent final : public ComponentModel {
  public:
   explicit SpeedControllerComponent(const SpeedControllerConfig& config) : model_(config) {}
-  void step(Step, SimTimeNs time_ns, double step_s, const std::vector<double>& inputs,
-            std::vector<double>& outputs) override {
-    const SpeedControllerOutputs o = model_.step({inputs[0]}, to_seconds(time_ns), step_s);
+  // One topic whose outputs depend on the measured speed: outputs() may advance the model.
+  void outputs(const StepContext& at, const std::vector<double>& inputs,
+               std::vector<double>& outputs) override {
+    const SpeedControllerOutputs o =
+        model_.step({inputs[0]}, to_seconds(at.time_ns), at.step_s);
     outputs = {o.duty, o.target_speed_mps, o.error_mps, o.integral};
   }
+  void advance(const StepContext&, const std::vector<double>&) override {}
 
  private:
   SpeedControllerModel model_;

@@ -5,7 +5,7 @@
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "terrain", [](const Scenario& s) { return s.terrain.name; },
+      argc, argv, "terrain", [](const Scenario& s, const ServiceArgs&) { return s.terrain.name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "terrain", s.terrain.name);
         InputPort<VehicleKinematics>* kinematics = nullptr;

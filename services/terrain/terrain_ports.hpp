@@ -17,7 +17,7 @@ inline ComponentInterface terrain_interface(const std::string& component) {
       {"rolling_coefficient", "1", SignalType::real, {"position_m"},
        "mu_r of the segment under the vehicle"},
   };
-  i.topics = {{component + "_state", {"slope_rad", "rolling_coefficient"}}};
+  i.topics = {{component + "_state", {"slope_rad", "rolling_coefficient"}, "cosim::TerrainState"}};
   return i;
 }
 

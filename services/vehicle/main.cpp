@@ -6,7 +6,7 @@
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "vehicle", [](const Scenario& s) { return s.vehicle.name; },
+      argc, argv, "vehicle", [](const Scenario& s, const ServiceArgs&) { return s.vehicle.name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "vehicle", s.vehicle.name);
         Sink<VehicleKinematics>& kinematics = host.output<VehicleKinematics>();

@@ -3,6 +3,7 @@
 add_executable(cosim_integration_tests
   run_test.cpp
   baseline_test.cpp
+  components_test.cpp
   backpressure_test.cpp
   batched_test.cpp
   replay_test.cpp
@@ -33,7 +34,7 @@ if(TARGET cosim-cyclone-terrain)
     COSIM_CYCLONE_TERRAIN="$<TARGET_FILE:cosim-cyclone-terrain>")
   add_dependencies(cosim_integration_tests cosim-cyclone-terrain)
 endif()
-add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor
+add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor cosim-component
   cosim-terrain cosim-vehicle)
 gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS integration)

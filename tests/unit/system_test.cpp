@@ -59,7 +59,7 @@ ComponentDecl motor(bool dynamic) {
                       dynamic ? std::vector<std::string>{"duty"}
                               : std::vector<std::string>{"duty", "supply_voltage_v"}),
                output("voltage_v", "V", {"duty", "supply_voltage_v"})};
-  if (dynamic) i.topics = {{"motor_supply", {"supply_current_a"}}, {"motor_state", {"voltage_v"}}};
+  if (dynamic) i.topics = {{"motor_supply", {"supply_current_a"}, ""}, {"motor_state", {"voltage_v"}, ""}};
   return component("motor", "motor", i);
 }
 
@@ -217,7 +217,7 @@ TEST(SystemStructure, APeriodThatIsNotAMultipleOfTheBaseTickIsRefused) {
 
 TEST(SystemStructure, TwoComponentsWritingOneTopicAreRefused) {
   SystemStructure s = battery_and_motor(true);
-  s.components[0].interface.topics = {{"motor_state", {"terminal_voltage_v", "soc"}}};
+  s.components[0].interface.topics = {{"motor_state", {"terminal_voltage_v", "soc"}, ""}};
   EXPECT_NE(error_of(s).find("topic `motor_state` of `motor` is written by `battery` too"),
             std::string::npos)
       << error_of(s);
@@ -225,9 +225,9 @@ TEST(SystemStructure, TwoComponentsWritingOneTopicAreRefused) {
 
 TEST(SystemStructure, AKindsTopicMustCarryDeclaredOutputsAndEveryOutput) {
   SystemStructure s = battery_and_motor(true);
-  s.components[1].interface.topics = {{"motor_state", {"voltage_v"}}};
+  s.components[1].interface.topics = {{"motor_state", {"voltage_v"}, ""}};
   EXPECT_NE(error_of(s).find("output `supply_current_a` is in no topic"), std::string::npos);
-  s.components[1].interface.topics = {{"motor_state", {"voltage_v", "supply_current_a", "x"}}};
+  s.components[1].interface.topics = {{"motor_state", {"voltage_v", "supply_current_a", "x"}, ""}};
   EXPECT_NE(error_of(s).find("topic `motor_state` carries an undeclared output `x`"),
             std::string::npos);
 }

@@ -18,17 +18,31 @@
 
 namespace cosim {
 
+/// Where a model is in the run when it is called.
+struct StepContext {
+  Step step = 0;
+  SimTimeNs time_ns = 0;  ///< step x period
+  double step_s = 0.0;    ///< the period in seconds, for the model's arithmetic
+  std::size_t vehicle = 0;
+};
+
 /// One vehicle's instance of a component's model: plain C++, no DDS, no wall clock.
-/// Life cycle: made before the run, then step() once per step of the component, in order.
+/// Life cycle: made before the run; then, for each step n in order: outputs() once per
+/// topic of the component, each as soon as the inputs that topic's outputs depend on are
+/// there, then advance() with every input.
 class ComponentModel {
  public:
   virtual ~ComponentModel() = default;
-  /// Step n at `time_ns` (= n x period; `step_s` is the period in seconds). `inputs` holds
-  /// every input's value at this instant in the interface's input order (an unconnected
-  /// input its default; an input taking many connections their sum). The model writes every
-  /// output, in the interface's output order, and advances its state to step n + 1.
-  virtual void step(Step n, SimTimeNs time_ns, double step_s, const std::vector<double>& inputs,
-                    std::vector<double>& outputs) = 0;
+  /// The outputs at step n (every output, in the interface's output order) from the state
+  /// and `inputs` (the interface's input order; an unconnected input holds its default, an
+  /// input taking many connections their sum). Inputs that no output of the topic being
+  /// published depends on may still be NaN. Must not advance the state, unless the kind
+  /// has one topic whose outputs depend on every input (then it is called once per step,
+  /// with every input, right before advance()).
+  virtual void outputs(const StepContext& at, const std::vector<double>& inputs,
+                       std::vector<double>& outputs) = 0;
+  /// Advances the state from step n to n + 1 with every input of step n.
+  virtual void advance(const StepContext& at, const std::vector<double>& inputs) = 0;
 };
 
 /// A configured component: its ports and how to make its model for vehicle number i.

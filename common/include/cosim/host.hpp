@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cosim/component_participant.hpp"
 #include "cosim/dds.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/scenario.hpp"
@@ -125,21 +126,44 @@ class ParticipantHost {
     return add_output<T>(std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data)));
   }
 
-  /// Feeds `port` from a step-data reader (of batches with `network.samples: batched`);
-  /// samples that fail validation are rejected with one log line naming topic, writer and
-  /// reason.
+  /// A step-data writer of SignalSample on `topic` (a component of a registered kind),
+  /// always one sample per vehicle.
+  Sink<SignalSample>& signal_output(const std::string& topic) {
+    return add_output<SignalSample>(std::make_unique<DeferringWriter<SignalSample>>(
+        dds_.writer<SignalSample>(QosKind::step_data, topic)));
+  }
+
+  /// Feeds `port` from a step-data reader (of batches with `network.samples: batched`,
+  /// for the types that have them); samples that fail validation are rejected with one log
+  /// line naming topic, writer and reason.
   template <class T>
   void input(InputPort<T>& port) {
     auto to_port = [this, &port](const T& sample, const SampleOrigin& origin,
                                  const std::string& topic) {
       deliver(port, sample, origin, topic);
     };
-    if (scenario_.network.batched()) {
-      add_input<typename TopicTraits<T>::Batch>(TopicTraits<T>::batch_topic, to_port);
-    } else {
-      add_input<T>(port.topic(), to_port);
+    if constexpr (has_batch_v<T>) {
+      if (scenario_.network.batched()) {
+        add_input<typename TopicTraits<T>::Batch>(TopicTraits<T>::batch_topic, to_port);
+        return;
+      }
     }
+    add_input<T>(port.topic(), to_port);
   }
+
+  /// Feeds the ports a participant hands out through InputHub (cosim/component_participant.hpp).
+  class Inputs final : public InputHub {
+   public:
+    explicit Inputs(ParticipantHost& host) : host_(host) {}
+    void add(InputPort<VehicleKinematics>& port) override { host_.input(port); }
+    void add(InputPort<VehicleState>& port) override { host_.input(port); }
+    void add(InputPort<MotorState>& port) override { host_.input(port); }
+    void add(InputPort<TerrainState>& port) override { host_.input(port); }
+    void add(InputPort<SignalSample>& port) override { host_.input(port); }
+
+   private:
+    ParticipantHost& host_;
+  };
 
   /// Runs the participant to the end of the run; returns the process exit code.
   int run(SteppedParticipant& participant);

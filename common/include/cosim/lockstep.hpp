@@ -48,6 +48,9 @@ class InputPort {
   }
 
   const std::string& topic() const { return topic_; }
+  /// A check of the sample's content beyond its stamp (e.g. how many values it carries):
+  /// "" when usable, else why it is refused. None by default.
+  std::function<std::string(const T&)> check;
   SimTimeNs producer_period_ns() const { return producer_period_ns_; }
 
   /// How far ahead of the steps still needed a sample may be (a producer leads by at most
@@ -59,6 +62,10 @@ class InputPort {
   /// in the past); a step far in the future. Arrival order does not matter. A step that no
   /// consumer step needs (a faster producer's intermediate steps) is accepted and dropped.
   std::string deliver(const std::string& vehicle_id, Step step, const T& sample) {
+    if (check) {
+      std::string problem = check(sample);
+      if (!problem.empty()) return problem;
+    }
     auto it = index_.find(vehicle_id);
     if (it == index_.end()) return "unknown vehicle id '" + vehicle_id + "'";
     if (step < keep_from_) {
@@ -144,6 +151,9 @@ class SteppedParticipant {
   virtual SimTimeNs period_ns() const = 0;
   /// Phase A of step n (default: nothing, for models whose every output needs inputs).
   virtual void publish_state_outputs(Step /*n*/, SimTimeNs /*time_ns*/) {}
+  /// Between A and C: publishes the outputs of step n whose inputs are all present (those
+  /// that depend on some inputs only); true if it published any. Default: nothing.
+  virtual bool publish_ready_outputs(Step /*n*/, SimTimeNs /*time_ns*/) { return false; }
   /// Phase B: "" when every input for time_ns is present, else what is missing.
   virtual std::string missing_inputs(SimTimeNs time_ns) const = 0;
   /// Phase C of step n. `finished` asks to end the run at this step.

@@ -17,7 +17,7 @@ struct sqlite3_stmt;
 
 namespace cosim {
 
-inline constexpr int kRecordingSchemaVersion = 1;
+inline constexpr int kRecordingSchemaVersion = 2;
 
 class RecorderError : public std::runtime_error {
  public:
@@ -59,11 +59,14 @@ std::vector<std::string> topic_columns() {
   return columns;
 }
 
+/// A step topic as the recording holds it: a table of its own.
 struct TopicInfo {
   std::string topic;
   std::string type_name;
   std::string writer;  ///< participant name
   SimTimeNs period_ns = 0;
+  std::vector<std::string> columns;  ///< after step, sim_time_ns, vehicle_id: the outputs
+  std::vector<std::string> units;    ///< one per column
 };
 
 class Recorder {
@@ -78,12 +81,20 @@ class Recorder {
   /// Returns false for a duplicate (step, vehicle) of that topic.
   template <class T>
   bool record(const T& sample) {
-    RowInserter& inserter = *inserters_[index_of<T>()];
+    return record(typed_[index_of<T>()], sample);
+  }
+  /// The same into table number `table` (table_of), for a type whose topic the structure
+  /// names (SignalSample).
+  template <class T>
+  bool record(std::size_t table, const T& sample) {
+    RowInserter& inserter = *inserters_[table];
     visit_sample(sample, inserter);
     const bool inserted = inserter.insert();
     note_pending(static_cast<SimTimeNs>(sample.sim_time_ns()));
     return inserted;
   }
+  /// The table of `topic` (throws RecorderError for a topic the run does not have).
+  std::size_t table_of(const std::string& topic) const;
 
   void commit();
   /// Ends the recording at `final_time_ns`: drops samples computed past the end of the
@@ -93,6 +104,7 @@ class Recorder {
   SimTimeNs committed_time_ns() const { return committed_time_ns_; }
   void set_metadata(const std::string& key, const std::string& value);
 
+  /// Every step topic of the scenario's structure, with its columns and their units.
   static std::vector<TopicInfo> topics_of(const Scenario& scenario);
 
  private:
@@ -102,7 +114,9 @@ class Recorder {
   void exec(const std::string& sql);
 
   sqlite3* db_ = nullptr;
-  std::vector<std::unique_ptr<RowInserter>> inserters_;
+  std::vector<TopicInfo> topics_;
+  std::vector<std::unique_ptr<RowInserter>> inserters_;  ///< one per topic, as topics_
+  std::size_t typed_[4] = {};  ///< the tables of the paper's types, by index_of
   SimTimeNs commit_interval_ns_;
   SimTimeNs pending_since_ns_ = -1;
   SimTimeNs pending_latest_ns_ = -1;

@@ -16,18 +16,20 @@ struct ServiceArgs {
   std::string log_level = "info";
   std::string db_path;     ///< logger only
   std::string secure_dir;  ///< `--secure DIR`: DDS-Security, overriding the scenario's
+  std::string component;   ///< `--component NAME`: which component (cosim-component only)
 };
 
 using ServiceBody = std::function<int(const Scenario&, const ServiceArgs&)>;
 
 /// Parses `--scenario FILE --domain N --run-id ID [--log-level L] [--realtime-factor F]
-/// [--secure DIR]` (and `--db FILE` when `wants_db`), loads the scenario, sets up logging as
+/// [--secure DIR]` (and `--db FILE` when `wants_db`, `--component NAME` for the role
+/// "component"), loads the scenario, sets up logging as
 /// `role` named by `name_of(scenario)`, checks the participant's DDS-Security identity
 /// (that name) and makes the process's participants use it when `--secure` or the
 /// scenario's `security.dir` asks for it, and runs `body`. Returns the process exit code.
 int run_service(int argc, char** argv, const std::string& role,
-                const std::function<std::string(const Scenario&)>& name_of, const ServiceBody& body,
-                bool wants_db = false);
+                const std::function<std::string(const Scenario&, const ServiceArgs&)>& name_of,
+                const ServiceBody& body, bool wants_db = false);
 
 /// Runs `body`; a bad scenario or argument becomes one line on stderr and exit code 2,
 /// any other error one log line and exit code 1.

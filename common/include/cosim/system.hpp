@@ -79,6 +79,9 @@ inline InputSpec input_port(std::string name, std::string unit, std::string desc
 struct TopicSpec {
   std::string name;
   std::vector<std::string> outputs;
+  /// The IDL type it travels as; "" for cosim::SignalSample (the outputs as numbers, in
+  /// this order).
+  std::string type_name;
 };
 
 /// The ports of one component.
@@ -123,6 +126,7 @@ struct ComponentDecl {
 /// A topic of the system: who writes it, what it carries, who reads it.
 struct TopicPlan {
   std::string topic;
+  std::string type_name;             ///< as TopicSpec::type_name
   std::string writer;                ///< component name
   std::vector<std::string> outputs;  ///< port names, in the kind's order
   std::vector<std::string> readers;  ///< components with an input connected to it, sorted

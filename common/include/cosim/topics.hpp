@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "control.h"
 #include "motor_state.h"
+#include "signals.h"
 #include "terrain_state.h"
 #include "vehicle_state.h"
 
@@ -82,6 +84,28 @@ struct TopicTraits<VehicleState> {
     v("inertia_force_n", s.inertia_force_n());
   }
 };
+
+/// The samples of a component whose kind has no IDL type: its outputs as numbers, in the
+/// order of its topic's outputs. Its topic is named by the structure (`<component>_state`),
+/// and it always travels one sample per vehicle (never batched).
+template <>
+struct TopicTraits<SignalSample> {
+  static constexpr const char* topic = "";  ///< none of its own: each component names one
+  static constexpr const char* type_name = "cosim::SignalSample";
+  template <class Sample, class Visitor>
+  static void fields(Sample& s, Visitor&& v) {
+    for (auto& value : s.values()) v("value", value);
+  }
+};
+
+/// At most this many values travel in one SignalSample (the IDL's sequence bound).
+inline constexpr std::size_t kMaxSignalValues = 64;
+
+/// Whether T has a batch type (`network.samples: batched`).
+template <class T, class = void>
+inline constexpr bool has_batch_v = false;
+template <class T>
+inline constexpr bool has_batch_v<T, std::void_t<typename TopicTraits<T>::Batch>> = true;
 
 /// At most this many samples travel in one batch (the IDL's sequence bound).
 inline constexpr std::size_t kBatchItems = 256;

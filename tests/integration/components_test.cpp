@@ -1,0 +1,139 @@
+// Components of registered kinds (battery, speed_controller, position_sensor) beside the
+// paper's system, each its own process: distributed equals in-process bit for bit, their
+// tables hold one column per port with the units in the recording, and what they compute
+// follows from what they read.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+constexpr const char* kObserved = "configs/examples/observed_flat.yaml";
+const std::vector<std::string> kAddedTables{"camera_state", "cruise_state", "pack_state"};
+
+/// Rows of `sql` on `db` as doubles (every column read as a number).
+std::vector<std::vector<double>> query_rows(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::vector<std::vector<double>> rows;
+  while (s != nullptr && sqlite3_step(s) == SQLITE_ROW) {
+    std::vector<double> row;
+    for (int c = 0; c < sqlite3_column_count(s); ++c) row.push_back(sqlite3_column_double(s, c));
+    rows.push_back(std::move(row));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return rows;
+}
+
+const std::string& in_process_run() {
+  static const std::string dir = [] {
+    const std::string out = fresh_dir("components-in-process");
+    const ProcessResult r =
+        run_cosim({"run", source_path(kObserved), "--out", out, "--mode", "in-process"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return dir;
+}
+
+TEST(Components, ADistributedRunWithAddedComponentsIsBitIdenticalToInProcess) {
+  const std::string distributed = fresh_dir("components-distributed");
+  const ProcessResult r =
+      run_cosim({"run", source_path(kObserved), "--out", distributed, "--domain", "190"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string db = distributed + "/run.db";
+  const std::string reference = in_process_run() + "/run.db";
+  expect_tables_identical(db, reference, 50);
+  for (const std::string& table : kAddedTables) {
+    const auto rows = table_bits(db, table);
+    EXPECT_GT(rows.size(), 50u) << table;
+    EXPECT_EQ(rows, table_bits(reference, table)) << table;
+  }
+}
+
+TEST(Components, ObserversLeaveThePapersTablesAsTheyAre) {
+  const std::string plain = fresh_dir("components-plain");
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", plain, "--mode",
+                       "in-process"})
+                .exit_code,
+            0);
+  expect_tables_identical(in_process_run() + "/run.db", plain + "/run.db", 50);
+}
+
+TEST(Components, TheCameraSamplesThePositionEvery50MsWithinItsNoise) {
+  const std::string db = in_process_run() + "/run.db";
+  // camera step k at t = k x 50 ms reads the vehicle's step floor(k / 4) (200 ms, held).
+  const auto rows = query_rows(
+      db,
+      "SELECT c.step, c.measured_position_m, k.position_m FROM camera_state c JOIN "
+      "vehicle_kinematics k ON k.step = c.step / 4 AND k.vehicle_id = c.vehicle_id ORDER BY "
+      "c.step");
+  ASSERT_GT(rows.size(), 200u);
+  double largest_error_m = 0.0;
+  for (const auto& row : rows) {
+    largest_error_m = std::max(largest_error_m, std::abs(row[1] - row[2]));
+    // Quantised to 1 mm.
+    EXPECT_NEAR(row[1] * 1000.0, std::round(row[1] * 1000.0), 1e-6) << "step " << row[0];
+  }
+  EXPECT_LT(largest_error_m, 5 * 0.002 + 0.0005);  // 5 sigma plus half a pixel
+  EXPECT_GT(largest_error_m, 0.0);                 // there is noise
+}
+
+TEST(Components, ThePacksChargeFallsByTheRecordedCurrentTimesTheStep) {
+  const std::string db = in_process_run() + "/run.db";
+  const auto rows =
+      query_rows(db, "SELECT step, soc, current_a, terminal_voltage_v FROM pack_state ORDER BY step");
+  ASSERT_GT(rows.size(), 50u);
+  constexpr double kStepS = 0.2;
+  constexpr double kCapacityAh = 2.0;
+  double expected_soc = 0.9;
+  double drawn_as = 0.0;
+  for (const auto& row : rows) {
+    EXPECT_NEAR(row[1], expected_soc, 1e-9 * expected_soc) << "step " << row[0];
+    drawn_as += row[2] * kStepS;
+    expected_soc -= row[2] * kStepS / (3600.0 * kCapacityAh);
+  }
+  EXPECT_GT(drawn_as, 1.0);  // the motor drew current: there was something to integrate
+  // The pack's current is the motor's, step for step.
+  const auto pairs = query_rows(
+      db, "SELECT p.current_a, m.current_a FROM pack_state p JOIN motor_state m USING (step)");
+  ASSERT_EQ(pairs.size(), rows.size());
+  for (const auto& p : pairs) EXPECT_EQ(p[0], p[1]);
+}
+
+TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
+  const std::string db = in_process_run() + "/run.db";
+  EXPECT_EQ(query_integer(db, "SELECT COUNT(*) FROM columns WHERE topic = 'pack_state'", -1), 7);
+  const auto units = query_rows(
+      db, "SELECT unit = 'V', unit = 'A' FROM columns WHERE topic = 'pack_state' AND name IN "
+          "('terminal_voltage_v') UNION ALL SELECT unit = 'V', unit = 'A' FROM columns WHERE "
+          "topic = 'pack_state' AND name = 'current_a'");
+  ASSERT_EQ(units.size(), 2u);
+  EXPECT_EQ(units[0][0], 1.0);  // terminal_voltage_v in V
+  EXPECT_EQ(units[1][1], 1.0);  // current_a in A
+  EXPECT_EQ(query_integer(db,
+                          "SELECT COUNT(*) FROM topics WHERE topic = 'camera_state' AND "
+                          "type_name = 'cosim::SignalSample' AND writer = 'camera' AND "
+                          "period_ns = 50000000",
+                          -1),
+            1);
+  // The paper's tables keep their IDL types.
+  EXPECT_EQ(query_integer(db,
+                          "SELECT COUNT(*) FROM topics WHERE topic = 'motor_state' AND type_name "
+                          "= 'cosim::MotorState'",
+                          -1),
+            1);
+}
+
+}  // namespace
+}  // namespace cosim::testing
