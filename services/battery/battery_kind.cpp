@@ -1,6 +1,8 @@
 // The battery kind: its ports, its parameters, its model behind them.
 #include "battery/battery_kind.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "battery/battery_model.hpp"
 
 namespace cosim {
@@ -61,9 +63,16 @@ ComponentKind battery_kind() {
       const auto colon = why.find(": ");
       p.fail(why.substr(0, colon), why.substr(colon + 2));
     }
-    return ComponentSetup{battery_ports(), [c](std::size_t) {
-                            return std::make_unique<BatteryComponent>(c);
-                          }};
+    const nlohmann::json resolved{{"ocv_soc", c.ocv_soc},
+                                  {"ocv_voltage_v", c.ocv_voltage_v},
+                                  {"capacity_ah", c.capacity_ah},
+                                  {"series_resistance_ohm", c.series_resistance_ohm},
+                                  {"rc_resistance_ohm", c.rc_resistance_ohm},
+                                  {"rc_capacitance_f", c.rc_capacitance_f},
+                                  {"initial_soc", c.initial_soc}};
+    return ComponentSetup{
+        battery_ports(), [c](std::size_t) { return std::make_unique<BatteryComponent>(c); },
+        resolved.dump()};
   };
   return kind;
 }

@@ -306,7 +306,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   for (const auto& id : scenario.vehicle_ids) vehicles += (vehicles.empty() ? "" : ",") + id;
   // Starts a stepped role as the scenario says: our service, a command line, or nobody.
   auto start_role = [&](const std::string& role, const ParticipantConfig& config,
-                        SimTimeNs period_ns) {
+                        SimTimeNs period_ns, const std::string& params_json = "{}") {
     if (config.implementation == Implementation::external) {
       spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}",
                    config.name, role, domain_id, run_id);
@@ -328,6 +328,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                     {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
                     {"vehicles", vehicles},
                     {"security_dir", scenario.security.dir},
+                    {"params_json", shell_quoted(params_json)},
                     {"bindir", service_binary(role).parent_path().string()}},
                    scenario.file);
     launch(role, config.name, config.host, words);
@@ -341,7 +342,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
     for (const ComponentConfig& c : scenario.components) {
       if (c.implementation != Implementation::builtin) {
-        start_role(c.kind, c, c.period_ns);
+        start_role(c.kind, c, c.period_ns, c.setup->parameters_json);
         continue;
       }
       const fs::path binary = service_binary("component");

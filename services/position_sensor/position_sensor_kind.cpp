@@ -1,6 +1,8 @@
 // The position_sensor kind: its ports, its parameters, its model behind them.
 #include "position_sensor/position_sensor_kind.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "position_sensor/position_sensor_model.hpp"
 
 namespace cosim {
@@ -56,9 +58,16 @@ ComponentKind position_sensor_kind() {
       const auto colon = why.find(": ");
       p.fail(why.substr(0, colon), why.substr(colon + 2));
     }
-    return ComponentSetup{position_sensor_ports(), [c](std::size_t vehicle) {
+    const nlohmann::json resolved{{"noise_std_m", c.noise_std_m},
+                                  {"resolution_m", c.resolution_m},
+                                  {"speed_filter_time_constant_s", c.speed_filter_time_constant_s},
+                                  {"initial_speed_mps", c.initial_speed_mps},
+                                  {"seed", c.seed}};
+    return ComponentSetup{position_sensor_ports(),
+                          [c](std::size_t vehicle) {
                             return std::make_unique<PositionSensorComponent>(c, vehicle);
-                          }};
+                          },
+                          resolved.dump()};
   };
   return kind;
 }

@@ -1,6 +1,8 @@
 // The speed_controller kind: its ports, its parameters, its model behind them.
 #include "speed_controller/speed_controller_kind.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "speed_controller/speed_controller_model.hpp"
 
 namespace cosim {
@@ -62,9 +64,20 @@ ComponentKind speed_controller_kind() {
       const auto colon = why.find(": ");
       p.fail(why.substr(0, colon), why.substr(colon + 2));
     }
-    return ComponentSetup{speed_controller_ports(), [c](std::size_t) {
-                            return std::make_unique<SpeedControllerComponent>(c);
-                          }};
+    const nlohmann::json resolved{
+        {"proportional_gain", c.proportional_gain},
+        {"integral_gain", c.integral_gain},
+        {"duty_min", c.duty_min},
+        {"duty_max", c.duty_max},
+        {"feedforward_duty", c.feedforward_duty},
+        {"profile_time_s", c.profile_time_s},
+        {"profile_speed_mps", c.profile_speed_mps},
+        {"profile_interpolation",
+         c.profile_interpolation == ProfileInterpolation::hold ? "hold" : "linear"},
+        {"initial_integral", c.initial_integral}};
+    return ComponentSetup{speed_controller_ports(),
+                          [c](std::size_t) { return std::make_unique<SpeedControllerComponent>(c); },
+                          resolved.dump()};
   };
   return kind;
 }

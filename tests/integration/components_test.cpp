@@ -7,6 +7,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +18,8 @@
 
 namespace cosim::testing {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr const char* kObserved = "configs/examples/observed_flat.yaml";
 const std::vector<std::string> kAddedTables{"camera_state", "cruise_state", "pack_state"};
@@ -133,6 +139,48 @@ TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
                           "= 'cosim::MotorState'",
                           -1),
             1);
+}
+
+}  // namespace
+}  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {
+  const std::string dir = fresh_dir("components-exec");
+  // The program the launcher starts: it keeps its parameters, then becomes cosim-component.
+  const std::string wrapper = dir + "/wrap.sh";
+  std::ofstream(wrapper) << "#!/bin/sh\nprintf '%s' \"$1\" > \"$(dirname \"$0\")/params.json\"\n"
+                            "shift\nexec \"$@\"\n";
+  fs::permissions(wrapper, fs::perms::owner_all);
+  std::ifstream in(source_path(kObserved));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  const std::string kind = "    kind: position_sensor\n";
+  const auto at = scenario.find(kind);
+  ASSERT_NE(at, std::string::npos);
+  scenario.insert(at + kind.size(),
+                  "    exec: \"./wrap.sh {params_json} {bindir}/cosim-component --scenario "
+                  "{scenario} --domain {domain} --run-id {run_id} --component {name}\"\n");
+  const std::string path = dir + "/exec.yaml";
+  std::ofstream(path) << scenario;
+
+  const ProcessResult r = run_cosim({"run", path, "--out", dir + "/out", "--domain", "191"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string reference = in_process_run() + "/run.db";
+  const auto rows = table_bits(dir + "/out/run.db", "camera_state");
+  ASSERT_GT(rows.size(), 200u);
+  EXPECT_EQ(rows, table_bits(reference, "camera_state"));
+
+  std::ifstream params_file(dir + "/params.json");
+  ASSERT_TRUE(params_file.good());
+  const nlohmann::json params = nlohmann::json::parse(params_file);
+  EXPECT_EQ(params.at("noise_std_m").get<double>(), 0.002);
+  EXPECT_EQ(params.at("resolution_m").get<double>(), 0.001);
+  EXPECT_EQ(params.at("seed").get<unsigned long long>(), 7u);
+  EXPECT_EQ(params.at("initial_speed_mps").get<double>(), 0.0);  // a default, resolved
 }
 
 }  // namespace

@@ -49,6 +49,9 @@ class ComponentModel {
 struct ComponentSetup {
   ComponentInterface interface;
   std::function<std::unique_ptr<ComponentModel>(std::size_t vehicle_index)> make_model;
+  /// Every parameter as the model uses it, defaults included, as a JSON object: what an
+  /// external program playing the component is given (`exec:` placeholder {params_json}).
+  std::string parameters_json;
 };
 
 struct ComponentKind {
