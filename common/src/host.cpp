@@ -37,8 +37,10 @@ std::vector<TopicLink> topology(const Scenario& s) {
   const bool batched = s.network.batched();
   std::vector<TopicLink> links;
   for (const TopicPlan& plan : s.structure.topics()) {
-    TopicLink link{batched ? batch_topic_name(plan.topic) : plan.topic, participant(plan.writer),
-                   {}};
+    // Only the paper's IDL types have batches; SignalSample travels per vehicle.
+    const bool in_batches = batched && !plan.type_name.empty();
+    TopicLink link{in_batches ? batch_topic_name(plan.topic) : plan.topic,
+                   participant(plan.writer), {}};
     for (const std::string& reader : plan.readers) link.readers.push_back(participant(reader));
     if (s.logger.enabled) link.readers.push_back(s.logger.name);
     links.push_back(std::move(link));
@@ -349,7 +351,13 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   // names who is blocking; this is the fallback when it cannot.
   const auto step_timeout =
       2 * std::chrono::nanoseconds(scenario_.step_timeout_ns) + std::chrono::seconds(1);
-  while (!control_.stop_requested() && !control_.aborted() && !interrupt_requested()) {
+  // STOP names the run's final instant; a participant that is behind it (one that nobody
+  // waits for, such as an observer of the vehicle) first completes its steps up to it.
+  const auto caught_up = [&] {
+    return runner.done() || runner.time_of(runner.next_step()) > control_.final_time_ns();
+  };
+  while (!(control_.stop_requested() && caught_up()) && !control_.aborted() &&
+         !interrupt_requested()) {
     write_pending();  // waits for room, which the receive threads must never do
     // Every reader, not only those whose callback said so: should Fast DDS ever fold a data
     // callback into another, what arrived is still taken within a slice.
