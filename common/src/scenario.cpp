@@ -359,6 +359,8 @@ const std::vector<std::string> kSegmentKeys{"start_m", "slope_deg", "slope_rad",
 const std::vector<std::string> kLoggerKeys =
     concat({kIdentityKeys, {"enabled", "commit_interval_s"}});
 const std::vector<std::string> kDriveKeys{"power_on_s", "cutoff_s", "supply_voltage_v"};
+const std::vector<std::string> kVehicleEntryKeys{"id", "mass_kg", "initial_position_m",
+                                                 "initial_velocity_mps", "drive"};
 const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest"};
 const std::vector<std::string> kAnalysisKeys{"cruise_speed_fraction"};
 const std::vector<std::string> kTimeoutKeys{"step_s", "join_s", "liveliness_s"};
@@ -632,15 +634,53 @@ LoggerConfig read_logger(const Section& s, std::vector<Participant>& participant
   return l;
 }
 
-std::vector<std::string> read_vehicle_ids(const Section& top) {
+/// `vehicles:`: ids, each alone or as a map {id, mass_kg, initial_position_m,
+/// initial_velocity_mps, drive: {power_on_s, cutoff_s, supply_voltage_v}}.
+std::vector<std::string> read_vehicle_ids(const Section& top,
+                                          std::vector<VehicleOverride>& overrides) {
   std::vector<std::string> ids;
+  bool any_override = false;
   for (const Value& item : top.items("vehicles")) {
-    const std::string id = item.identifier(31);
+    VehicleOverride o;
+    std::string id;
+    if (item.node().IsMap()) {
+      const Section v(item, kVehicleEntryKeys);
+      if (!v.has("id")) v.fail("id", "missing (the vehicle's id)");
+      id = v.get("id").identifier(31);
+      if (v.has("mass_kg")) o.mass_kg = v.get("mass_kg").number(kPositive);
+      if (v.has("initial_position_m"))
+        o.initial_position_m = v.get("initial_position_m").number(kAnyFinite);
+      if (v.has("initial_velocity_mps"))
+        o.initial_velocity_mps = v.get("initial_velocity_mps").number(kNonNegative);
+      const Section d = v.child("drive", kDriveKeys);
+      if (d.has("power_on_s")) o.power_on_ns = d.get("power_on_s").nanoseconds(1e9, kNonNegative);
+      if (d.has("cutoff_s")) o.cutoff_ns = d.get("cutoff_s").nanoseconds(1e9, kNonNegative);
+      if (d.has("supply_voltage_v"))
+        o.supply_voltage_v = d.get("supply_voltage_v").number(kPositive);
+      any_override = true;
+    } else {
+      id = item.identifier(31);
+    }
     if (std::find(ids.begin(), ids.end(), id) != ids.end())
       item.fail("duplicate vehicle id " + ticked(id));
     ids.push_back(id);
+    overrides.push_back(o);
   }
+  if (!any_override) overrides.clear();
   return ids;
+}
+
+/// Each vehicle's own drive schedule is a schedule: its cut-off not before its power-on.
+void check_vehicle_drives(const Scenario& sc, const Section& top) {
+  for (std::size_t i = 0; i < sc.vehicle_overrides.size(); ++i) {
+    const DriveSchedule d = sc.drive_of(i);
+    if (d.cutoff_ns < d.power_on_ns)
+      cosim::fail(top.file(), "vehicles[" + std::to_string(i) + "].drive",
+                  "cutoff_s (" + show(to_seconds(d.cutoff_ns)) +
+                      " s) must not be before power_on_s (" + show(to_seconds(d.power_on_ns)) +
+                      " s) for vehicle " + ticked(sc.vehicle_ids[i]),
+                  top.get("vehicles").line());
+  }
 }
 
 std::string read_name(const Section& top) {
@@ -922,8 +962,11 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
       std::string allowed;
       for (const Wire& wire : kPaperWiring)
         if (k.to.text() == wire.to) allowed = wire.from;
+      const std::string what =
+          allowed.empty() ? " cannot be connected in this version (it keeps its default)"
+                          : " is read only from " + ticked(allowed);
       cosim::fail(file, k.to.at.key,
-                  ticked(k.to.text()) + " is read only from " + ticked(allowed) +
+                  ticked(k.to.text()) + what +
                       " (the paper's vehicle, motor and terrain are wired as in the paper; "
                       "inputs of the other kinds take any output)",
                   k.to.at.line);
@@ -1065,7 +1108,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   Scenario sc;
   sc.name = read_name(top);
   sc.description = top.text("description", sc.description);
-  if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top);
+  if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top, sc.vehicle_overrides);
   sc.drivetrain = read_drivetrain(top.child("drivetrain", kDrivetrainKeys));
   sc.drive = read_drive(top.child("drive", kDriveKeys));
   const Section network = top.child("network", kNetworkKeys);
@@ -1103,6 +1146,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section logger = top.child("logger", kLoggerKeys);
   sc.logger = read_logger(logger, participants);
   sc.logger.host = read_host(logger, sc.hosts, sc.logger.implementation);
+  check_vehicle_drives(sc, top);
   const SimTimeNs largest_period_ns = check_periods(file, participants);
   check_names(file, participants);
   if (components_form) {
@@ -1276,6 +1320,13 @@ std::string Parameters::choice(const std::string& key, const std::string& fallba
 
 void Parameters::fail(const std::string& key, const std::string& problem) const {
   impl_->section.fail(key, problem);
+}
+
+void Parameters::check(const std::string& problem) const {
+  if (problem.empty()) return;
+  const auto colon = problem.find(": ");
+  if (colon == std::string::npos) fail("", problem);
+  fail(problem.substr(0, colon), problem.substr(colon + 2));
 }
 
 std::string Parameters::path(const std::string& key) const { return impl_->section.path(key); }

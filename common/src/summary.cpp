@@ -78,9 +78,9 @@ double position_at(const std::vector<Row>& rows, SimTimeNs time_ns) {
 }
 
 VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& scenario,
-                                 std::pair<double, double> floor_at_cutoff) {
+                                 std::size_t vehicle, std::pair<double, double> floor_at_cutoff) {
   VehicleSummary out;
-  const SimTimeNs cutoff = scenario.drive.cutoff_ns;
+  const SimTimeNs cutoff = scenario.drive_of(vehicle).cutoff_ns;
   out.power_off_time_s = to_seconds(cutoff);
   const double start_m = rows.front().position_m;
   const Row* last_powered = &rows.front();
@@ -148,13 +148,14 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
   summary.scenario = scenario.name;
   SimTimeNs final_time_ns = 0;
   long long steps = 0;
-  for (const std::string& id : scenario.vehicle_ids) {
+  for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
+    const std::string& id = scenario.vehicle_ids[i];
     const std::vector<Row> rows = vehicle_rows(db, id);
     if (rows.empty()) throw std::runtime_error(db_path + ": vehicle_state: no rows for " + id);
     steps = std::max(steps, static_cast<long long>(rows.size()));
     final_time_ns = std::max(final_time_ns, rows.back().time_ns);
     summary.vehicles[id] =
-        summarize_vehicle(rows, scenario, floor_at(db, id, scenario.drive.cutoff_ns));
+        summarize_vehicle(rows, scenario, i, floor_at(db, id, scenario.drive_of(i).cutoff_ns));
   }
   summary.steps = steps;
   summary.sim_time_s = to_seconds(final_time_ns);

@@ -10,6 +10,9 @@
 namespace cosim {
 namespace {
 
+/// The bound of SignalSample.values (idl/signals.idl).
+constexpr std::size_t kMaxTopicValues = 64;
+
 std::string ticked(const std::string& text) { return "`" + text + "`"; }
 
 std::string join(const std::vector<std::string>& words, const std::string& separator = ", ") {
@@ -67,6 +70,11 @@ void check_interface(const SystemStructure& system, const ComponentDecl& c,
   }
   std::set<std::string> carried;
   for (const TopicSpec& topic : system.topics_of(c)) {
+    if (topic.type_name.empty() && topic.outputs.size() > kMaxTopicValues)
+      fail_at(file, c.at,
+              "kind " + ticked(c.kind) + ": topic " + ticked(topic.name) + " carries " +
+                  std::to_string(topic.outputs.size()) + " outputs, more than a SignalSample's " +
+                  std::to_string(kMaxTopicValues));
     for (const auto& output : topic.outputs) {
       if (i.output(output) == nullptr)
         fail_at(file, c.at,
@@ -248,9 +256,9 @@ class LoopFinder {
     }
     fail_at(file_, last->to.at,
             "algebraic loop through " + join(components) + ": " + join(chain, ", ") +
-                " (each needs the other within the same step; break the loop with an output "
-                "that depends on state alone, e.g. a dynamic model instead of a quasi-static "
-                "one)");
+                " (each needs the other within the same step: a topic is published once the "
+                "inputs its outputs depend on are there; break the loop with outputs that depend "
+                "on state alone, in a topic that waits for no input of the loop)");
   }
 
   const SystemStructure& system_;

@@ -59,10 +59,7 @@ ComponentKind battery_kind() {
     c.rc_resistance_ohm = p.number("rc_resistance_ohm", 0.0, NumberRange::non_negative());
     c.rc_capacitance_f = p.number("rc_capacitance_f", 0.0, NumberRange::non_negative());
     c.initial_soc = p.number("initial_soc", c.initial_soc);
-    if (const std::string why = c.validate(); !why.empty()) {
-      const auto colon = why.find(": ");
-      p.fail(why.substr(0, colon), why.substr(colon + 2));
-    }
+    p.check(c.validate());
     const nlohmann::json resolved{{"ocv_soc", c.ocv_soc},
                                   {"ocv_voltage_v", c.ocv_voltage_v},
                                   {"capacity_ah", c.capacity_ah},

@@ -233,9 +233,17 @@ ordered_json sample_json(const RunControl& c) {
 
 /// Prints samples of T (each item of a batch) from `topic` until `count` are printed or
 /// `seconds` have passed.
-template <class T>
+/// sample_json of whatever echo_samples takes (a sample, or each item of a batch).
+struct SampleJson {
+  template <class S>
+  ordered_json operator()(const S& s) const {
+    return sample_json(s);
+  }
+};
+
+template <class T, class Json = SampleJson>
 int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, long long count,
-                 double seconds) {
+                 double seconds, Json to_json = {}) {
   auto reader = dds.reader<T>(kind, topic);
   WaitSet waitset;
   waitset.attach(*reader);
@@ -246,11 +254,26 @@ int echo_samples(DdsParticipant& dds, QosKind kind, const std::string& topic, lo
     waitset.wait(deadline.slice());
     reader->take_items([&](const auto& sample, const SampleOrigin&) {
       if (enough()) return;
-      std::cout << sample_json(sample).dump() << "\n" << std::flush;
+      std::cout << to_json(sample).dump() << "\n" << std::flush;
       ++printed;
     });
   }
   return kExitOk;
+}
+
+/// A component's SignalSample as one JSON object: the header, then each value under its
+/// output's name (the recording's columns).
+ordered_json signal_json(const SignalSample& s, const std::vector<std::string>& names) {
+  ordered_json j = ordered_json::object();
+  j["step"] = static_cast<std::int64_t>(s.step());
+  j["sim_time_ns"] = static_cast<std::int64_t>(s.sim_time_ns());
+  j["vehicle_id"] = s.vehicle_id().to_string();
+  if (s.values().size() != names.size()) {
+    j["values"] = s.values();  // not what the scenario says this topic carries
+    return j;
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) j[names[i]] = s.values()[i];
+  return j;
 }
 
 /// Echoes a step topic of T, or its batched topic (`<topic>_batch`), item by item.
@@ -335,17 +358,35 @@ int list_participants(int domain, double seconds, const std::string& run_id,
 }
 
 int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network) {
+               const NetworkConfig& network, const Scenario* scenario) {
   return guarded([&] {
+    // A component of a registered kind: its topic and its outputs' names from the scenario.
+    std::vector<std::string> signal_names;
+    bool is_signal = false;
+    if (scenario != nullptr) {
+      for (const TopicPlan& plan : scenario->structure.topics()) {
+        if (plan.topic == topic && plan.type_name.empty()) {
+          is_signal = true;
+          signal_names = plan.outputs;
+        }
+      }
+    }
     const auto& known = echo_topics();
-    if (std::find(known.begin(), known.end(), topic) == known.end()) {
-      throw std::invalid_argument("echo: unknown topic '" + topic +
-                                  "' (known: " + join(known, ", ") + ")");
+    if (!is_signal && std::find(known.begin(), known.end(), topic) == known.end()) {
+      throw std::invalid_argument(
+          "echo: unknown topic '" + topic + "' (known: " + join(known, ", ") +
+          (scenario == nullptr ? "; a component's NAME_state with --scenario FILE)"
+                               : "; and the components' topics of " + scenario->file + ")"));
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     check_seconds("echo", seconds);
     DdsParticipant dds(domain, "cosim-echo", network);
     const DiscoveryNudge nudge(domain, "cosim-echo/nudge", network);  // see discovery.hpp
+    if (is_signal) {
+      return echo_samples<SignalSample>(
+          dds, QosKind::step_data, topic, count, seconds,
+          [&](const SignalSample& s) { return signal_json(s, signal_names); });
+    }
     return echo_known_topic(topic, dds, count, seconds);
   });
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cosim/network.hpp"
+#include "cosim/scenario.hpp"
 
 namespace cosim {
 
@@ -28,8 +29,10 @@ int list_participants(int domain, double seconds, const std::string& run_id,
 
 /// Prints each sample of `topic` in `domain` as one JSON line as it arrives (step topics:
 /// the recording's columns in IDL order), until `count` samples (0: no limit) or `seconds`
-/// have passed. An unknown topic is one line naming the known ones and exit code 2.
+/// have passed. With `scenario`, the topics of its components of registered kinds too,
+/// each value under its output's name. An unknown topic is one line naming the known ones
+/// and exit code 2.
 int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network = {});
+               const NetworkConfig& network = {}, const Scenario* scenario = nullptr);
 
 }  // namespace cosim

@@ -120,6 +120,9 @@ int main(int argc, char** argv) {
       ->required();
   echo_cmd->add_option("--domain", live_domain, "DDS domain id (default 0)")
       ->check(CLI::Range(0, 232));
+  std::string echo_scenario;
+  echo_cmd->add_option("--scenario", echo_scenario,
+                       "the run's scenario: its components' topics (NAME_state) by port name");
   echo_cmd->add_option("--count", echo_count, "stop after this many samples (default 0: no limit)")
       ->check(CLI::NonNegativeNumber);
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
@@ -175,8 +178,11 @@ int main(int argc, char** argv) {
     if (*topics_cmd) return list_topics(live_domain, live_seconds, network);
     if (*participants_cmd)
       return list_participants(live_domain, live_seconds, live_run_id, network);
-    if (*echo_cmd)
-      return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds, network);
+    if (*echo_cmd) {
+      const Scenario scenario = echo_scenario.empty() ? Scenario{} : load_scenario(echo_scenario);
+      return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds, network,
+                        echo_scenario.empty() ? nullptr : &scenario);
+    }
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });
 }

@@ -8,10 +8,12 @@ MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& o
     : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
                  scenario.vehicle_ids, scenario.motor.period_ns),
       config_(scenario.motor),
-      drive_(scenario.drive),
       vehicle_ids_(scenario.vehicle_ids),
       out_(out) {
-  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) motors_.push_back(make_motor(config_));
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    motors_.push_back(make_motor(config_));
+    drives_.push_back(scenario.drive_of(i));
+  }
 }
 
 std::string MotorParticipant::missing_inputs(SimTimeNs time_ns) const {
@@ -20,12 +22,12 @@ std::string MotorParticipant::missing_inputs(SimTimeNs time_ns) const {
 
 StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
   const double step_s = to_seconds(config_.period_ns);
-  const double voltage_v = drive_.voltage_at(time_ns);
   MotorState sample;
   sample.step(static_cast<std::uint64_t>(n));
   sample.sim_time_ns(time_ns);
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     const VehicleKinematics& in = *kinematics.at(i, time_ns);
+    const double voltage_v = drives_[i].voltage_at(time_ns);
     const MotorOutputs o = motors_[i]->step({in.shaft_speed_radps(), voltage_v}, step_s);
     sample.vehicle_id(vehicle_ids_[i]);
     sample.shaft_torque_nm(o.shaft_torque_nm);

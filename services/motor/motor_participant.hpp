@@ -26,7 +26,7 @@ class MotorParticipant final : public SteppedParticipant {
  private:
   const std::string role_ = "motor";
   MotorConfig config_;
-  DriveSchedule drive_;
+  std::vector<DriveSchedule> drives_;  // one per vehicle
   std::vector<std::string> vehicle_ids_;
   std::vector<std::unique_ptr<MotorModel>> motors_;  // one per vehicle
   Sink<MotorState>& out_;

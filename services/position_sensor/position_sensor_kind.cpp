@@ -54,10 +54,7 @@ ComponentKind position_sensor_kind() {
         p.number("speed_filter_time_constant_s", c.speed_filter_time_constant_s);
     c.initial_speed_mps = p.number("initial_speed_mps", c.initial_speed_mps);
     c.seed = p.whole_number("seed", c.seed);
-    if (const std::string why = c.validate(); !why.empty()) {
-      const auto colon = why.find(": ");
-      p.fail(why.substr(0, colon), why.substr(colon + 2));
-    }
+    p.check(c.validate());
     const nlohmann::json resolved{{"noise_std_m", c.noise_std_m},
                                   {"resolution_m", c.resolution_m},
                                   {"speed_filter_time_constant_s", c.speed_filter_time_constant_s},

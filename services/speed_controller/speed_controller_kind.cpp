@@ -60,10 +60,7 @@ ComponentKind speed_controller_kind() {
             ? ProfileInterpolation::hold
             : ProfileInterpolation::linear;
     c.initial_integral = p.number("initial_integral", c.initial_integral);
-    if (const std::string why = c.validate(); !why.empty()) {
-      const auto colon = why.find(": ");
-      p.fail(why.substr(0, colon), why.substr(colon + 2));
-    }
+    p.check(c.validate());
     const nlohmann::json resolved{
         {"proportional_gain", c.proportional_gain},
         {"integral_gain", c.integral_gain},

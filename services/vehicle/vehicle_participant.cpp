@@ -1,5 +1,7 @@
 #include "vehicle/vehicle_participant.hpp"
 
+#include <algorithm>
+
 #include "motor/motor_model.hpp"
 
 namespace cosim {
@@ -18,8 +20,10 @@ VehicleParticipant::VehicleParticipant(const Scenario& scenario,
       vehicle_ids_(scenario.vehicle_ids),
       kinematics_out_(kinematics_out),
       state_out_(state_out) {
-  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i)
-    vehicles_.emplace_back(config_, drivetrain_);
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    vehicles_.emplace_back(scenario.vehicle_config(i), drivetrain_);
+    latest_cutoff_ns_ = std::max(latest_cutoff_ns_, scenario.drive_of(i).cutoff_ns);
+  }
 }
 
 void VehicleParticipant::publish_state_outputs(Step n, SimTimeNs time_ns) {
@@ -67,7 +71,7 @@ StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
   }
   motor.release_before(time_ns + config_.period_ns);
   terrain.release_before(time_ns + config_.period_ns);
-  const bool after_cutoff = time_ns >= drive_.cutoff_ns;
+  const bool after_cutoff = time_ns >= latest_cutoff_ns_;  // every vehicle's
   return end_.stop_when_at_rest && after_cutoff && all_held_at_rest ? StepResult::finished
                                                                     : StepResult::running;
 }

@@ -32,6 +32,7 @@ class VehicleParticipant final : public SteppedParticipant {
   VehicleConfig config_;
   DrivetrainConfig drivetrain_;
   DriveSchedule drive_;
+  SimTimeNs latest_cutoff_ns_ = 0;  ///< the last vehicle's cut-off
   EndCondition end_;
   std::vector<std::string> vehicle_ids_;
   std::vector<VehicleModel> vehicles_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -52,12 +53,16 @@ const std::string& in_process_run() {
   return dir;
 }
 
-TEST(Components, ADistributedRunWithAddedComponentsIsBitIdenticalToInProcess) {
-  const std::string distributed = fresh_dir("components-distributed");
-  const ProcessResult r =
-      run_cosim({"run", source_path(kObserved), "--out", distributed, "--domain", "190"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string db = distributed + "/run.db";
+/// configs/examples/observed_flat.yaml's text.
+std::string observed_text() {
+  std::ifstream in(source_path(kObserved));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Every table of `db` (the paper's and the added components') is the in-process run's.
+void expect_like_in_process(const std::string& db) {
   const std::string reference = in_process_run() + "/run.db";
   expect_tables_identical(db, reference, 50);
   for (const std::string& table : kAddedTables) {
@@ -65,6 +70,14 @@ TEST(Components, ADistributedRunWithAddedComponentsIsBitIdenticalToInProcess) {
     EXPECT_GT(rows.size(), 50u) << table;
     EXPECT_EQ(rows, table_bits(reference, table)) << table;
   }
+}
+
+TEST(Components, ADistributedRunWithAddedComponentsIsBitIdenticalToInProcess) {
+  const std::string distributed = fresh_dir("components-distributed");
+  const ProcessResult r =
+      run_cosim({"run", source_path(kObserved), "--out", distributed, "--domain", "190"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_like_in_process(distributed + "/run.db");
 }
 
 TEST(Components, ObserversLeaveThePapersTablesAsTheyAre) {
@@ -154,10 +167,7 @@ TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltin
   std::ofstream(wrapper) << "#!/bin/sh\nprintf '%s' \"$1\" > \"$(dirname \"$0\")/params.json\"\n"
                             "shift\nexec \"$@\"\n";
   fs::permissions(wrapper, fs::perms::owner_all);
-  std::ifstream in(source_path(kObserved));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = observed_text();
   const std::string kind = "    kind: position_sensor\n";
   const auto at = scenario.find(kind);
   ASSERT_NE(at, std::string::npos);
@@ -181,6 +191,93 @@ TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltin
   EXPECT_EQ(params.at("resolution_m").get<double>(), 0.001);
   EXPECT_EQ(params.at("seed").get<unsigned long long>(), 7u);
   EXPECT_EQ(params.at("initial_speed_mps").get<double>(), 0.0);  // a default, resolved
+}
+
+}  // namespace
+}  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+TEST(Components, InABatchedRunTheirSamplesStillTravelPerVehicleAndMatchInProcess) {
+  const std::string dir = fresh_dir("components-batched");
+  const std::string path = dir + "/batched.yaml";
+  std::ofstream(path) << observed_text() << "\nnetwork: { samples: batched }\n";
+  const ProcessResult r = run_cosim({"run", path, "--out", dir + "/out", "--domain", "192"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_like_in_process(dir + "/out/run.db");
+}
+
+/// v_top = (F_max - mu_r m g) r / K_m: the quasi-static motor's line (eq. 6) against
+/// rolling resistance (eq. 7) on a flat floor.
+double flat_top_speed_mps(double mass_kg) {
+  return (2.8 - 0.136 * mass_kg * 9.81) * 0.024 / 0.0284;
+}
+
+TEST(Fleet, VehiclesOfDifferentMassesEachReachTheirClosedFormTopSpeed) {
+  const std::string in_process = fresh_dir("fleet-in-process");
+  const std::string distributed = fresh_dir("fleet-distributed");
+  const std::string scenario = source_path("configs/examples/fleet_masses.yaml");
+  ASSERT_EQ(run_cosim({"run", scenario, "--out", in_process, "--mode", "in-process"}).exit_code, 0);
+  const ProcessResult r = run_cosim({"run", scenario, "--out", distributed, "--domain", "193"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_tables_identical(distributed + "/run.db", in_process + "/run.db", 100);
+
+  std::ifstream summary_file(distributed + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  const std::vector<std::pair<std::string, double>> masses{
+      {"ev1", 1.2}, {"light", 0.8}, {"heavy", 2.0}};
+  std::vector<double> top_speeds;
+  for (const auto& [id, mass_kg] : masses) {
+    const double top = summary.at("vehicles").at(id).at("top_speed_mps").get<double>();
+    // Within 1 %: after 8 to 10 s the speed is within e^(-8 / tau) of its limit (tau <= 1.7 s).
+    EXPECT_NEAR(top, flat_top_speed_mps(mass_kg), 0.01 * flat_top_speed_mps(mass_kg)) << id;
+    top_speeds.push_back(top);
+  }
+  EXPECT_GT(top_speeds[1], top_speeds[0]);  // lighter is faster
+  EXPECT_GT(top_speeds[0], top_speeds[2]);
+  // The heavy vehicle's own cut-off (8 s) and initial speed.
+  EXPECT_EQ(summary.at("vehicles").at("heavy").at("power_off_time_s").get<double>(), 8.0);
+  EXPECT_EQ(query_integer(distributed + "/run.db",
+                          "SELECT COUNT(*) FROM vehicle_state WHERE vehicle_id = 'heavy' AND step = "
+                          "0 AND velocity_mps = 0.05",
+                          -1),
+            1);
+}
+
+}  // namespace
+}  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+TEST(Components, EchoPrintsAComponentsSamplesUnderItsPortNames) {
+  const std::string dir = fresh_dir("components-echo");
+  const std::string scenario = source_path(kObserved);
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "194", "--realtime-factor", "2"});
+  const ProcessResult echoed = run_cosim({"echo", "camera_state", "--domain", "194", "--scenario",
+                                          scenario, "--count", "5", "--seconds", "30"});
+  const ProcessResult finished = run.wait();
+  ASSERT_EQ(echoed.exit_code, 0) << echoed.err;
+  ASSERT_EQ(finished.exit_code, 0) << finished.err;
+  const auto recorded = table_bits(dir + "/run.db", "camera_state");
+  ASSERT_GT(recorded.size(), 200u);
+  std::stringstream lines(echoed.out);
+  int compared = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::ordered_json::parse(line);
+    std::vector<std::string> keys, row;
+    for (const auto& [key, value] : j.items()) {
+      keys.push_back(key);
+      row.push_back(json_cell_bits(value));
+    }
+    EXPECT_EQ(keys, (std::vector<std::string>{"step", "sim_time_ns", "vehicle_id",
+                                              "measured_position_m", "estimated_speed_mps"}));
+    EXPECT_NE(std::find(recorded.begin(), recorded.end(), row), recorded.end()) << line;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5) << echoed.out;
 }
 
 }  // namespace

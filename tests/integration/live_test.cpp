@@ -283,7 +283,8 @@ TEST(LiveCommands, EchoOfAnUnknownTopicIsOneLineAndExitCode2) {
   EXPECT_EQ(r.err,
             "echo: unknown topic 'wheel_state' (known: vehicle_kinematics, motor_state, "
             "terrain_state, vehicle_state, vehicle_kinematics_batch, motor_state_batch, "
-            "terrain_state_batch, vehicle_state_batch, participant_status, run_control)\n");
+            "terrain_state_batch, vehicle_state_batch, participant_status, run_control; a "
+            "component's NAME_state with --scenario FILE)\n");
 }
 
 TEST(LiveCommands, AnEmptyDomainHasNoTopicsParticipantsOrSamples) {

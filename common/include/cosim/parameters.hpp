@@ -42,6 +42,9 @@ class Parameters {
   /// One of `options`; `fallback` when absent.
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& options) const;
+  /// Nothing when `problem` is "", else the error it names: `problem` is "KEY: what is
+  /// wrong", as a model's validate() gives it.
+  void check(const std::string& problem) const;
   /// An error about `key` ("" for the map itself), on its line when known.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
   /// The dotted path of `key` ("components.battery.parameters.capacity_ah").

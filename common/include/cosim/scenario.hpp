@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,12 +60,25 @@ struct ComponentConfig : ParticipantConfig {
   std::shared_ptr<const ComponentSetup> setup;
 };
 
+/// What one vehicle of a fleet sets for itself (a `vehicles:` entry written as a map);
+/// what it leaves unset is the shared `vehicle:` and `drive:` value.
+struct VehicleOverride {
+  std::optional<double> mass_kg;
+  std::optional<double> initial_position_m;
+  std::optional<double> initial_velocity_mps;
+  std::optional<SimTimeNs> power_on_ns;
+  std::optional<SimTimeNs> cutoff_ns;
+  std::optional<double> supply_voltage_v;
+};
+
 struct Scenario {
   std::string file;  ///< path it was loaded from
   std::string text;  ///< the file's text, recorded in run.db
   std::string name;  ///< `scenario:` key
   std::string description;
   std::vector<std::string> vehicle_ids{"ev1"};
+  /// Per vehicle, in vehicle_ids order (empty: every vehicle is the shared one).
+  std::vector<VehicleOverride> vehicle_overrides;
   /// The components and their connections (for the role form: vehicle, motor and terrain
   /// wired as the paper's system), checked before anything starts.
   SystemStructure structure;
@@ -90,6 +104,27 @@ struct Scenario {
   NetworkConfig network;                             ///< `network:` transports and discovery
   std::map<std::string, HostConfig> hosts;           ///< `hosts:` by name
   std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
+
+  /// Vehicle number `i` of the fleet: `vehicle` with its overrides.
+  VehicleConfig vehicle_config(std::size_t i) const {
+    VehicleConfig v = vehicle;
+    if (i >= vehicle_overrides.size()) return v;
+    const VehicleOverride& o = vehicle_overrides[i];
+    if (o.mass_kg) v.mass_kg = *o.mass_kg;
+    if (o.initial_position_m) v.initial_position_m = *o.initial_position_m;
+    if (o.initial_velocity_mps) v.initial_velocity_mps = *o.initial_velocity_mps;
+    return v;
+  }
+  /// Vehicle number `i`'s drive schedule: `drive` with its overrides.
+  DriveSchedule drive_of(std::size_t i) const {
+    DriveSchedule d = drive;
+    if (i >= vehicle_overrides.size()) return d;
+    const VehicleOverride& o = vehicle_overrides[i];
+    if (o.power_on_ns) d.power_on_ns = *o.power_on_ns;
+    if (o.cutoff_ns) d.cutoff_ns = *o.cutoff_ns;
+    if (o.supply_voltage_v) d.supply_voltage_v = *o.supply_voltage_v;
+    return d;
+  }
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming the file and the key.

@@ -98,9 +98,6 @@ struct TopicTraits<SignalSample> {
   }
 };
 
-/// At most this many values travel in one SignalSample (the IDL's sequence bound).
-inline constexpr std::size_t kMaxSignalValues = 64;
-
 /// Whether T has a batch type (`network.samples: batched`).
 template <class T, class = void>
 inline constexpr bool has_batch_v = false;
