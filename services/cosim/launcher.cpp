@@ -308,8 +308,9 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   auto start_role = [&](const std::string& role, const ParticipantConfig& config,
                         SimTimeNs period_ns, const std::string& params_json = "{}") {
     if (config.implementation == Implementation::external) {
-      spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}",
-                   config.name, role, domain_id, run_id);
+      spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}{}",
+                   config.name, role, domain_id, run_id,
+                   params_json == "{}" ? "" : "; its parameters: " + params_json);
       return;
     }
     if (config.implementation != Implementation::exec) {

@@ -282,3 +282,33 @@ TEST(Components, EchoPrintsAComponentsSamplesUnderItsPortNames) {
 
 }  // namespace
 }  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+TEST(Components, AnExternalComponentIsToldItsParametersAndNamedWhenItNeverJoins) {
+  const std::string dir = fresh_dir("components-external");
+  std::string scenario = observed_text();
+  const std::string kind = "    kind: position_sensor\n";
+  scenario.insert(scenario.find(kind) + kind.size(), "    implementation: external\n");
+  const std::string path = dir + "/external.yaml";
+  std::ofstream(path) << scenario << "\ntimeouts: { join_s: 1 }\n";
+  const ProcessResult r = run_cosim({"run", path, "--out", dir + "/out", "--domain", "199"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("waiting for external participant camera (role position_sensor): --domain "
+                       "199 --run-id "),
+            std::string::npos)
+      << r.err;
+  const auto at = r.err.find("its parameters: {");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+  for (const char* value : {"\"noise_std_m\":0.002", "\"resolution_m\":0.001", "\"seed\":7",
+                            "\"initial_speed_mps\":0.0"})  // the last one a default
+    EXPECT_NE(line.find(value), std::string::npos) << line;
+  EXPECT_NE(r.err.find("participant camera (role position_sensor) never joined within 1 s"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace cosim::testing
