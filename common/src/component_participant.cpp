@@ -67,9 +67,8 @@ class SignalUpstream final : public UpstreamTopic {
 
 }  // namespace
 
-std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic,
-                                             const std::string& type_name, std::size_t values,
-                                             SimTimeNs producer_period_ns,
+std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic, const std::string& type_name,
+                                             std::size_t values, SimTimeNs producer_period_ns,
                                              const std::vector<std::string>& vehicle_ids,
                                              SimTimeNs consumer_period_ns) {
   const auto typed = [&](auto sample) -> std::unique_ptr<UpstreamTopic> {
@@ -118,8 +117,7 @@ ComponentParticipant::ComponentParticipant(const Scenario& scenario,
         upstream_topics.push_back(topic);
         at = upstream_topics.end() - 1;
       }
-      input.sources.push_back(
-          {static_cast<std::size_t>(at - upstream_topics.begin()), field});
+      input.sources.push_back({static_cast<std::size_t>(at - upstream_topics.begin()), field});
     }
     inputs_.push_back(std::move(input));
   }

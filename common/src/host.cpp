@@ -39,8 +39,8 @@ std::vector<TopicLink> topology(const Scenario& s) {
   for (const TopicPlan& plan : s.structure.topics()) {
     // Only the paper's IDL types have batches; SignalSample travels per vehicle.
     const bool in_batches = batched && !plan.type_name.empty();
-    TopicLink link{in_batches ? batch_topic_name(plan.topic) : plan.topic,
-                   participant(plan.writer), {}};
+    TopicLink link{
+        in_batches ? batch_topic_name(plan.topic) : plan.topic, participant(plan.writer), {}};
     for (const std::string& reader : plan.readers) link.readers.push_back(participant(reader));
     if (s.logger.enabled) link.readers.push_back(s.logger.name);
     links.push_back(std::move(link));

@@ -61,9 +61,12 @@ Recording::Recording(const std::string& path) : path_(path) {
     }
     Statement t = prepare(db_, path, "SELECT topic, type_name, writer, period_ns FROM topics");
     while (sqlite3_step(t.get()) == SQLITE_ROW) {
-      topics_.push_back(
-          {std::get<std::string>(cell(t.get(), 0)), std::get<std::string>(cell(t.get(), 1)),
-           std::get<std::string>(cell(t.get(), 2)), sqlite3_column_int64(t.get(), 3), {}, {}});
+      topics_.push_back({std::get<std::string>(cell(t.get(), 0)),
+                         std::get<std::string>(cell(t.get(), 1)),
+                         std::get<std::string>(cell(t.get(), 2)),
+                         sqlite3_column_int64(t.get(), 3),
+                         {},
+                         {}});
     }
   } catch (...) {
     sqlite3_close(db_);

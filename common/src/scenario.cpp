@@ -6,8 +6,6 @@
 // file, the dotted key and, where yaml-cpp knows it, the line.
 #include "cosim/scenario.hpp"
 
-#include "cosim/parameters.hpp"
-
 #include <arpa/inet.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -24,6 +22,7 @@
 #include <system_error>
 #include <utility>
 
+#include "cosim/parameters.hpp"
 #include "motor/motor_ports.hpp"
 #include "terrain/terrain_ports.hpp"
 #include "vehicle/vehicle_ports.hpp"
@@ -306,10 +305,9 @@ class Section {
 // Keys of each section.
 
 const std::vector<std::string> kTopKeys{
-    "scenario",  "description", "vehicles", "drivetrain", "motor",        "vehicle",
-    "terrain",   "logger",      "drive",    "end",        "analysis",     "timeouts",
-    "reference", "faults",      "network",  "hosts",      "orchestrator", "security",
-    "components", "connections"};
+    "scenario", "description", "vehicles",     "drivetrain", "motor",      "vehicle",    "terrain",
+    "logger",   "drive",       "end",          "analysis",   "timeouts",   "reference",  "faults",
+    "network",  "hosts",       "orchestrator", "security",   "components", "connections"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 const std::vector<std::string> kSecurityKeys{"dir"};
 // Published values that the results table puts beside ours (keys of the table's rows).
@@ -893,7 +891,8 @@ const std::vector<std::string> kPaperKinds{"vehicle", "motor", "terrain"};
 std::vector<std::string> model_keys(const std::vector<std::string>& role_keys) {
   std::vector<std::string> out;
   for (const auto& key : role_keys) {
-    const std::vector<std::string> identity = concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
+    const std::vector<std::string> identity =
+        concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
     if (std::find(identity.begin(), identity.end(), key) == identity.end()) out.push_back(key);
   }
   return out;
@@ -962,9 +961,9 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
       std::string allowed;
       for (const Wire& wire : kPaperWiring)
         if (k.to.text() == wire.to) allowed = wire.from;
-      const std::string what =
-          allowed.empty() ? " cannot be connected in this version (it keeps its default)"
-                          : " is read only from " + ticked(allowed);
+      const std::string what = allowed.empty()
+                                   ? " cannot be connected in this version (it keeps its default)"
+                                   : " is read only from " + ticked(allowed);
       cosim::fail(file, k.to.at.key,
                   ticked(k.to.text()) + what +
                       " (the paper's vehicle, motor and terrain are wired as in the paper; "
@@ -973,13 +972,13 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
     }
   }
   for (const Wire& wire : kPaperWiring) {
-    const bool given = std::any_of(system.connections.begin(), system.connections.end(),
-                                   [&](const Connection& k) {
-                                     return k.from.text() == wire.from && k.to.text() == wire.to;
-                                   });
+    const bool given = std::any_of(
+        system.connections.begin(), system.connections.end(),
+        [&](const Connection& k) { return k.from.text() == wire.from && k.to.text() == wire.to; });
     if (!given)
       components.fail("missing the connection {from: " + std::string(wire.from) +
-                      ", to: " + wire.to + "} (the paper's vehicle, motor and terrain are "
+                      ", to: " + wire.to +
+                      "} (the paper's vehicle, motor and terrain are "
                       "wired as in the paper)");
   }
 }
@@ -1027,11 +1026,15 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
     // Its name starts its topics' names, which are the recording's table names.
     if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') ||
         name.find('-') != std::string::npos)
-      key.fail("a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
-               "got " + ticked(name));
+      key.fail(
+          "a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
+          "got " +
+          ticked(name));
     const std::string path = all.path() + "." + name;
     const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
-    if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(concat({kPaperKinds, kind_registry().names()})) + ")");
+    if (!c.has("kind"))
+      c.fail("", "missing `kind` (kinds: " + join(concat({kPaperKinds, kind_registry().names()})) +
+                     ")");
     const std::string kind = c.get("kind").text();
     ComponentDecl decl;
     decl.name = name;
@@ -1301,8 +1304,9 @@ unsigned long long Parameters::whole_number(const std::string& key,
   if (!has(key)) return fallback;
   const Value& v = impl_->section.get(key);
   const std::string raw = v.scalar("a whole number");
-  const bool digits = !raw.empty() && raw.size() <= 19 &&
-                      std::all_of(raw.begin(), raw.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !raw.empty() && raw.size() <= 19 &&
+      std::all_of(raw.begin(), raw.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!digits) v.fail("expected a whole number >= 0 (at most 19 digits), got " + ticked(raw));
   return std::stoull(raw);
 }

@@ -56,5 +56,4 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   return best ? "; did you mean `" + *best + "`?" : "";
 }
 
-
 }  // namespace cosim

@@ -58,7 +58,8 @@ void check_interface(const SystemStructure& system, const ComponentDecl& c,
                     " depends on an undeclared input " + ticked(input));
   for (const auto& output : i.outputs) {
     const std::string& n = output.name;
-    const bool plain = !n.empty() && (std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_') &&
+    const bool plain = !n.empty() &&
+                       (std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_') &&
                        std::all_of(n.begin(), n.end(), [](char ch) {
                          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
                        });
@@ -137,8 +138,8 @@ void check_connection(const SystemStructure& system, const Connection& k, const 
   const InputSpec& input = input_of(reader, k.to, file);
   if (unit_text(output.unit) != unit_text(input.unit))
     fail_at(file, k.to.at,
-            "unit mismatch: " + ticked(k.from.text()) + " is in " + unit_text(output.unit) +
-                ", " + ticked(k.to.text()) + " in " + unit_text(input.unit));
+            "unit mismatch: " + ticked(k.from.text()) + " is in " + unit_text(output.unit) + ", " +
+                ticked(k.to.text()) + " in " + unit_text(input.unit));
   if (output.type != input.type)
     fail_at(file, k.to.at,
             "type mismatch: " + ticked(k.from.text()) + " is " + to_string(output.type) + ", " +
@@ -171,9 +172,7 @@ struct TopicNode {
   bool operator<(const TopicNode& o) const {
     return component != o.component ? component < o.component : topic < o.topic;
   }
-  bool operator==(const TopicNode& o) const {
-    return component == o.component && topic == o.topic;
-  }
+  bool operator==(const TopicNode& o) const { return component == o.component && topic == o.topic; }
 };
 
 /// One dependency: the topic needs `input`, fed by `connection` from `source`.

@@ -15,8 +15,9 @@ class BatteryComponent final : public ComponentModel {
   void outputs(const StepContext& at, const std::vector<double>& inputs,
                std::vector<double>& outputs) override {
     const BatteryOutputs o = model_.step({inputs[0]}, at.step_s);
-    outputs = {o.terminal_voltage_v, o.soc,          o.current_a,         o.open_circuit_voltage_v,
-               o.rc_voltage_v,       o.empty ? 1.0 : 0.0, o.full ? 1.0 : 0.0};
+    outputs = {o.terminal_voltage_v,     o.soc,          o.current_a,
+               o.open_circuit_voltage_v, o.rc_voltage_v, o.empty ? 1.0 : 0.0,
+               o.full ? 1.0 : 0.0};
   }
   void advance(const StepContext&, const std::vector<double>&) override {}
 
@@ -26,8 +27,8 @@ class BatteryComponent final : public ComponentModel {
 
 ComponentInterface battery_ports() {
   ComponentInterface i;
-  i.inputs = {input_port("current_a", "A", "current drawn from the pack (> 0 discharges)", 0.0,
-                         "0")};
+  i.inputs = {
+      input_port("current_a", "A", "current drawn from the pack (> 0 discharges)", 0.0, "0")};
   const std::vector<std::string> current{"current_a"};
   i.outputs = {
       {"terminal_voltage_v", "V", SignalType::real, current, "V = OCV(SoC) - R0 I - V_RC"},
@@ -47,9 +48,9 @@ ComponentKind battery_kind() {
   ComponentKind kind;
   kind.name = "battery";
   kind.description = "equivalent-circuit pack: OCV(SoC) table, series resistance, one RC pair";
-  kind.parameter_keys = {"ocv_soc",           "ocv_voltage_v",    "capacity_ah",
-                         "series_resistance_ohm", "rc_resistance_ohm", "rc_capacitance_f",
-                         "initial_soc"};
+  kind.parameter_keys = {
+      "ocv_soc",           "ocv_voltage_v",    "capacity_ah", "series_resistance_ohm",
+      "rc_resistance_ohm", "rc_capacitance_f", "initial_soc"};
   kind.configure = [](const Parameters& p) {
     BatteryConfig c;
     c.ocv_soc = p.numbers("ocv_soc", {});
@@ -67,9 +68,9 @@ ComponentKind battery_kind() {
                                   {"rc_resistance_ohm", c.rc_resistance_ohm},
                                   {"rc_capacitance_f", c.rc_capacitance_f},
                                   {"initial_soc", c.initial_soc}};
-    return ComponentSetup{
-        battery_ports(), [c](std::size_t) { return std::make_unique<BatteryComponent>(c); },
-        resolved.dump()};
+    return ComponentSetup{battery_ports(),
+                          [c](std::size_t) { return std::make_unique<BatteryComponent>(c); },
+                          resolved.dump()};
   };
   return kind;
 }

@@ -58,17 +58,16 @@ class LocalBus final : public InputHub {
         terrain_state_(terrain_state) {}
   LocalTopic<SignalSample>& signal_topic(const std::string& topic, Recorder* recorder) {
     auto& slot = signals_[topic];
-    if (!slot) slot = std::make_unique<LocalTopic<SignalSample>>(
-                   recorder, recorder ? recorder->table_of(topic) : 0);
+    if (!slot)
+      slot = std::make_unique<LocalTopic<SignalSample>>(recorder,
+                                                        recorder ? recorder->table_of(topic) : 0);
     return *slot;
   }
   void add(InputPort<VehicleKinematics>& port) override { kinematics_.subscribe(port); }
   void add(InputPort<VehicleState>& port) override { vehicle_state_.subscribe(port); }
   void add(InputPort<MotorState>& port) override { motor_state_.subscribe(port); }
   void add(InputPort<TerrainState>& port) override { terrain_state_.subscribe(port); }
-  void add(InputPort<SignalSample>& port) override {
-    signals_.at(port.topic())->subscribe(port);
-  }
+  void add(InputPort<SignalSample>& port) override { signals_.at(port.topic())->subscribe(port); }
 
  private:
   LocalTopic<VehicleKinematics>& kinematics_;

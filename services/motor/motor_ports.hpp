@@ -25,10 +25,16 @@ inline ComponentInterface motor_interface(const std::string& component, const Mo
   };
   i.outputs = {
       {"shaft_torque_nm", "N.m", SignalType::real, line, "shaft torque"},
-      {"shaft_speed_radps", "rad/s", SignalType::real, {"shaft_speed_radps"},
+      {"shaft_speed_radps",
+       "rad/s",
+       SignalType::real,
+       {"shaft_speed_radps"},
        "the shaft speed the torque was computed for"},
       {"current_a", "A", SignalType::real, line, "armature current"},
-      {"voltage_v", "V", SignalType::real, {"supply_voltage_v", "duty"},
+      {"voltage_v",
+       "V",
+       SignalType::real,
+       {"supply_voltage_v", "duty"},
        "voltage applied to the armature"},
       {"torque_speed_slope_nm_per_radps", "N.m.s/rad", SignalType::real, line,
        "dT/domega holding for this step"},

@@ -374,6 +374,7 @@ class Orchestrator {
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "orchestrator", [](const Scenario&, const ServiceArgs&) { return std::string("orchestrator"); },
+      argc, argv, "orchestrator",
+      [](const Scenario&, const ServiceArgs&) { return std::string("orchestrator"); },
       [](const Scenario& s, const ServiceArgs& args) { return Orchestrator(s, args).run(); });
 }

@@ -42,8 +42,9 @@ ComponentInterface position_sensor_ports() {
 ComponentKind position_sensor_kind() {
   ComponentKind kind;
   kind.name = "position_sensor";
-  kind.description = "the paper's camera: position with seeded noise and quantisation, and a "
-                     "speed estimate";
+  kind.description =
+      "the paper's camera: position with seeded noise and quantisation, and a "
+      "speed estimate";
   kind.parameter_keys = {"noise_std_m", "resolution_m", "speed_filter_time_constant_s",
                          "initial_speed_mps", "seed"};
   kind.configure = [](const Parameters& p) {
@@ -60,11 +61,10 @@ ComponentKind position_sensor_kind() {
                                   {"speed_filter_time_constant_s", c.speed_filter_time_constant_s},
                                   {"initial_speed_mps", c.initial_speed_mps},
                                   {"seed", c.seed}};
-    return ComponentSetup{position_sensor_ports(),
-                          [c](std::size_t vehicle) {
-                            return std::make_unique<PositionSensorComponent>(c, vehicle);
-                          },
-                          resolved.dump()};
+    return ComponentSetup{
+        position_sensor_ports(),
+        [c](std::size_t vehicle) { return std::make_unique<PositionSensorComponent>(c, vehicle); },
+        resolved.dump()};
   };
   return kind;
 }

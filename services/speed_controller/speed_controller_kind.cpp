@@ -14,8 +14,7 @@ class SpeedControllerComponent final : public ComponentModel {
   // One topic whose outputs depend on the measured speed: outputs() may advance the model.
   void outputs(const StepContext& at, const std::vector<double>& inputs,
                std::vector<double>& outputs) override {
-    const SpeedControllerOutputs o =
-        model_.step({inputs[0]}, to_seconds(at.time_ns), at.step_s);
+    const SpeedControllerOutputs o = model_.step({inputs[0]}, to_seconds(at.time_ns), at.step_s);
     outputs = {o.duty, o.target_speed_mps, o.error_mps, o.integral};
   }
   void advance(const StepContext&, const std::vector<double>&) override {}
@@ -72,9 +71,10 @@ ComponentKind speed_controller_kind() {
         {"profile_interpolation",
          c.profile_interpolation == ProfileInterpolation::hold ? "hold" : "linear"},
         {"initial_integral", c.initial_integral}};
-    return ComponentSetup{speed_controller_ports(),
-                          [c](std::size_t) { return std::make_unique<SpeedControllerComponent>(c); },
-                          resolved.dump()};
+    return ComponentSetup{
+        speed_controller_ports(),
+        [c](std::size_t) { return std::make_unique<SpeedControllerComponent>(c); },
+        resolved.dump()};
   };
   return kind;
 }

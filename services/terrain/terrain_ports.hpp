@@ -14,7 +14,10 @@ inline ComponentInterface terrain_interface(const std::string& component) {
                          "the vehicle's position; segments start at positions along it")};
   i.outputs = {
       {"slope_rad", "rad", SignalType::real, {"position_m"}, "slope phi under the vehicle"},
-      {"rolling_coefficient", "1", SignalType::real, {"position_m"},
+      {"rolling_coefficient",
+       "1",
+       SignalType::real,
+       {"position_m"},
        "mu_r of the segment under the vehicle"},
   };
   i.topics = {{component + "_state", {"slope_rad", "rolling_coefficient"}, "cosim::TerrainState"}};

@@ -38,7 +38,8 @@ inline ComponentInterface vehicle_interface(const std::string& component) {
       force("inertia_force_n", "F_a = m a (eq. 21)"),
   };
   i.topics = {
-      {component + "_kinematics", {"position_m", "velocity_mps", "shaft_speed_radps"},
+      {component + "_kinematics",
+       {"position_m", "velocity_mps", "shaft_speed_radps"},
        "cosim::VehicleKinematics"},
       {component + "_state",
        {"position_m", "velocity_mps", "acceleration_mps2", "tractive_force_n",

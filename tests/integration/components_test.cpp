@@ -110,8 +110,8 @@ TEST(Components, TheCameraSamplesThePositionEvery50MsWithinItsNoise) {
 
 TEST(Components, ThePacksChargeFallsByTheRecordedCurrentTimesTheStep) {
   const std::string db = in_process_run() + "/run.db";
-  const auto rows =
-      query_rows(db, "SELECT step, soc, current_a, terminal_voltage_v FROM pack_state ORDER BY step");
+  const auto rows = query_rows(
+      db, "SELECT step, soc, current_a, terminal_voltage_v FROM pack_state ORDER BY step");
   ASSERT_GT(rows.size(), 50u);
   constexpr double kStepS = 0.2;
   constexpr double kCapacityAh = 2.0;
@@ -134,9 +134,10 @@ TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
   const std::string db = in_process_run() + "/run.db";
   EXPECT_EQ(query_integer(db, "SELECT COUNT(*) FROM columns WHERE topic = 'pack_state'", -1), 7);
   const auto units = query_rows(
-      db, "SELECT unit = 'V', unit = 'A' FROM columns WHERE topic = 'pack_state' AND name IN "
-          "('terminal_voltage_v') UNION ALL SELECT unit = 'V', unit = 'A' FROM columns WHERE "
-          "topic = 'pack_state' AND name = 'current_a'");
+      db,
+      "SELECT unit = 'V', unit = 'A' FROM columns WHERE topic = 'pack_state' AND name IN "
+      "('terminal_voltage_v') UNION ALL SELECT unit = 'V', unit = 'A' FROM columns WHERE "
+      "topic = 'pack_state' AND name = 'current_a'");
   ASSERT_EQ(units.size(), 2u);
   EXPECT_EQ(units[0][0], 1.0);  // terminal_voltage_v in V
   EXPECT_EQ(units[1][1], 1.0);  // current_a in A
@@ -238,11 +239,12 @@ TEST(Fleet, VehiclesOfDifferentMassesEachReachTheirClosedFormTopSpeed) {
   EXPECT_GT(top_speeds[0], top_speeds[2]);
   // The heavy vehicle's own cut-off (8 s) and initial speed.
   EXPECT_EQ(summary.at("vehicles").at("heavy").at("power_off_time_s").get<double>(), 8.0);
-  EXPECT_EQ(query_integer(distributed + "/run.db",
-                          "SELECT COUNT(*) FROM vehicle_state WHERE vehicle_id = 'heavy' AND step = "
-                          "0 AND velocity_mps = 0.05",
-                          -1),
-            1);
+  EXPECT_EQ(
+      query_integer(distributed + "/run.db",
+                    "SELECT COUNT(*) FROM vehicle_state WHERE vehicle_id = 'heavy' AND step = "
+                    "0 AND velocity_mps = 0.05",
+                    -1),
+      1);
 }
 
 }  // namespace

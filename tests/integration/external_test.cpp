@@ -11,8 +11,8 @@
 namespace cosim::testing {
 namespace {
 
-/// The paper's flat floor in the role form (tests/fixtures/role_form) with `terrain_keys` added to the terrain section and
-/// `extra` appended.
+/// The paper's flat floor in the role form (tests/fixtures/role_form) with `terrain_keys` added to
+/// the terrain section and `extra` appended.
 std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
                               const std::string& extra = "") {
   std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));

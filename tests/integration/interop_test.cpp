@@ -62,11 +62,12 @@ TEST_P(CycloneTerrain, GivesTheSameVehicleStateAsTheBuiltInTerrain) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paper, CycloneTerrain,
-                         ::testing::Values(Floor{"tests/fixtures/role_form/flat.yaml", 0.0, 131},
-                                           Floor{"tests/fixtures/role_form/downslope.yaml", -3.0, 132},
-                                           Floor{"tests/fixtures/role_form/upslope.yaml", 3.0, 133}),
-                         [](const auto& test) { return std::to_string(test.param.domain); });
+INSTANTIATE_TEST_SUITE_P(
+    Paper, CycloneTerrain,
+    ::testing::Values(Floor{"tests/fixtures/role_form/flat.yaml", 0.0, 131},
+                      Floor{"tests/fixtures/role_form/downslope.yaml", -3.0, 132},
+                      Floor{"tests/fixtures/role_form/upslope.yaml", 3.0, 133}),
+    [](const auto& test) { return std::to_string(test.param.domain); });
 
 }  // namespace
 }  // namespace cosim::testing

@@ -1,12 +1,13 @@
 // The system structure's check: every graph error is refused with one line naming the
 // file and key, and a well-formed structure yields its topics and readers.
+#include "cosim/system.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
 #include "cosim/scenario.hpp"
-#include "cosim/system.hpp"
 #include "cosim/topics.hpp"
 
 namespace cosim {
@@ -59,7 +60,8 @@ ComponentDecl motor(bool dynamic) {
                       dynamic ? std::vector<std::string>{"duty"}
                               : std::vector<std::string>{"duty", "supply_voltage_v"}),
                output("voltage_v", "V", {"duty", "supply_voltage_v"})};
-  if (dynamic) i.topics = {{"motor_supply", {"supply_current_a"}, ""}, {"motor_state", {"voltage_v"}, ""}};
+  if (dynamic)
+    i.topics = {{"motor_supply", {"supply_current_a"}, ""}, {"motor_state", {"voltage_v"}, ""}};
   return component("motor", "motor", i);
 }
 
@@ -111,16 +113,14 @@ TEST(SystemStructure, AQuasiStaticMotorOnABatteryIsAnAlgebraicLoopNamingItsCompo
   EXPECT_NE(e.find("algebraic loop through "), std::string::npos) << e;
   EXPECT_NE(e.find("battery"), std::string::npos) << e;
   EXPECT_NE(e.find("motor"), std::string::npos) << e;
-  EXPECT_NE(e.find("battery.terminal_voltage_v -> motor.supply_voltage_v"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("battery.terminal_voltage_v -> motor.supply_voltage_v"), std::string::npos) << e;
   EXPECT_NE(e.find("motor.supply_current_a -> battery.current_a"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }
 
 TEST(SystemStructure, AnOutputFedBackIntoItsOwnComponentWithFeedthroughIsALoop) {
   SystemStructure s;
-  s.components = {component("gain", "gain",
-                            {{input("u", "1")}, {output("y", "1", {"u"})}, {}})};
+  s.components = {component("gain", "gain", {{input("u", "1")}, {output("y", "1", {"u"})}, {}})};
   s.connections = {connect("gain.y", "gain.u", 0)};
   EXPECT_NE(error_of(s).find("s.yaml: connections[0].to: algebraic loop through gain: gain.y -> "
                              "gain.u"),
@@ -130,8 +130,8 @@ TEST(SystemStructure, AnOutputFedBackIntoItsOwnComponentWithFeedthroughIsALoop) 
 
 TEST(SystemStructure, AStateOutputFedBackIntoItsOwnComponentIsNoLoop) {
   SystemStructure s;
-  s.components = {component("integrator", "integrator",
-                            {{input("u", "1")}, {output("y", "1")}, {}})};
+  s.components = {
+      component("integrator", "integrator", {{input("u", "1")}, {output("y", "1")}, {}})};
   s.connections = {connect("integrator.y", "integrator.u", 0)};
   EXPECT_EQ(error_of(s), "");
 }
@@ -248,8 +248,7 @@ namespace cosim {
 namespace {
 
 TEST(PaperStructure, TheRoleFormIsThePapersSystemWithItsTopicsAndReaders) {
-  const Scenario sc =
-      load_scenario(std::string(COSIM_SOURCE_DIR) + "/configs/paper/upslope.yaml");
+  const Scenario sc = load_scenario(std::string(COSIM_SOURCE_DIR) + "/configs/paper/upslope.yaml");
   std::vector<std::string> components;
   for (const ComponentDecl& c : sc.structure.components) components.push_back(c.kind);
   EXPECT_EQ(components, (std::vector<std::string>{"vehicle", "motor", "terrain"}));
@@ -267,9 +266,8 @@ TEST(PaperStructure, TheRoleFormIsThePapersSystemWithItsTopicsAndReaders) {
   EXPECT_EQ(topics[3].readers, std::vector<std::string>{"vehicle"});
   auto columns = [](auto sample) {
     std::vector<std::string> names;
-    TopicTraits<decltype(sample)>::fields(sample, [&](const char* name, auto&&) {
-      names.push_back(name);
-    });
+    TopicTraits<decltype(sample)>::fields(sample,
+                                          [&](const char* name, auto&&) { names.push_back(name); });
     return names;
   };
   EXPECT_EQ(topics[0].outputs, columns(VehicleKinematics{}));

@@ -76,10 +76,10 @@ class ComponentParticipant final : public SteppedParticipant {
     double default_value = 0.0;
   };
   struct Topic {
-    std::vector<std::size_t> outputs;   ///< indices into the interface's outputs
-    std::vector<std::size_t> needs;     ///< upstreams its outputs depend on
+    std::vector<std::size_t> outputs;  ///< indices into the interface's outputs
+    std::vector<std::size_t> needs;    ///< upstreams its outputs depend on
     Sink<SignalSample>* sink = nullptr;
-    bool published = false;             ///< in the step under way
+    bool published = false;  ///< in the step under way
   };
   bool ready(const Topic& topic, SimTimeNs time_ns) const;
   /// Which upstreams hold every vehicle's sample for `time_ns`.
@@ -103,8 +103,7 @@ class ComponentParticipant final : public SteppedParticipant {
 
 /// The upstream for `topic` of IDL type `type_name` ("" for SignalSample with
 /// `values` fields), written with period `producer_period_ns`.
-std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic,
-                                             const std::string& type_name,
+std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic, const std::string& type_name,
                                              std::size_t values, SimTimeNs producer_period_ns,
                                              const std::vector<std::string>& vehicle_ids,
                                              SimTimeNs consumer_period_ns);
