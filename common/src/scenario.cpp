@@ -11,12 +11,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <system_error>
@@ -889,10 +889,10 @@ const std::vector<std::string> kPaperKinds{"vehicle", "motor", "terrain"};
 
 /// A role's keys without those the components form gives at the component's level.
 std::vector<std::string> model_keys(const std::vector<std::string>& role_keys) {
+  const std::vector<std::string> identity =
+      concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
   std::vector<std::string> out;
   for (const auto& key : role_keys) {
-    const std::vector<std::string> identity =
-        concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
     if (std::find(identity.begin(), identity.end(), key) == identity.end()) out.push_back(key);
   }
   return out;
@@ -911,6 +911,13 @@ constexpr Wire kPaperWiring[] = {
     {"terrain.slope_rad", "vehicle.slope_rad"},
     {"terrain.rolling_coefficient", "vehicle.rolling_coefficient"},
 };
+
+bool is_wire(const Connection& k, const Wire& wire) {
+  return k.from.text() == wire.from && k.to.text() == wire.to;
+}
+
+/// The kinds a component may have, for messages.
+std::vector<std::string> known_kinds() { return concat({kPaperKinds, kind_registry().names()}); }
 
 /// The role form (sections motor, vehicle, terrain) as a system structure: the paper's
 /// system, the vehicle's kinematics to the motor and the terrain, their states back.
@@ -948,9 +955,8 @@ SystemStructure role_structure(const Scenario& sc, const Section& top) {
 void check_paper_wiring(const SystemStructure& system, const std::string& file,
                         const Value& components) {
   auto wired = [](const Connection& k) {
-    for (const Wire& wire : kPaperWiring)
-      if (k.from.text() == wire.from && k.to.text() == wire.to) return true;
-    return false;
+    return std::any_of(std::begin(kPaperWiring), std::end(kPaperWiring),
+                       [&](const Wire& wire) { return is_wire(k, wire); });
   };
   for (const Connection& k : system.connections) {
     const ComponentDecl* to = system.find(k.to.component);
@@ -972,9 +978,8 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
     }
   }
   for (const Wire& wire : kPaperWiring) {
-    const bool given = std::any_of(
-        system.connections.begin(), system.connections.end(),
-        [&](const Connection& k) { return k.from.text() == wire.from && k.to.text() == wire.to; });
+    const bool given = std::any_of(system.connections.begin(), system.connections.end(),
+                                   [&](const Connection& k) { return is_wire(k, wire); });
     if (!given)
       components.fail("missing the connection {from: " + std::string(wire.from) +
                       ", to: " + wire.to +
@@ -1024,17 +1029,14 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
     const Value key(top.file(), item.first, all.path(), line_of(item.first));
     const std::string name = key.identifier(31);
     // Its name starts its topics' names, which are the recording's table names.
-    if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') ||
-        name.find('-') != std::string::npos)
+    if (!is_column_name(name))
       key.fail(
           "a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
           "got " +
           ticked(name));
     const std::string path = all.path() + "." + name;
     const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
-    if (!c.has("kind"))
-      c.fail("", "missing `kind` (kinds: " + join(concat({kPaperKinds, kind_registry().names()})) +
-                     ")");
+    if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(known_kinds()) + ")");
     const std::string kind = c.get("kind").text();
     ComponentDecl decl;
     decl.name = name;
@@ -1071,7 +1073,7 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
     } else {
       const ComponentKind* registered = kind_registry().find(kind);
       if (registered == nullptr) {
-        const std::vector<std::string> kinds = concat({kPaperKinds, kind_registry().names()});
+        const std::vector<std::string> kinds = known_kinds();
         c.fail("kind", "unknown kind " + ticked(kind) + " (kinds: " + join(kinds) + ")" +
                            did_you_mean(kind, kinds));
       }
@@ -1154,12 +1156,11 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   check_names(file, participants);
   if (components_form) {
     sc.structure.connections = read_connections(top);
-    check_structure(sc.structure, file);
-    check_paper_wiring(sc.structure, file, top.get("components"));
   } else {
     sc.structure = role_structure(sc, top);
-    check_structure(sc.structure, file);
   }
+  check_structure(sc.structure, file);
+  if (components_form) check_paper_wiring(sc.structure, file, top.get("components"));
   sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);
   const Section analysis = top.child("analysis", kAnalysisKeys);
   sc.analysis.cruise_speed_fraction = analysis.number(

@@ -58,12 +58,7 @@ void check_interface(const SystemStructure& system, const ComponentDecl& c,
                     " depends on an undeclared input " + ticked(input));
   for (const auto& output : i.outputs) {
     const std::string& n = output.name;
-    const bool plain = !n.empty() &&
-                       (std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_') &&
-                       std::all_of(n.begin(), n.end(), [](char ch) {
-                         return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-                       });
-    if (!plain || n == "step" || n == "sim_time_ns" || n == "vehicle_id")
+    if (!is_column_name(n) || n == "step" || n == "sim_time_ns" || n == "vehicle_id")
       fail_at(file, c.at,
               "kind " + ticked(c.kind) + ": output " + ticked(n) +
                   " cannot be a column name (A-Z a-z 0-9 _, not step, sim_time_ns or "
@@ -307,6 +302,13 @@ const OutputSpec* ComponentInterface::output(const std::string& name) const {
   for (const auto& port : outputs)
     if (port.name == name) return &port;
   return nullptr;
+}
+
+bool is_column_name(const std::string& name) {
+  return !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+         std::all_of(name.begin(), name.end(), [](char ch) {
+           return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+         });
 }
 
 std::string parse_port_ref(const std::string& text, PortRef& out) {

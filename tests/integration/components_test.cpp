@@ -155,12 +155,6 @@ TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
             1);
 }
 
-}  // namespace
-}  // namespace cosim::testing
-
-namespace cosim::testing {
-namespace {
-
 TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {
   const std::string dir = fresh_dir("components-exec");
   // The program the launcher starts: it keeps its parameters, then becomes cosim-component.
@@ -193,12 +187,6 @@ TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltin
   EXPECT_EQ(params.at("seed").get<unsigned long long>(), 7u);
   EXPECT_EQ(params.at("initial_speed_mps").get<double>(), 0.0);  // a default, resolved
 }
-
-}  // namespace
-}  // namespace cosim::testing
-
-namespace cosim::testing {
-namespace {
 
 TEST(Components, InABatchedRunTheirSamplesStillTravelPerVehicleAndMatchInProcess) {
   const std::string dir = fresh_dir("components-batched");
@@ -247,12 +235,6 @@ TEST(Fleet, VehiclesOfDifferentMassesEachReachTheirClosedFormTopSpeed) {
       1);
 }
 
-}  // namespace
-}  // namespace cosim::testing
-
-namespace cosim::testing {
-namespace {
-
 TEST(Components, EchoPrintsAComponentsSamplesUnderItsPortNames) {
   const std::string dir = fresh_dir("components-echo");
   const std::string scenario = source_path(kObserved);
@@ -281,12 +263,6 @@ TEST(Components, EchoPrintsAComponentsSamplesUnderItsPortNames) {
   }
   EXPECT_EQ(compared, 5) << echoed.out;
 }
-
-}  // namespace
-}  // namespace cosim::testing
-
-namespace cosim::testing {
-namespace {
 
 TEST(Components, AnExternalComponentIsToldItsParametersAndNamedWhenItNeverJoins) {
   const std::string dir = fresh_dir("components-external");

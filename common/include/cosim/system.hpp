@@ -103,6 +103,10 @@ struct PortRef {
   std::string text() const { return component + "." + port; }
 };
 
+/// Whether `name` can name a recording column or table: A-Z a-z 0-9 _, starting with a
+/// letter or _ (component names start their topics' names, outputs name columns).
+bool is_column_name(const std::string& name);
+
 /// Parses "COMPONENT.PORT"; "" on success, else what is wrong with the text.
 std::string parse_port_ref(const std::string& text, PortRef& out);
 
