@@ -86,6 +86,32 @@ std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic, const std
   throw std::logic_error("no upstream for the type " + type_name + " of topic " + topic);
 }
 
+SourceTopic source_topic(const SystemStructure& system, const Connection& connection) {
+  SourceTopic out;
+  out.writer = system.find(connection.from.component);
+  const std::string name = system.topic_of(*out.writer, connection.from.port);
+  for (const TopicSpec& t : system.topics_of(*out.writer))
+    if (t.name == name) out.topic = t;
+  out.field = static_cast<std::size_t>(
+      std::find(out.topic.outputs.begin(), out.topic.outputs.end(), connection.from.port) -
+      out.topic.outputs.begin());
+  return out;
+}
+
+ConnectedInput connected_input(const Scenario& scenario, const std::string& component,
+                               const std::string& input, SimTimeNs consumer_period_ns) {
+  ConnectedInput out;
+  const std::vector<const Connection*> sources = scenario.structure.sources_of(component, input);
+  if (sources.empty()) return out;
+  if (sources.size() > 1)
+    throw std::logic_error(component + "." + input + ": more than one connection");
+  const SourceTopic from = source_topic(scenario.structure, *sources.front());
+  out.upstream = make_upstream(from.topic.name, from.topic.type_name, from.topic.outputs.size(),
+                               from.writer->period_ns, scenario.vehicle_ids, consumer_period_ns);
+  out.field = from.field;
+  return out;
+}
+
 ComponentParticipant::ComponentParticipant(const Scenario& scenario,
                                            const ComponentConfig& component,
                                            std::vector<Sink<SignalSample>*> outputs)
@@ -102,22 +128,16 @@ ComponentParticipant::ComponentParticipant(const Scenario& scenario,
     Input input;
     input.default_value = spec.default_value;
     for (const Connection* k : system.sources_of(component.name, spec.name)) {
-      const ComponentDecl& writer = *system.find(k->from.component);
-      const std::string topic = system.topic_of(writer, k->from.port);
-      TopicSpec carried;
-      for (const TopicSpec& t : system.topics_of(writer))
-        if (t.name == topic) carried = t;
-      const auto field = static_cast<std::size_t>(
-          std::find(carried.outputs.begin(), carried.outputs.end(), k->from.port) -
-          carried.outputs.begin());
-      auto at = std::find(upstream_topics.begin(), upstream_topics.end(), topic);
+      const SourceTopic from = source_topic(system, *k);
+      auto at = std::find(upstream_topics.begin(), upstream_topics.end(), from.topic.name);
       if (at == upstream_topics.end()) {
-        upstreams_.push_back(make_upstream(topic, carried.type_name, carried.outputs.size(),
-                                           writer.period_ns, vehicle_ids_, period_ns_));
-        upstream_topics.push_back(topic);
+        upstreams_.push_back(make_upstream(from.topic.name, from.topic.type_name,
+                                           from.topic.outputs.size(), from.writer->period_ns,
+                                           vehicle_ids_, period_ns_));
+        upstream_topics.push_back(from.topic.name);
         at = upstream_topics.end() - 1;
       }
-      input.sources.push_back({static_cast<std::size_t>(at - upstream_topics.begin()), field});
+      input.sources.push_back({static_cast<std::size_t>(at - upstream_topics.begin()), from.field});
     }
     inputs_.push_back(std::move(input));
   }

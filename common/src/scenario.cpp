@@ -912,6 +912,15 @@ constexpr Wire kPaperWiring[] = {
     {"terrain.rolling_coefficient", "vehicle.rolling_coefficient"},
 };
 
+/// The paper kinds' inputs that any output may feed (the others are read only as the paper
+/// wires them): the motor's supply (a battery) and PWM duty cycle (a controller).
+constexpr const char* kOpenPaperInputs[] = {"motor.supply_voltage_v", "motor.duty"};
+
+bool is_open_input(const PortRef& to) {
+  return std::any_of(std::begin(kOpenPaperInputs), std::end(kOpenPaperInputs),
+                     [&](const char* input) { return to.text() == input; });
+}
+
 bool is_wire(const Connection& k, const Wire& wire) {
   return k.from.text() == wire.from && k.to.text() == wire.to;
 }
@@ -961,14 +970,15 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
   for (const Connection& k : system.connections) {
     const ComponentDecl* to = system.find(k.to.component);
     if (to == nullptr ||
-        std::find(kPaperKinds.begin(), kPaperKinds.end(), to->kind) == kPaperKinds.end())
+        std::find(kPaperKinds.begin(), kPaperKinds.end(), to->kind) == kPaperKinds.end() ||
+        is_open_input(k.to))
       continue;
     if (!wired(k)) {
       std::string allowed;
       for (const Wire& wire : kPaperWiring)
         if (k.to.text() == wire.to) allowed = wire.from;
       const std::string what = allowed.empty()
-                                   ? " cannot be connected in this version (it keeps its default)"
+                                   ? " cannot be connected (it keeps its default)"
                                    : " is read only from " + ticked(allowed);
       cosim::fail(file, k.to.at.key,
                   ticked(k.to.text()) + what +
@@ -986,6 +996,30 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
                       "} (the paper's vehicle, motor and terrain are "
                       "wired as in the paper)");
   }
+}
+
+/// The motor on a connected supply: with a connection from motor.supply_current_a its
+/// interface gets that output and its topic `motor_supply`. A replayed motor replays
+/// motor_state only.
+void read_motor_supply(Scenario& sc, const std::string& file) {
+  ComponentDecl* motor = nullptr;
+  for (ComponentDecl& c : sc.structure.components)
+    if (c.kind == "motor") motor = &c;
+  if (motor == nullptr) return;
+  bool supply_read = false;
+  for (const Connection& k : sc.structure.connections) {
+    const bool reads_supply = k.from.component == motor->name && k.from.port == "supply_current_a";
+    const bool feeds_open = k.to.component == motor->name && is_open_input(k.to);
+    supply_read = supply_read || reads_supply;
+    if (sc.motor.implementation == Implementation::replay && (reads_supply || feeds_open)) {
+      const PortRef& at = reads_supply ? k.from : k.to;
+      cosim::fail(file, at.at.key,
+                  "the motor replays a recording of motor_state only: " + ticked(at.text()) +
+                      " cannot be connected (play it as builtin, external or exec)",
+                  at.at.line);
+    }
+  }
+  if (supply_read) motor->interface = motor_interface(motor->name, sc.motor, true);
 }
 
 /// `from: COMPONENT.PORT` or one item of `to:`.
@@ -1156,6 +1190,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   check_names(file, participants);
   if (components_form) {
     sc.structure.connections = read_connections(top);
+    read_motor_supply(sc, file);
   } else {
     sc.structure = role_structure(sc, top);
   }

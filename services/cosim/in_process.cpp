@@ -90,10 +90,18 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   LocalTopic<MotorState> motor_state(recorder.get());
   LocalTopic<TerrainState> terrain_state(recorder.get());
 
+  // Every topic first (the components' in the structure's order), then who reads what.
+  LocalBus bus(kinematics, vehicle_state, motor_state, terrain_state);
+  for (const TopicPlan& plan : scenario.structure.topics())
+    if (plan.type_name.empty()) bus.signal_topic(plan.topic, recorder.get());
+  const std::string supply_topic = motor_supply_topic(scenario);
+
   VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
   InputPort<VehicleKinematics>* motor_kinematics = nullptr;
   InputPort<VehicleKinematics>* terrain_kinematics = nullptr;
-  auto motor = make_motor_participant(scenario, motor_state, motor_kinematics);
+  auto motor = make_motor_participant(
+      scenario, motor_state, motor_kinematics,
+      supply_topic.empty() ? nullptr : &bus.signal_topic(supply_topic, recorder.get()), &bus);
   auto terrain = make_terrain_participant(scenario, terrain_state, terrain_kinematics);
   kinematics.subscribe(*motor_kinematics);
   kinematics.subscribe(*terrain_kinematics);
@@ -103,8 +111,7 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
   StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, scenario.vehicle.period_ns));
   std::vector<SteppedParticipant*> participants{&timed.participant(), motor.get(), terrain.get()};
-  // The components of registered kinds: every topic first, then who reads what.
-  LocalBus bus(kinematics, vehicle_state, motor_state, terrain_state);
+  // The components of registered kinds.
   std::vector<std::unique_ptr<ComponentParticipant>> components;
   for (const ComponentConfig& c : scenario.components) {
     std::vector<Sink<SignalSample>*> sinks;

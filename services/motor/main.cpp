@@ -9,7 +9,12 @@ int main(int argc, char** argv) {
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "motor", s.motor.name);
         InputPort<VehicleKinematics>* kinematics = nullptr;
-        auto motor = make_motor_participant(s, host.output<MotorState>(), kinematics);
+        const std::string supply_topic = motor_supply_topic(s);
+        Sink<SignalSample>* supply =
+            supply_topic.empty() ? nullptr : &host.signal_output(supply_topic);
+        ParticipantHost::Inputs inputs(host);
+        auto motor =
+            make_motor_participant(s, host.output<MotorState>(), kinematics, supply, &inputs);
         host.input(*kinematics);
         return host.run(*motor);
       });

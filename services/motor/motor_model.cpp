@@ -49,19 +49,32 @@ MotorOutputs DynamicMotor::step(const MotorInputs& inputs, double step_s) {
   const double duty = clamp_duty(inputs.duty);
   const double voltage_v = duty * inputs.voltage_v;
   out.voltage_v = voltage_v;
-  if (voltage_v <= 0.0) {
-    current_a_ = 0.0;  // cut off: the circuit opens (the flyback transient is not modelled)
+  // Cut off: the circuit opens (the flyback transient is not modelled); at once when the
+  // schedule said so ahead, else after this step's outputs (the current is state).
+  const bool open = voltage_v <= 0.0;
+  if (open && inputs.supply_known_ahead) {
+    current_a_ = 0.0;
     return out;
   }
   out.current_a = current_a_;
   out.shaft_torque_nm = torque_constant_nm_per_a_ * current_a_;
   out.supply_current_a = duty * current_a_;
+  if (open) {
+    current_a_ = 0.0;
+    return out;
+  }
   // L di/dt = V - R i - k_e omega with V, omega held: i relaxes exponentially to i_ss.
   const double steady_current_a =
       (voltage_v - back_emf_constant_v_per_radps_ * inputs.shaft_speed_radps) / resistance_ohm_;
   const double decay = std::exp(-resistance_ohm_ * step_s / inductance_h_);
   current_a_ = steady_current_a + (current_a_ - steady_current_a) * decay;
   return out;
+}
+
+double DynamicMotor::supply_current_a(const MotorInputs& inputs) const {
+  const double duty = clamp_duty(inputs.duty);
+  if (inputs.supply_known_ahead && duty * inputs.voltage_v <= 0.0) return 0.0;
+  return duty * current_a_;
 }
 
 std::unique_ptr<MotorModel> make_motor(const MotorConfig& config) {

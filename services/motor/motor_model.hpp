@@ -29,6 +29,13 @@ struct MotorInputs {
   /// into [0, 1] by the model (NaN counts as 0, off); the host validates inputs. The
   /// default 1 passes the supply voltage through unchanged (bit for bit).
   double duty = 1.0;
+  /// Whether voltage_v is known before the step's other outputs are needed (the drive
+  /// schedule, a parameter) rather than read from a connection (a battery). Only the
+  /// dynamic motor's cut-off depends on it: with a scheduled supply the circuit opens at
+  /// the cut-off step itself (the paper's drive); with a connected supply the armature
+  /// current stays state, so the circuit opens from the next step and the current the
+  /// supply delivers at a step never depends on that step's supply voltage.
+  bool supply_known_ahead = true;
 };
 
 struct MotorOutputs {
@@ -56,9 +63,14 @@ class MotorModel {
   ///   DynamicMotor (false): shaft_speed <- omega; voltage <- V_s, d; supply_current <- d
   ///     (times the present current, which is state); torque, current and
   ///     torque_speed_slope (always 0) <- none; omega, V_s and d only move the next state.
-  ///     Exception: at cut-off (d * V_s <= 0) the circuit opens at once and torque, current
-  ///     and supply_current are 0 at that very step (a switching event, not a loop path).
+  ///     At cut-off (d * V_s <= 0) with a scheduled supply (supply_known_ahead) the circuit
+  ///     opens at once: torque, current and supply_current are 0 at that very step. With a
+  ///     connected supply it opens from the next step: the outputs at the cut-off step
+  ///     still follow the present current, so supply_current never depends on V_s.
   virtual bool direct_feedthrough() const = 0;
+  /// The current step() would report as drawn from the supply, from the inputs its
+  /// supply_current_a depends on (see direct_feedthrough); the state is left as it is.
+  virtual double supply_current_a(const MotorInputs& inputs) const = 0;
 };
 
 class QuasiStaticMotor final : public MotorModel {
@@ -69,6 +81,9 @@ class QuasiStaticMotor final : public MotorModel {
   MotorOutputs evaluate(const MotorInputs& inputs) const;
   MotorOutputs step(const MotorInputs& inputs, double step_s) override;
   bool direct_feedthrough() const override { return true; }
+  double supply_current_a(const MotorInputs& inputs) const override {
+    return evaluate(inputs).supply_current_a;
+  }
 
  private:
   double stall_torque_nm_;
@@ -85,6 +100,8 @@ class DynamicMotor final : public MotorModel {
   /// for any step). The supply current is duty * the present current.
   MotorOutputs step(const MotorInputs& inputs, double step_s) override;
   bool direct_feedthrough() const override { return false; }
+  /// duty x the present current; with a scheduled supply, 0 at a cut-off step.
+  double supply_current_a(const MotorInputs& inputs) const override;
   double current_a() const { return current_a_; }
 
  private:

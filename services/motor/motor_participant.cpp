@@ -1,34 +1,105 @@
 #include "motor/motor_participant.hpp"
 
+#include <limits>
+
 #include "cosim/replay.hpp"
 
 namespace cosim {
+namespace {
 
-MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& out)
+/// The motor's name in the system structure (its participant may be named otherwise).
+std::string motor_component(const Scenario& scenario) {
+  for (const ComponentDecl& c : scenario.structure.components)
+    if (c.kind == "motor") return c.name;
+  return "motor";
+}
+
+}  // namespace
+
+MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& out,
+                                   Sink<SignalSample>* supply)
     : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
                  scenario.vehicle_ids, scenario.motor.period_ns),
       config_(scenario.motor),
       vehicle_ids_(scenario.vehicle_ids),
-      out_(out) {
+      out_(out),
+      supply_voltage_(connected_input(scenario, motor_component(scenario), "supply_voltage_v",
+                                      config_.period_ns)),
+      duty_(connected_input(scenario, motor_component(scenario), "duty", config_.period_ns)),
+      supply_(supply) {
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     motors_.push_back(make_motor(config_));
     drives_.push_back(scenario.drive_of(i));
   }
 }
 
+void MotorParticipant::attach_inputs(InputHub& hub) {
+  if (supply_voltage_) supply_voltage_.upstream->attach(hub);
+  if (duty_) duty_.upstream->attach(hub);
+}
+
+bool MotorParticipant::present(const ConnectedInput& input, SimTimeNs time_ns) const {
+  return !input || input.upstream->missing_at(time_ns, vehicle_ids_).empty();
+}
+
 std::string MotorParticipant::missing_inputs(SimTimeNs time_ns) const {
-  return kinematics.missing_at(time_ns, vehicle_ids_);
+  std::string missing = kinematics.missing_at(time_ns, vehicle_ids_);
+  if (missing.empty() && supply_voltage_)
+    missing = supply_voltage_.upstream->missing_at(time_ns, vehicle_ids_);
+  if (missing.empty() && duty_) missing = duty_.upstream->missing_at(time_ns, vehicle_ids_);
+  return missing;
+}
+
+MotorParticipant::Present MotorParticipant::present_at(SimTimeNs time_ns) const {
+  return {kinematics.missing_at(time_ns, vehicle_ids_).empty(), present(supply_voltage_, time_ns),
+          present(duty_, time_ns)};
+}
+
+MotorInputs MotorParticipant::inputs_of(std::size_t i, SimTimeNs time_ns,
+                                        const Present& there) const {
+  constexpr double kNotYet = std::numeric_limits<double>::quiet_NaN();
+  MotorInputs in;
+  in.shaft_speed_radps =
+      there.kinematics ? kinematics.at(i, time_ns)->shaft_speed_radps() : kNotYet;
+  in.voltage_v = !supply_voltage_     ? drives_[i].voltage_at(time_ns)
+                 : there.supply_voltage ? supply_voltage_.value_or(i, time_ns, 0.0)
+                                        : kNotYet;
+  in.duty = there.duty ? duty_.value_or(i, time_ns, 1.0) : kNotYet;
+  in.supply_known_ahead = !supply_voltage_;
+  return in;
+}
+
+void MotorParticipant::publish_supply(Step n, SimTimeNs time_ns) {
+  SignalSample sample;
+  sample.step(static_cast<std::uint64_t>(n));
+  sample.sim_time_ns(time_ns);
+  const Present there = present_at(time_ns);
+  for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
+    sample.vehicle_id(vehicle_ids_[i]);
+    sample.values() = {motors_[i]->supply_current_a(inputs_of(i, time_ns, there))};
+    supply_->write(sample);
+  }
+  supply_published_ = true;
+}
+
+bool MotorParticipant::publish_ready_outputs(Step n, SimTimeNs time_ns) {
+  if (supply_ == nullptr || supply_published_ || !present(duty_, time_ns)) return false;
+  // The quasi-static motor's current follows every input of the step (eq. 4).
+  if (motors_.front()->direct_feedthrough() && !missing_inputs(time_ns).empty()) return false;
+  publish_supply(n, time_ns);
+  return true;
 }
 
 StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
+  if (supply_ != nullptr && !supply_published_) publish_supply(n, time_ns);
+  supply_published_ = false;
   const double step_s = to_seconds(config_.period_ns);
   MotorState sample;
   sample.step(static_cast<std::uint64_t>(n));
   sample.sim_time_ns(time_ns);
+  const Present there{true, true, true};  // phase C: every input is there
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
-    const VehicleKinematics& in = *kinematics.at(i, time_ns);
-    const double voltage_v = drives_[i].voltage_at(time_ns);
-    const MotorOutputs o = motors_[i]->step({in.shaft_speed_radps(), voltage_v}, step_s);
+    const MotorOutputs o = motors_[i]->step(inputs_of(i, time_ns, there), step_s);
     sample.vehicle_id(vehicle_ids_[i]);
     sample.shaft_torque_nm(o.shaft_torque_nm);
     sample.shaft_speed_radps(o.shaft_speed_radps);
@@ -37,14 +108,32 @@ StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
     sample.torque_speed_slope_nm_per_radps(o.torque_speed_slope_nm_per_radps);
     out_.write(sample);
   }
-  kinematics.release_before(time_ns + config_.period_ns);
+  const SimTimeNs next_ns = time_ns + config_.period_ns;
+  kinematics.release_before(next_ns);
+  if (supply_voltage_) supply_voltage_.upstream->release_before(next_ns);
+  if (duty_) duty_.upstream->release_before(next_ns);
   return StepResult::running;
 }
 
+std::string motor_supply_topic(const Scenario& scenario) {
+  const ComponentDecl* motor = scenario.structure.find(motor_component(scenario));
+  if (motor == nullptr) return {};
+  for (const TopicSpec& topic : scenario.structure.topics_of(*motor))
+    if (topic.type_name.empty()) return topic.name;
+  return {};
+}
+
 std::unique_ptr<SteppedParticipant> make_motor_participant(
-    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics) {
-  return make_kinematics_driven<MotorParticipant>(scenario, scenario.motor, "motor",
-                                                  scenario.motor.period_ns, out, kinematics);
+    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics,
+    Sink<SignalSample>* supply, InputHub* hub) {
+  if (scenario.motor.implementation == Implementation::replay) {
+    return make_kinematics_driven<MotorParticipant>(scenario, scenario.motor, "motor",
+                                                    scenario.motor.period_ns, out, kinematics);
+  }
+  auto live = std::make_unique<MotorParticipant>(scenario, out, supply);
+  kinematics = &live->kinematics;
+  if (hub != nullptr) live->attach_inputs(*hub);
+  return live;
 }
 
 }  // namespace cosim

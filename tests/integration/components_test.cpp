@@ -155,6 +155,91 @@ TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
             1);
 }
 
+// ---------------------------------------------------------------------------------------
+// configs/examples/camera_cruise.yaml: the added components drive the paper's system. The
+// camera feeds the controller, whose duty cycle drives the dynamic motor, which the pack
+// supplies.
+
+constexpr const char* kCameraCruise = "configs/examples/camera_cruise.yaml";
+const std::vector<std::string> kCruiseTables{
+    "vehicle_kinematics", "vehicle_state", "motor_state",  "motor_supply",
+    "terrain_state",      "pack_state",    "camera_state", "cruise_state"};
+
+const std::string& camera_cruise_in_process() {
+  static const std::string dir = [] {
+    const std::string out = fresh_dir("camera-cruise-in-process");
+    const ProcessResult r =
+        run_cosim({"run", source_path(kCameraCruise), "--out", out, "--mode", "in-process"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return dir;
+}
+
+TEST(CameraCruise, DistributedIsBitIdenticalToInProcess) {
+  const std::string distributed = fresh_dir("camera-cruise-distributed");
+  const ProcessResult r =
+      run_cosim({"run", source_path(kCameraCruise), "--out", distributed, "--domain", "195"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string& table : kCruiseTables) {
+    const auto rows = table_bits(distributed + "/run.db", table);
+    EXPECT_GT(rows.size(), 400u) << table;
+    EXPECT_EQ(rows, table_bits(camera_cruise_in_process() + "/run.db", table)) << table;
+  }
+}
+
+TEST(CameraCruise, TheControllerHoldsTheTargetSpeedWithinTwoPercentFromFiveSeconds) {
+  const auto rows = query_rows(camera_cruise_in_process() + "/run.db",
+                               "SELECT sim_time_ns, velocity_mps FROM vehicle_state ORDER BY step");
+  std::size_t held = 0;
+  for (const auto& row : rows) {
+    if (row[0] < 5e9) continue;
+    EXPECT_NEAR(row[1], 0.4, 0.02 * 0.4) << "at " << row[0] * 1e-9 << " s";
+    ++held;
+  }
+  EXPECT_EQ(held, 1501u);  // 5 s to 20 s at 10 ms
+  // It got there by control: the duty cycle moved, and stayed below full.
+  const auto duty =
+      query_rows(camera_cruise_in_process() + "/run.db", "SELECT MIN(duty), MAX(duty) FROM "
+                                                         "cruise_state WHERE sim_time_ns >= 5e9");
+  ASSERT_EQ(duty.size(), 1u);
+  EXPECT_LT(duty[0][0], duty[0][1]);
+  EXPECT_LT(duty[0][1], 1.0);
+}
+
+TEST(CameraCruise, TheChargeFallsByTheRecordedCurrentTimesTheStepOverTheCapacity) {
+  const auto rows = query_rows(camera_cruise_in_process() + "/run.db",
+                               "SELECT step, soc, current_a, empty FROM pack_state ORDER BY step");
+  ASSERT_EQ(rows.size(), 20001u);
+  constexpr double kStepS = 0.001;
+  constexpr double kCapacityAh = 1.0;
+  double drawn_as = 0.0;  // sum of I dt over the steps before the last
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) drawn_as += rows[k][2] * kStepS;
+  const double expected_drop = drawn_as / (3600.0 * kCapacityAh);
+  const double drop = rows.front()[1] - rows.back()[1];
+  ASSERT_GT(expected_drop, 1e-3);  // the pack did work
+  EXPECT_NEAR(drop, expected_drop, 1e-9 * expected_drop);
+  for (const auto& row : rows) ASSERT_EQ(row[3], 0.0) << "empty at step " << row[0];
+}
+
+TEST(CameraCruise, ThePacksPowerIsTheMotorsElectricalInputAtEveryStep) {
+  // V_terminal x I_pack = (duty x V_terminal) x i_armature, step by step.
+  const auto rows = query_rows(
+      camera_cruise_in_process() + "/run.db",
+      "SELECT p.step, p.terminal_voltage_v * p.current_a, m.voltage_v * m.current_a, "
+      "s.supply_current_a, p.current_a FROM pack_state p JOIN motor_state m ON m.step = p.step "
+      "AND m.vehicle_id = p.vehicle_id JOIN motor_supply s ON s.step = p.step AND "
+      "s.vehicle_id = p.vehicle_id ORDER BY p.step");
+  ASSERT_EQ(rows.size(), 20001u);
+  std::size_t powered = 0;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row[3], row[4]) << "step " << row[0];  // the pack draws what the motor reports
+    EXPECT_NEAR(row[1], row[2], 1e-9 * std::abs(row[2])) << "step " << row[0];
+    if (row[2] > 0.1) ++powered;
+  }
+  EXPECT_GT(powered, 15000u);
+}
+
 TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {
   const std::string dir = fresh_dir("components-exec");
   // The program the launcher starts: it keeps its parameters, then becomes cosim-component.

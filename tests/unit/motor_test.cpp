@@ -366,6 +366,52 @@ TEST(MotorPwm, QuasiStaticAtDutyDIsTheMotorAtSupplyDTimesV) {
   EXPECT_TRUE(motor.direct_feedthrough());
 }
 
+TEST(MotorPwm, SupplyCurrentAheadOfTheStepIsWhatTheStepReports) {
+  // What the participant publishes before the step's other inputs are in must be what the
+  // step then reports, for every kind of input and both supply modes.
+  for (const std::string model : {"quasi_static", "dynamic"}) {
+    for (const bool known_ahead : {true, false}) {
+      const std::unique_ptr<MotorModel> motor = make_motor(motor_from_text(model));
+      int n = 0;
+      for (double volts : {6.0, 7.2, 0.0, 5.0, -1.0, 6.5}) {
+        for (double duty : {1.0, 0.6, 0.0, 0.35}) {
+          MotorInputs in{120.0 + n, volts};
+          in.duty = duty;
+          in.supply_known_ahead = known_ahead;
+          const double ahead = motor->supply_current_a(in);
+          const MotorOutputs out = motor->step(in, 0.001);
+          EXPECT_EQ(ahead, out.supply_current_a)
+              << model << " known_ahead " << known_ahead << " step " << n;
+          ++n;
+        }
+      }
+    }
+  }
+}
+
+TEST(DynamicMotor, OnAConnectedSupplyTheCircuitOpensFromTheStepAfterTheCutOff) {
+  // The current is state: a supply at 0 V read from a connection cannot zero the current
+  // of the same step (that would make battery -> motor -> battery an algebraic loop).
+  DynamicMotor motor(motor_from_text("dynamic"));
+  MotorInputs on{50.0, kVolts};
+  on.supply_known_ahead = false;
+  for (int i = 0; i < 50; ++i) motor.step(on, 0.001);
+  const double present = motor.current_a();
+  ASSERT_GT(present, 0.0);
+  MotorInputs off{50.0, 0.0};
+  off.supply_known_ahead = false;
+  off.duty = 0.5;
+  const MotorOutputs cut = motor.step(off, 0.001);
+  EXPECT_EQ(cut.current_a, present);
+  EXPECT_EQ(cut.supply_current_a, 0.5 * present);
+  EXPECT_EQ(cut.voltage_v, 0.0);
+  EXPECT_EQ(motor.current_a(), 0.0);
+  const MotorOutputs after = motor.step(off, 0.001);
+  EXPECT_EQ(after.current_a, 0.0);
+  EXPECT_EQ(after.shaft_torque_nm, 0.0);
+  EXPECT_EQ(after.supply_current_a, 0.0);
+}
+
 TEST(MakeMotor, PicksTheConfiguredModel) {
   MotorConfig config = motor_from_text("dynamic");
   EXPECT_NE(dynamic_cast<DynamicMotor*>(make_motor(config).get()), nullptr);

@@ -101,6 +101,29 @@ class ComponentParticipant final : public SteppedParticipant {
   std::vector<double> input_values_, output_values_;
 };
 
+/// Where a connection's output travels: its writer, topic, and field number in the topic.
+struct SourceTopic {
+  const ComponentDecl* writer = nullptr;
+  TopicSpec topic;        ///< the topic carrying the output
+  std::size_t field = 0;  ///< the output's position among topic.outputs
+};
+SourceTopic source_topic(const SystemStructure& system, const Connection& connection);
+
+/// An input read from one connection: the upstream (nullptr when nothing is connected, so
+/// the input keeps its default) and the field of its samples.
+struct ConnectedInput {
+  std::unique_ptr<UpstreamTopic> upstream;
+  std::size_t field = 0;
+  explicit operator bool() const { return upstream != nullptr; }
+  /// Its value for vehicle number `vehicle` at `time_ns` (present), else `fallback`.
+  double value_or(std::size_t vehicle, SimTimeNs time_ns, double fallback) const {
+    return upstream ? upstream->value(vehicle, time_ns, field) : fallback;
+  }
+};
+/// `input` of `component` as its connection feeds it (an input that is not `many`).
+ConnectedInput connected_input(const Scenario& scenario, const std::string& component,
+                               const std::string& input, SimTimeNs consumer_period_ns);
+
 /// The upstream for `topic` of IDL type `type_name` ("" for SignalSample with
 /// `values` fields), written with period `producer_period_ns`.
 std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic, const std::string& type_name,
