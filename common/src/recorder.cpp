@@ -115,7 +115,11 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
   const char* const typed[] = {TopicTraits<VehicleKinematics>::topic,
                                TopicTraits<MotorState>::topic, TopicTraits<TerrainState>::topic,
                                TopicTraits<VehicleState>::topic};
-  for (std::size_t i = 0; i < 4; ++i) typed_[i] = table_of(typed[i]);
+  for (std::size_t i = 0; i < 4; ++i) {
+    typed_[i] = kNoTable;  // no motor named `motor`: each motor's table by table_of
+    for (std::size_t t = 0; t < topics_.size(); ++t)
+      if (topics_[t].topic == typed[i]) typed_[i] = t;
+  }
   {
     RowInserter column_row(db_, "columns", {"topic", "name", "unit"});
     for (const TopicInfo& t : topics_) {
@@ -138,7 +142,8 @@ Recorder::Recorder(const std::string& path, const Scenario& scenario, const std:
     }
   }
   nlohmann::json participants = nlohmann::json::array();
-  participants.push_back({{"role", "motor"}, {"name", scenario.motor.name}});
+  for (const MotorConfig* m : scenario.motors())
+    participants.push_back({{"role", "motor"}, {"name", m->name}});
   participants.push_back({{"role", "vehicle"}, {"name", scenario.vehicle.name}});
   participants.push_back({{"role", "terrain"}, {"name", scenario.terrain.name}});
   for (const ComponentConfig& c : scenario.components)

@@ -900,25 +900,39 @@ std::vector<std::string> model_keys(const std::vector<std::string>& role_keys) {
 
 /// The paper's wiring, as the paper's participants read their inputs.
 struct Wire {
-  const char* from;
-  const char* to;
+  std::string from;
+  std::string to;
 };
-constexpr Wire kPaperWiring[] = {
-    {"vehicle.shaft_speed_radps", "motor.shaft_speed_radps"},
-    {"vehicle.position_m", "terrain.position_m"},
-    {"motor.shaft_torque_nm", "vehicle.shaft_torque_nm"},
-    {"motor.torque_speed_slope_nm_per_radps", "vehicle.torque_speed_slope_nm_per_radps"},
-    {"terrain.slope_rad", "vehicle.slope_rad"},
-    {"terrain.rolling_coefficient", "vehicle.rolling_coefficient"},
-};
+/// For the motors named `motors` (the role form's one: `motor`): each motor reads the
+/// vehicle's shaft speed and its torque line drives the vehicle, whose position gives the
+/// floor, whose slope and rolling coefficient act on the vehicle.
+std::vector<Wire> paper_wiring(const std::vector<std::string>& motors) {
+  std::vector<Wire> wires;
+  for (const std::string& m : motors) {
+    wires.push_back({"vehicle.shaft_speed_radps", m + ".shaft_speed_radps"});
+    if (&m == &motors.front()) wires.push_back({"vehicle.position_m", "terrain.position_m"});
+    wires.push_back({m + ".shaft_torque_nm", "vehicle.shaft_torque_nm"});
+    wires.push_back(
+        {m + ".torque_speed_slope_nm_per_radps", "vehicle.torque_speed_slope_nm_per_radps"});
+  }
+  wires.push_back({"terrain.slope_rad", "vehicle.slope_rad"});
+  wires.push_back({"terrain.rolling_coefficient", "vehicle.rolling_coefficient"});
+  return wires;
+}
+
+/// The names of the motors in `system`, in file order.
+std::vector<std::string> motor_names(const SystemStructure& system) {
+  std::vector<std::string> out;
+  for (const ComponentDecl& c : system.components)
+    if (c.kind == "motor") out.push_back(c.name);
+  return out;
+}
 
 /// The paper kinds' inputs that any output may feed (the others are read only as the paper
 /// wires them): the motor's supply (a battery) and PWM duty cycle (a controller).
-constexpr const char* kOpenPaperInputs[] = {"motor.supply_voltage_v", "motor.duty"};
-
-bool is_open_input(const PortRef& to) {
-  return std::any_of(std::begin(kOpenPaperInputs), std::end(kOpenPaperInputs),
-                     [&](const char* input) { return to.text() == input; });
+bool is_open_input(const SystemStructure& system, const PortRef& to) {
+  const ComponentDecl* c = system.find(to.component);
+  return c != nullptr && c->kind == "motor" && (to.port == "supply_voltage_v" || to.port == "duty");
 }
 
 bool is_wire(const Connection& k, const Wire& wire) {
@@ -949,7 +963,7 @@ SystemStructure role_structure(const Scenario& sc, const Section& top) {
   add("vehicle", "vehicle", sc.vehicle, sc.vehicle.period_ns, vehicle_interface("vehicle"));
   add("motor", "motor", sc.motor, sc.motor.period_ns, motor_interface("motor", sc.motor));
   add("terrain", "terrain", sc.terrain, sc.terrain.period_ns, terrain_interface("terrain"));
-  for (const Wire& wire : kPaperWiring) {
+  for (const Wire& wire : paper_wiring({"motor"})) {
     Connection k;
     parse_port_ref(wire.from, k.from);
     parse_port_ref(wire.to, k.to);
@@ -963,19 +977,20 @@ SystemStructure role_structure(const Scenario& sc, const Section& top) {
 /// participants read their inputs from the paper's topics.
 void check_paper_wiring(const SystemStructure& system, const std::string& file,
                         const Value& components) {
-  auto wired = [](const Connection& k) {
-    return std::any_of(std::begin(kPaperWiring), std::end(kPaperWiring),
+  const std::vector<Wire> wiring = paper_wiring(motor_names(system));
+  auto wired = [&wiring](const Connection& k) {
+    return std::any_of(wiring.begin(), wiring.end(),
                        [&](const Wire& wire) { return is_wire(k, wire); });
   };
   for (const Connection& k : system.connections) {
     const ComponentDecl* to = system.find(k.to.component);
     if (to == nullptr ||
         std::find(kPaperKinds.begin(), kPaperKinds.end(), to->kind) == kPaperKinds.end() ||
-        is_open_input(k.to))
+        is_open_input(system, k.to))
       continue;
     if (!wired(k)) {
       std::string allowed;
-      for (const Wire& wire : kPaperWiring)
+      for (const Wire& wire : wiring)
         if (k.to.text() == wire.to) allowed = wire.from;
       const std::string what = allowed.empty()
                                    ? " cannot be connected (it keeps its default)"
@@ -987,7 +1002,7 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
                   k.to.at.line);
     }
   }
-  for (const Wire& wire : kPaperWiring) {
+  for (const Wire& wire : wiring) {
     const bool given = std::any_of(system.connections.begin(), system.connections.end(),
                                    [&](const Connection& k) { return is_wire(k, wire); });
     if (!given)
@@ -1002,24 +1017,26 @@ void check_paper_wiring(const SystemStructure& system, const std::string& file,
 /// interface gets that output and its topic `motor_supply`. A replayed motor replays
 /// motor_state only.
 void read_motor_supply(Scenario& sc, const std::string& file) {
-  ComponentDecl* motor = nullptr;
-  for (ComponentDecl& c : sc.structure.components)
-    if (c.kind == "motor") motor = &c;
-  if (motor == nullptr) return;
-  bool supply_read = false;
-  for (const Connection& k : sc.structure.connections) {
-    const bool reads_supply = k.from.component == motor->name && k.from.port == "supply_current_a";
-    const bool feeds_open = k.to.component == motor->name && is_open_input(k.to);
-    supply_read = supply_read || reads_supply;
-    if (sc.motor.implementation == Implementation::replay && (reads_supply || feeds_open)) {
-      const PortRef& at = reads_supply ? k.from : k.to;
-      cosim::fail(file, at.at.key,
-                  "the motor replays a recording of motor_state only: " + ticked(at.text()) +
-                      " cannot be connected (play it as builtin, external or exec)",
-                  at.at.line);
+  for (ComponentDecl& motor : sc.structure.components) {
+    if (motor.kind != "motor") continue;
+    const MotorConfig& config = *sc.motor_named(motor.name);
+    bool supply_read = false;
+    for (const Connection& k : sc.structure.connections) {
+      const bool reads_supply =
+          k.from.component == motor.name && k.from.port == "supply_current_a";
+      const bool feeds_open = k.to.component == motor.name && is_open_input(sc.structure, k.to);
+      supply_read = supply_read || reads_supply;
+      if (config.implementation == Implementation::replay && (reads_supply || feeds_open)) {
+        const PortRef& at = reads_supply ? k.from : k.to;
+        cosim::fail(file, at.at.key,
+                    "the motor " + ticked(motor.name) + " replays a recording of " +
+                        config.state_topic() + " only: " + ticked(at.text()) +
+                        " cannot be connected (play it as builtin, external or exec)",
+                    at.at.line);
+      }
     }
+    if (supply_read) motor.interface = motor_interface(motor.name, config, true);
   }
-  if (supply_read) motor->interface = motor_interface(motor->name, sc.motor, true);
 }
 
 /// `from: COMPONENT.PORT` or one item of `to:`.
@@ -1077,19 +1094,28 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
     decl.kind = kind;
     decl.at = {path, key.line()};
     if (std::find(kPaperKinds.begin(), kPaperKinds.end(), kind) != kPaperKinds.end()) {
-      if (name != kind)
+      // One vehicle and one floor, named as their kinds (their topics carry that name);
+      // any number of motors, each named freely (topic `<name>_state`).
+      if (kind != "motor" && name != kind)
         c.fail("kind", "the paper's " + ticked(kind) + " must be the component named " +
                            ticked(kind) + " (its topics carry that name), got " + ticked(name));
-      if (sc.structure.find(name) != nullptr) c.fail("kind", "given twice");
+      if (kind != "motor" && sc.structure.find(name) != nullptr) c.fail("kind", "given twice");
       ParticipantConfig* role = nullptr;
       if (kind == "motor") {
+        const bool first = motor_names(sc.structure).empty();
+        if (!first && sc.extra_motors.size() + 1 >= kVehicleMaxMotors)
+          c.fail("kind", "more motors than the vehicle takes (at most " +
+                             std::to_string(kVehicleMaxMotors) + ")");
         const Section params = c.child("parameters", model_keys(kMotorKeys));
-        sc.motor = read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants);
-        decl.interface = motor_interface(name, sc.motor);
-        decl.period_ns = sc.motor.period_ns;
-        role = &sc.motor;
-      } else if (kind == "vehicle") {
-        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
+        MotorConfig m =
+            read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants);
+        m.component = name;
+        MotorConfig& slot = first ? sc.motor : sc.extra_motors.emplace_back();
+        slot = std::move(m);
+        decl.interface = motor_interface(name, slot);
+        decl.period_ns = slot.period_ns;
+        role = &slot;
+      } else if (kind == "vehicle") {        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
         decl.interface = vehicle_interface(name);
         decl.period_ns = sc.vehicle.period_ns;
         role = &sc.vehicle;
@@ -1136,10 +1162,13 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
                          : SourceRef{c.path(period_keys[0]), c.get(period_keys[0]).line()};
     sc.structure.components.push_back(std::move(decl));
   }
-  for (const std::string& kind : kPaperKinds)
+  for (const char* kind : {"vehicle", "terrain"})
     if (sc.structure.find(kind) == nullptr)
       all.fail("missing the component " + ticked(kind) + " (kind " + ticked(kind) +
-               "): the run needs the paper's vehicle, motor and terrain");
+               "): the run needs the paper's vehicle, a motor and the terrain");
+  if (motor_names(sc.structure).empty())
+    all.fail("missing a component of kind `motor`: the run needs the paper's vehicle, a motor "
+             "and the terrain");
 }
 
 Scenario read_scenario(const YAML::Node& root, const std::string& file) {

@@ -26,6 +26,9 @@ int run_service(int argc, char** argv, const std::string& role,
   if (role == "component")
     app.add_option("--component", args.component, "the component of the scenario to play")
         ->required();
+  if (role == "motor")
+    app.add_option("--component", args.component,
+                   "which motor of the scenario to play (default: the first)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

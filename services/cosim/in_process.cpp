@@ -6,7 +6,6 @@
 #include <memory>
 #include <stdexcept>
 #include <thread>
-#include <type_traits>
 #include <vector>
 
 #include "cosim/component_participant.hpp"
@@ -25,56 +24,65 @@ namespace {
 template <class T>
 class LocalTopic final : public Sink<T> {
  public:
-  /// `table`: the recorder's table of the topic (for types whose topic the structure names).
-  explicit LocalTopic(Recorder* recorder, std::size_t table = 0)
-      : recorder_(recorder), table_(table) {}
+  /// `table`: the recorder's table of the topic.
+  LocalTopic(std::string topic, Recorder* recorder)
+      : topic_(std::move(topic)),
+        recorder_(recorder),
+        table_(recorder ? recorder->table_of(topic_) : 0) {}
+  const std::string& topic() const { return topic_; }
   void subscribe(InputPort<T>& port) { ports_.push_back(&port); }
   void write(const T& sample) override {
     for (InputPort<T>* port : ports_) {
       port->deliver(sample.vehicle_id().c_str(), static_cast<Step>(sample.step()), sample);
     }
-    if (recorder_ == nullptr) return;
-    if constexpr (std::is_same_v<T, SignalSample>) {
-      recorder_->record(table_, sample);
-    } else {
-      recorder_->record(sample);
-    }
+    if (recorder_ != nullptr) recorder_->record(table_, sample);
   }
 
  private:
+  std::string topic_;
   Recorder* recorder_;
   std::size_t table_;
   std::vector<InputPort<T>*> ports_;
 };
 
-/// The in-memory topics, where component participants subscribe their ports.
-class LocalBus final : public InputHub {
+/// The in-memory topics of one type, by name.
+template <class T>
+class LocalTopics {
  public:
-  LocalBus(LocalTopic<VehicleKinematics>& kinematics, LocalTopic<VehicleState>& vehicle_state,
-           LocalTopic<MotorState>& motor_state, LocalTopic<TerrainState>& terrain_state)
-      : kinematics_(kinematics),
-        vehicle_state_(vehicle_state),
-        motor_state_(motor_state),
-        terrain_state_(terrain_state) {}
-  LocalTopic<SignalSample>& signal_topic(const std::string& topic, Recorder* recorder) {
-    auto& slot = signals_[topic];
-    if (!slot)
-      slot = std::make_unique<LocalTopic<SignalSample>>(recorder,
-                                                        recorder ? recorder->table_of(topic) : 0);
+  explicit LocalTopics(Recorder* recorder) : recorder_(recorder) {}
+  LocalTopic<T>& operator[](const std::string& topic) {
+    auto& slot = topics_[topic];
+    if (!slot) slot = std::make_unique<LocalTopic<T>>(topic, recorder_);
     return *slot;
   }
-  void add(InputPort<VehicleKinematics>& port) override { kinematics_.subscribe(port); }
-  void add(InputPort<VehicleState>& port) override { vehicle_state_.subscribe(port); }
-  void add(InputPort<MotorState>& port) override { motor_state_.subscribe(port); }
-  void add(InputPort<TerrainState>& port) override { terrain_state_.subscribe(port); }
-  void add(InputPort<SignalSample>& port) override { signals_.at(port.topic())->subscribe(port); }
+  /// Subscribes `port` to its topic, which must exist.
+  void subscribe(InputPort<T>& port) { topics_.at(port.topic())->subscribe(port); }
 
  private:
-  LocalTopic<VehicleKinematics>& kinematics_;
-  LocalTopic<VehicleState>& vehicle_state_;
-  LocalTopic<MotorState>& motor_state_;
-  LocalTopic<TerrainState>& terrain_state_;
-  std::map<std::string, std::unique_ptr<LocalTopic<SignalSample>>> signals_;
+  Recorder* recorder_;
+  std::map<std::string, std::unique_ptr<LocalTopic<T>>> topics_;
+};
+
+/// Every topic of the run in memory; participants subscribe their ports here.
+class LocalBus final : public InputHub {
+ public:
+  explicit LocalBus(Recorder* recorder)
+      : kinematics(recorder),
+        vehicle_states(recorder),
+        motor_states(recorder),
+        terrain_states(recorder),
+        signals(recorder) {}
+  void add(InputPort<VehicleKinematics>& port) override { kinematics.subscribe(port); }
+  void add(InputPort<VehicleState>& port) override { vehicle_states.subscribe(port); }
+  void add(InputPort<MotorState>& port) override { motor_states.subscribe(port); }
+  void add(InputPort<TerrainState>& port) override { terrain_states.subscribe(port); }
+  void add(InputPort<SignalSample>& port) override { signals.subscribe(port); }
+
+  LocalTopics<VehicleKinematics> kinematics;
+  LocalTopics<VehicleState> vehicle_states;
+  LocalTopics<MotorState> motor_states;
+  LocalTopics<TerrainState> terrain_states;
+  LocalTopics<SignalSample> signals;
 };
 
 }  // namespace
@@ -85,38 +93,43 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   std::unique_ptr<Recorder> recorder;
   if (scenario.logger.enabled)
     recorder = std::make_unique<Recorder>(db_path, scenario, "in-process");
-  LocalTopic<VehicleKinematics> kinematics(recorder.get());
-  LocalTopic<VehicleState> vehicle_state(recorder.get());
-  LocalTopic<MotorState> motor_state(recorder.get());
-  LocalTopic<TerrainState> terrain_state(recorder.get());
-
-  // Every topic first (the components' in the structure's order), then who reads what.
-  LocalBus bus(kinematics, vehicle_state, motor_state, terrain_state);
+  // Every topic first, then who reads what.
+  LocalBus bus(recorder.get());
   for (const TopicPlan& plan : scenario.structure.topics())
-    if (plan.type_name.empty()) bus.signal_topic(plan.topic, recorder.get());
-  const std::string supply_topic = motor_supply_topic(scenario);
+    if (plan.type_name.empty()) bus.signals[plan.topic];
+  LocalTopic<VehicleKinematics>& kinematics = bus.kinematics[TopicTraits<VehicleKinematics>::topic];
+  LocalTopic<VehicleState>& vehicle_state = bus.vehicle_states[TopicTraits<VehicleState>::topic];
+  LocalTopic<TerrainState>& terrain_state = bus.terrain_states[TopicTraits<TerrainState>::topic];
+  for (const MotorConfig* m : scenario.motors()) bus.motor_states[m->state_topic()];
 
   VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
-  InputPort<VehicleKinematics>* motor_kinematics = nullptr;
+  std::vector<std::unique_ptr<SteppedParticipant>> motors;
+  for (const MotorConfig* m : scenario.motors()) {
+    InputPort<VehicleKinematics>* motor_kinematics = nullptr;
+    const std::string supply_topic = motor_supply_topic(scenario, *m);
+    motors.push_back(make_motor_participant(scenario, *m, bus.motor_states[m->state_topic()],
+                                            motor_kinematics,
+                                            supply_topic.empty() ? nullptr : &bus.signals[supply_topic],
+                                            &bus));
+    kinematics.subscribe(*motor_kinematics);
+  }
   InputPort<VehicleKinematics>* terrain_kinematics = nullptr;
-  auto motor = make_motor_participant(
-      scenario, motor_state, motor_kinematics,
-      supply_topic.empty() ? nullptr : &bus.signal_topic(supply_topic, recorder.get()), &bus);
   auto terrain = make_terrain_participant(scenario, terrain_state, terrain_kinematics);
-  kinematics.subscribe(*motor_kinematics);
   kinematics.subscribe(*terrain_kinematics);
-  motor_state.subscribe(vehicle.motor);
+  for (auto& port : vehicle.motors) bus.motor_states.subscribe(*port);
   terrain_state.subscribe(vehicle.terrain);
 
   // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
   StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, scenario.vehicle.period_ns));
-  std::vector<SteppedParticipant*> participants{&timed.participant(), motor.get(), terrain.get()};
+  std::vector<SteppedParticipant*> participants{&timed.participant()};
+  for (auto& m : motors) participants.push_back(m.get());
+  participants.push_back(terrain.get());
   // The components of registered kinds.
   std::vector<std::unique_ptr<ComponentParticipant>> components;
   for (const ComponentConfig& c : scenario.components) {
     std::vector<Sink<SignalSample>*> sinks;
     for (const TopicSpec& topic : scenario.structure.topics_of(*scenario.structure.find(c.name)))
-      sinks.push_back(&bus.signal_topic(topic.name, recorder.get()));
+      sinks.push_back(&bus.signals[topic.name]);
     components.push_back(std::make_unique<ComponentParticipant>(scenario, c, sinks));
   }
   for (auto& c : components) {

@@ -172,13 +172,14 @@ template <class T>
 class TypedPlayer final : public TopicPlayer {
  public:
   using Batch = typename TopicTraits<T>::Batch;
-  TypedPlayer(const Recording& recording, DdsParticipant& dds, bool batched) {
+  TypedPlayer(const std::string& topic, const Recording& recording, DdsParticipant& dds,
+              bool batched) {
     if (batched) {
-      batches_ = dds.writer<Batch>(QosKind::step_batch);
+      batches_ = dds.writer<Batch>(QosKind::step_batch, batch_topic_name(topic));
     } else {
-      samples_writer_ = dds.writer<T>(QosKind::step_data);
+      samples_writer_ = dds.writer<T>(QosKind::step_data, topic);
     }
-    for_each_recorded<T>(recording, [&](const T& s) { samples_.push_back(s); });
+    for_each_recorded<T>(recording, [&](const T& s) { samples_.push_back(s); }, topic);
   }
   bool done() const override { return next_ >= samples_.size(); }
   SimTimeNs next_time_ns() const override { return samples_[next_].sim_time_ns(); }
@@ -207,19 +208,58 @@ class TypedPlayer final : public TopicPlayer {
   std::size_t next_ = 0;
 };
 
+/// A component's SignalSample topic: each row's port columns as `values`, in column order;
+/// one sample per vehicle in either sample layout (SignalSample has no batches).
+class SignalPlayer final : public TopicPlayer {
+ public:
+  SignalPlayer(const std::string& topic, const Recording& recording, DdsParticipant& dds)
+      : writer_(dds.writer<SignalSample>(QosKind::step_data, topic)) {
+    const std::vector<std::string> columns = recording.columns(topic);
+    recording.for_each_row(topic, [&](const std::vector<CellValue>& row) {
+      SignalSample s;
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (columns[c] == "step") {
+          s.step(static_cast<std::uint64_t>(std::get<std::int64_t>(row[c])));
+        } else if (columns[c] == "sim_time_ns") {
+          s.sim_time_ns(std::get<std::int64_t>(row[c]));
+        } else if (columns[c] == "vehicle_id") {
+          s.vehicle_id(std::get<std::string>(row[c]));
+        } else {
+          s.values().push_back(std::get<double>(row[c]));
+        }
+      }
+      samples_.push_back(std::move(s));
+    });
+  }
+  bool done() const override { return next_ >= samples_.size(); }
+  SimTimeNs next_time_ns() const override { return samples_[next_].sim_time_ns(); }
+  std::size_t publish_next() override {
+    writer_->write(samples_[next_++]);
+    return 1;
+  }
+  WriterBase& writer() override { return *writer_; }
+
+ private:
+  std::unique_ptr<DdsWriter<SignalSample>> writer_;
+  std::vector<SignalSample> samples_;
+  std::size_t next_ = 0;
+};
+
+/// The player of a recorded topic, by the type it was recorded with.
 std::unique_ptr<TopicPlayer> make_player(const std::string& topic, const Recording& recording,
                                          DdsParticipant& dds, bool batched) {
-  recording.topic(topic);  // names the recorded topics if this one is not
-  if (topic == TopicTraits<MotorState>::topic)
-    return std::make_unique<TypedPlayer<MotorState>>(recording, dds, batched);
-  if (topic == TopicTraits<TerrainState>::topic)
-    return std::make_unique<TypedPlayer<TerrainState>>(recording, dds, batched);
-  if (topic == TopicTraits<VehicleState>::topic)
-    return std::make_unique<TypedPlayer<VehicleState>>(recording, dds, batched);
-  if (topic == TopicTraits<VehicleKinematics>::topic) {
-    return std::make_unique<TypedPlayer<VehicleKinematics>>(recording, dds, batched);
-  }
-  throw std::invalid_argument("--topics: cannot replay '" + topic + "'");
+  const std::string type = recording.topic(topic).type_name;  // names the recorded topics
+  if (type == TopicTraits<MotorState>::type_name)
+    return std::make_unique<TypedPlayer<MotorState>>(topic, recording, dds, batched);
+  if (type == TopicTraits<TerrainState>::type_name)
+    return std::make_unique<TypedPlayer<TerrainState>>(topic, recording, dds, batched);
+  if (type == TopicTraits<VehicleState>::type_name)
+    return std::make_unique<TypedPlayer<VehicleState>>(topic, recording, dds, batched);
+  if (type == TopicTraits<VehicleKinematics>::type_name)
+    return std::make_unique<TypedPlayer<VehicleKinematics>>(topic, recording, dds, batched);
+  if (type == TopicTraits<SignalSample>::type_name)
+    return std::make_unique<SignalPlayer>(topic, recording, dds);
+  throw std::invalid_argument("--topics: cannot replay '" + topic + "' of type " + type);
 }
 
 }  // namespace

@@ -253,6 +253,10 @@ void check_security_identities(const Scenario& scenario, int domain_id) {
                         "components of kind `" + scenario.components.front().kind +
                             "` cannot run under DDS-Security yet (the permissions cover the "
                             "paper's vehicle, motor and terrain)");
+  if (!scenario.extra_motors.empty())
+    throw ScenarioError(scenario.file, "components." + scenario.extra_motors.front().component,
+                        "a second motor cannot run under DDS-Security yet (the permissions "
+                        "cover one motor, publishing motor_state)");
   std::vector<std::pair<std::string, std::string>> identities{{"orchestrator", "orchestrator"},
                                                               {"cosim-launcher", "launcher"}};
   if (scenario.logger.enabled) identities.emplace_back(scenario.logger.name, "logger");
@@ -306,7 +310,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   for (const auto& id : scenario.vehicle_ids) vehicles += (vehicles.empty() ? "" : ",") + id;
   // Starts a stepped role as the scenario says: our service, a command line, or nobody.
   auto start_role = [&](const std::string& role, const ParticipantConfig& config,
-                        SimTimeNs period_ns, const std::string& params_json = "{}") {
+                        SimTimeNs period_ns, const std::string& params_json = "{}",
+                        const std::vector<std::string>& extra = {}) {
     if (config.implementation == Implementation::external) {
       spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}{}",
                    config.name, role, domain_id, run_id,
@@ -314,7 +319,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       return;
     }
     if (config.implementation != Implementation::exec) {
-      start(role, config.name, config.host);
+      start(role, config.name, config.host, extra);
       return;
     }
     const std::vector<std::string> words =
@@ -338,7 +343,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     start("orchestrator", "orchestrator", scenario.orchestrator_host);
     if (scenario.logger.enabled)
       start("logger", scenario.logger.name, scenario.logger.host, {"--db", db_path});
-    start_role("motor", scenario.motor, scenario.motor.period_ns);
+    for (const MotorConfig* m : scenario.motors())
+      start_role("motor", *m, m->period_ns, "{}", {"--component", m->component});
     start_role("terrain", scenario.terrain, scenario.terrain.period_ns);
     start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
     for (const ComponentConfig& c : scenario.components) {

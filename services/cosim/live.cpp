@@ -292,6 +292,24 @@ bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long co
   return false;
 }
 
+/// Echoes `topic` as step samples of the IDL type `type_name` (batches of them when
+/// `batched`): a typed topic under a name of the scenario's (a second motor's state).
+int echo_typed_topic(const std::string& type_name, bool batched, const std::string& topic,
+                     DdsParticipant& dds, long long count, double seconds) {
+  int code = kExitFailed;
+  const auto as = [&](auto sample) {
+    using T = decltype(sample);
+    using Batch = typename TopicTraits<T>::Batch;
+    if (type_name != TopicTraits<T>::type_name) return false;
+    code = batched ? echo_samples<Batch>(dds, step_kind<Batch>, topic, count, seconds)
+                   : echo_samples<T>(dds, step_kind<T>, topic, count, seconds);
+    return true;
+  };
+  if (as(VehicleKinematics{}) || as(MotorState{}) || as(TerrainState{}) || as(VehicleState{}))
+    return code;
+  throw std::invalid_argument("echo: topic '" + topic + "' has the unknown type " + type_name);
+}
+
 int echo_known_topic(const std::string& topic, DdsParticipant& dds, long long count,
                      double seconds) {
   int code = kExitOk;
@@ -363,16 +381,24 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
     // A component of a registered kind: its topic and its outputs' names from the scenario.
     std::vector<std::string> signal_names;
     bool is_signal = false;
+    std::string typed_type;  // an IDL type's topic the scenario names (a second motor's)
+    bool typed_batch = false;
     if (scenario != nullptr) {
       for (const TopicPlan& plan : scenario->structure.topics()) {
         if (plan.topic == topic && plan.type_name.empty()) {
           is_signal = true;
           signal_names = plan.outputs;
         }
+        if (!plan.type_name.empty() &&
+            (plan.topic == topic || batch_topic_name(plan.topic) == topic)) {
+          typed_type = plan.type_name;
+          typed_batch = plan.topic != topic;
+        }
       }
     }
     const auto& known = echo_topics();
-    if (!is_signal && std::find(known.begin(), known.end(), topic) == known.end()) {
+    const bool is_known = std::find(known.begin(), known.end(), topic) != known.end();
+    if (!is_signal && typed_type.empty() && !is_known) {
       throw std::invalid_argument(
           "echo: unknown topic '" + topic + "' (known: " + join(known, ", ") +
           (scenario == nullptr ? "; a component's NAME_state with --scenario FILE)"
@@ -387,6 +413,7 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
           dds, QosKind::step_data, topic, count, seconds,
           [&](const SignalSample& s) { return signal_json(s, signal_names); });
     }
+    if (!is_known) return echo_typed_topic(typed_type, typed_batch, topic, dds, count, seconds);
     return echo_known_topic(topic, dds, count, seconds);
   });
 }

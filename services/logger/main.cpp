@@ -71,13 +71,19 @@ class LoggerService {
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed") {
     control_.attach(waitset_);
-    add_topic<VehicleKinematics>(scenario.vehicle.period_ns);
-    add_topic<MotorState>(scenario.motor.period_ns);
-    add_topic<TerrainState>(scenario.terrain.period_ns);
-    add_topic<VehicleState>(scenario.vehicle.period_ns);
-    for (const TopicInfo& t : Recorder::topics_of(scenario))
-      if (t.type_name == TopicTraits<SignalSample>::type_name)
+    for (const TopicInfo& t : Recorder::topics_of(scenario)) {
+      if (t.type_name == TopicTraits<VehicleKinematics>::type_name) {
+        add_topic<VehicleKinematics>(t.topic, t.period_ns);
+      } else if (t.type_name == TopicTraits<MotorState>::type_name) {
+        add_topic<MotorState>(t.topic, t.period_ns);
+      } else if (t.type_name == TopicTraits<TerrainState>::type_name) {
+        add_topic<TerrainState>(t.topic, t.period_ns);
+      } else if (t.type_name == TopicTraits<VehicleState>::type_name) {
+        add_topic<VehicleState>(t.topic, t.period_ns);
+      } else {
         add_signal_topic(t.topic, t.period_ns, t.columns.size());
+      }
+    }
   }
 
   int run() {
@@ -132,28 +138,28 @@ class LoggerService {
   }
 
  private:
-  /// Records T from its topic, or from its batched topic with `network.samples: batched`.
+  /// Records T from `topic`, or from its batch topic with `network.samples: batched`.
   template <class T>
-  void add_topic(SimTimeNs period_ns) {
-    completeness_.emplace_back(TopicTraits<T>::topic,
-                               Completeness(period_ns, scenario_.vehicle_ids));
+  void add_topic(const std::string& topic, SimTimeNs period_ns) {
+    completeness_.emplace_back(topic, Completeness(period_ns, scenario_.vehicle_ids));
     Completeness* done = &completeness_.back().second;
-    auto record = [this, done, period_ns](const T& s, const SampleOrigin& origin,
-                                          const std::string& topic) {
-      if (!control_.admit(topic, origin)) return;
+    const std::size_t table = recorder_.table_of(topic);
+    auto record = [this, done, period_ns, table](const T& s, const SampleOrigin& origin,
+                                                 const std::string& from) {
+      if (!control_.admit(from, origin)) return;
       std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
-      if (problem.empty() && !recorder_.record(s)) problem = "duplicate step";
+      if (problem.empty() && !recorder_.record(table, s)) problem = "duplicate step";
       if (!problem.empty()) {
         ++rejected_;
-        spdlog::warn("rejected sample on {} from writer {}: {}", topic, origin.writer(), problem);
+        spdlog::warn("rejected sample on {} from writer {}: {}", from, origin.writer(), problem);
         return;
       }
       done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
     };
     if (scenario_.network.batched()) {
-      add_reader<typename TopicTraits<T>::Batch>(record);
+      add_reader<typename TopicTraits<T>::Batch>(record, batch_topic_name(topic));
     } else {
-      add_reader<T>(record);
+      add_reader<T>(record, topic);
     }
   }
 

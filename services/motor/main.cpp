@@ -2,19 +2,37 @@
 #include "cosim/service_main.hpp"
 #include "motor/motor_participant.hpp"
 
+namespace cosim {
+namespace {
+
+/// `--component NAME`'s motor, by default the first.
+const MotorConfig& motor_of(const Scenario& s, const ServiceArgs& args) {
+  if (args.component.empty()) return s.motor;
+  if (const MotorConfig* m = s.motor_named(args.component)) return *m;
+  std::string names;
+  for (const MotorConfig* m : s.motors()) names += (names.empty() ? "" : ", ") + m->component;
+  throw ScenarioError(s.file, "components",
+                      "no motor `" + args.component + "` (motors: " + names + ")");
+}
+
+}  // namespace
+}  // namespace cosim
+
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "motor", [](const Scenario& s, const ServiceArgs&) { return s.motor.name; },
+      argc, argv, "motor",
+      [](const Scenario& s, const ServiceArgs& args) { return motor_of(s, args).name; },
       [](const Scenario& s, const ServiceArgs& args) {
-        ParticipantHost host(s, args.host, "motor", s.motor.name);
+        const MotorConfig& config = motor_of(s, args);
+        ParticipantHost host(s, args.host, "motor", config.name);
         InputPort<VehicleKinematics>* kinematics = nullptr;
-        const std::string supply_topic = motor_supply_topic(s);
+        const std::string supply_topic = motor_supply_topic(s, config);
         Sink<SignalSample>* supply =
             supply_topic.empty() ? nullptr : &host.signal_output(supply_topic);
         ParticipantHost::Inputs inputs(host);
-        auto motor =
-            make_motor_participant(s, host.output<MotorState>(), kinematics, supply, &inputs);
+        auto motor = make_motor_participant(s, config, host.output<MotorState>(config.state_topic()),
+                                            kinematics, supply, &inputs);
         host.input(*kinematics);
         return host.run(*motor);
       });

@@ -28,6 +28,10 @@ struct DrivetrainConfig {
 ///   k_t = k_e = K * V / T_stall,  R = k_t * V / T_stall.
 struct MotorConfig : ParticipantConfig {
   MotorConfig() : ParticipantConfig("motor") {}
+  /// Its name in the system structure; its topics are `<component>_state` (MotorState)
+  /// and, when read, `<component>_supply`.
+  std::string component = "motor";
+  std::string state_topic() const { return component + "_state"; }
   MotorModelKind model = MotorModelKind::quasi_static;
   SimTimeNs period_ns = 200'000'000;
   double stall_torque_nm = 0.0;                ///< T_stall at the rated supply voltage

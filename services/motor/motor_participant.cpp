@@ -5,27 +5,17 @@
 #include "cosim/replay.hpp"
 
 namespace cosim {
-namespace {
 
-/// The motor's name in the system structure (its participant may be named otherwise).
-std::string motor_component(const Scenario& scenario) {
-  for (const ComponentDecl& c : scenario.structure.components)
-    if (c.kind == "motor") return c.name;
-  return "motor";
-}
-
-}  // namespace
-
-MotorParticipant::MotorParticipant(const Scenario& scenario, Sink<MotorState>& out,
-                                   Sink<SignalSample>* supply)
+MotorParticipant::MotorParticipant(const Scenario& scenario, const MotorConfig& config,
+                                   Sink<MotorState>& out, Sink<SignalSample>* supply)
     : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
-                 scenario.vehicle_ids, scenario.motor.period_ns),
-      config_(scenario.motor),
+                 scenario.vehicle_ids, config.period_ns),
+      config_(config),
       vehicle_ids_(scenario.vehicle_ids),
       out_(out),
-      supply_voltage_(connected_input(scenario, motor_component(scenario), "supply_voltage_v",
-                                      config_.period_ns)),
-      duty_(connected_input(scenario, motor_component(scenario), "duty", config_.period_ns)),
+      supply_voltage_(
+          connected_input(scenario, config.component, "supply_voltage_v", config.period_ns)),
+      duty_(connected_input(scenario, config.component, "duty", config.period_ns)),
       supply_(supply) {
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     motors_.push_back(make_motor(config_));
@@ -115,8 +105,8 @@ StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
   return StepResult::running;
 }
 
-std::string motor_supply_topic(const Scenario& scenario) {
-  const ComponentDecl* motor = scenario.structure.find(motor_component(scenario));
+std::string motor_supply_topic(const Scenario& scenario, const MotorConfig& config) {
+  const ComponentDecl* motor = scenario.structure.find(config.component);
   if (motor == nullptr) return {};
   for (const TopicSpec& topic : scenario.structure.topics_of(*motor))
     if (topic.type_name.empty()) return topic.name;
@@ -124,13 +114,16 @@ std::string motor_supply_topic(const Scenario& scenario) {
 }
 
 std::unique_ptr<SteppedParticipant> make_motor_participant(
-    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics,
-    Sink<SignalSample>* supply, InputHub* hub) {
-  if (scenario.motor.implementation == Implementation::replay) {
-    return make_kinematics_driven<MotorParticipant>(scenario, scenario.motor, "motor",
-                                                    scenario.motor.period_ns, out, kinematics);
+    const Scenario& scenario, const MotorConfig& config, Sink<MotorState>& out,
+    InputPort<VehicleKinematics>*& kinematics, Sink<SignalSample>* supply, InputHub* hub) {
+  if (config.implementation == Implementation::replay) {
+    auto replay = std::make_unique<ReplayParticipant<MotorState, VehicleKinematics>>(
+        "motor", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
+        scenario.vehicle_ids, out, config.state_topic());
+    kinematics = &replay->gate;
+    return replay;
   }
-  auto live = std::make_unique<MotorParticipant>(scenario, out, supply);
+  auto live = std::make_unique<MotorParticipant>(scenario, config, out, supply);
   kinematics = &live->kinematics;
   if (hub != nullptr) live->attach_inputs(*hub);
   return live;

@@ -20,8 +20,9 @@ namespace cosim {
 
 class MotorParticipant final : public SteppedParticipant {
  public:
-  /// `supply`: the sink of `<motor>_supply`, when the structure has that topic.
-  MotorParticipant(const Scenario& scenario, Sink<MotorState>& out,
+  /// The motor `config` (one of scenario.motors()); `supply`: the sink of
+  /// `<motor>_supply`, when the structure has that topic.
+  MotorParticipant(const Scenario& scenario, const MotorConfig& config, Sink<MotorState>& out,
                    Sink<SignalSample>* supply = nullptr);
 
   const std::string& role() const override { return role_; }
@@ -56,14 +57,15 @@ class MotorParticipant final : public SteppedParticipant {
   bool supply_published_ = false;  ///< in the step under way
 };
 
-/// The motor role as the scenario configures it: the built-in model, or a replay of a
-/// recording (`motor.replay`). `kinematics` is set to the input port the host must feed;
-/// `hub` (when given) takes the connected supply and duty inputs.
+/// The motor `config` as the scenario configures it: the built-in model, or a replay of a
+/// recording (`replay:`). `kinematics` is set to the input port the host must feed; `hub`
+/// (when given) takes the connected supply and duty inputs.
 std::unique_ptr<SteppedParticipant> make_motor_participant(
-    const Scenario& scenario, Sink<MotorState>& out, InputPort<VehicleKinematics>*& kinematics,
-    Sink<SignalSample>* supply = nullptr, InputHub* hub = nullptr);
+    const Scenario& scenario, const MotorConfig& config, Sink<MotorState>& out,
+    InputPort<VehicleKinematics>*& kinematics, Sink<SignalSample>* supply = nullptr,
+    InputHub* hub = nullptr);
 
-/// The name of the motor's supply topic when the structure has it, else "".
-std::string motor_supply_topic(const Scenario& scenario);
+/// The name of motor `config`'s supply topic when the structure has it, else "".
+std::string motor_supply_topic(const Scenario& scenario, const MotorConfig& config);
 
 }  // namespace cosim

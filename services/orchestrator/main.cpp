@@ -52,7 +52,8 @@ class Orchestrator {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
-    expected_[scenario.motor.name] = Expected("motor", true, scenario.motor.host);
+    for (const MotorConfig* m : scenario.motors())
+      expected_[m->name] = Expected("motor", true, m->host);
     expected_[scenario.vehicle.name] = Expected("vehicle", true, scenario.vehicle.host);
     expected_[scenario.terrain.name] = Expected("terrain", true, scenario.terrain.host);
     for (const ComponentConfig& c : scenario.components)

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
         ParticipantHost host(s, args.host, "vehicle", s.vehicle.name);
         Sink<VehicleKinematics>& kinematics = host.output<VehicleKinematics>();
         VehicleParticipant vehicle(s, kinematics, host.output<VehicleState>());
-        host.input(vehicle.motor);
+        for (auto& motor : vehicle.motors) host.input(*motor);
         host.input(vehicle.terrain);
         // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
         StepTimes timed(vehicle, last_step_for(s.end.max_time_ns, s.vehicle.period_ns));

@@ -3,15 +3,17 @@
 #include <algorithm>
 
 #include "motor/motor_model.hpp"
+#include "vehicle/vehicle_ports.hpp"
 
 namespace cosim {
+
+static_assert(kVehicleMaxMotors == VehicleInputs::kMaxMotorDrives,
+              "the loader's motor limit is the model's");
 
 VehicleParticipant::VehicleParticipant(const Scenario& scenario,
                                        Sink<VehicleKinematics>& kinematics_out,
                                        Sink<VehicleState>& state_out)
-    : motor(TopicTraits<MotorState>::topic, scenario.motor.period_ns, scenario.vehicle_ids,
-            scenario.vehicle.period_ns),
-      terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns, scenario.vehicle_ids,
+    : terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns, scenario.vehicle_ids,
               scenario.vehicle.period_ns),
       config_(scenario.vehicle),
       drivetrain_(scenario.drivetrain),
@@ -20,6 +22,9 @@ VehicleParticipant::VehicleParticipant(const Scenario& scenario,
       vehicle_ids_(scenario.vehicle_ids),
       kinematics_out_(kinematics_out),
       state_out_(state_out) {
+  for (const MotorConfig* m : scenario.motors())
+    motors.push_back(std::make_unique<InputPort<MotorState>>(
+        m->state_topic(), m->period_ns, scenario.vehicle_ids, scenario.vehicle.period_ns));
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     vehicles_.emplace_back(scenario.vehicle_config(i), drivetrain_);
     latest_cutoff_ns_ = std::max(latest_cutoff_ns_, scenario.drive_of(i).cutoff_ns);
@@ -40,8 +45,11 @@ void VehicleParticipant::publish_state_outputs(Step n, SimTimeNs time_ns) {
 }
 
 std::string VehicleParticipant::missing_inputs(SimTimeNs time_ns) const {
-  std::string missing = motor.missing_at(time_ns, vehicle_ids_);
-  return missing.empty() ? terrain.missing_at(time_ns, vehicle_ids_) : missing;
+  for (const auto& motor : motors) {
+    std::string missing = motor->missing_at(time_ns, vehicle_ids_);
+    if (!missing.empty()) return missing;
+  }
+  return terrain.missing_at(time_ns, vehicle_ids_);
 }
 
 StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
@@ -51,10 +59,14 @@ StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
   sample.sim_time_ns(time_ns);
   bool all_held_at_rest = true;
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
-    const MotorState& m = *motor.at(i, time_ns);
+    const MotorState& m = *motors.front()->at(i, time_ns);
     const TerrainState& t = *terrain.at(i, time_ns);
-    const VehicleInputs inputs{m.shaft_torque_nm(), m.torque_speed_slope_nm_per_radps(),
-                               t.slope_rad(), t.rolling_coefficient()};
+    VehicleInputs inputs{m.shaft_torque_nm(), m.torque_speed_slope_nm_per_radps(), t.slope_rad(),
+                         t.rolling_coefficient()};
+    for (std::size_t k = 1; k < motors.size(); ++k) {
+      const MotorState& more = *motors[k]->at(i, time_ns);
+      inputs.add_drive({more.shaft_torque_nm(), more.torque_speed_slope_nm_per_radps()});
+    }
     const VehicleStepOutputs o = vehicles_[i].step(inputs, step_s);
     sample.vehicle_id(vehicle_ids_[i]);
     sample.position_m(o.position_m);
@@ -69,7 +81,7 @@ StepResult VehicleParticipant::step(Step n, SimTimeNs time_ns) {
     all_held_at_rest =
         all_held_at_rest && o.velocity_mps == 0.0 && o.forces.acceleration_mps2 == 0.0;
   }
-  motor.release_before(time_ns + config_.period_ns);
+  for (auto& motor : motors) motor->release_before(time_ns + config_.period_ns);
   terrain.release_before(time_ns + config_.period_ns);
   const bool after_cutoff = time_ns >= latest_cutoff_ns_;  // every vehicle's
   return end_.stop_when_at_rest && after_cutoff && all_held_at_rest ? StepResult::finished

@@ -3,6 +3,7 @@
 // state (what the motor and the terrain need for step k); with motor_state and
 // terrain_state of step k it publishes vehicle_state k and advances to k+1 (eq. 19-20).
 // It ends the run when every vehicle is held at rest after the drive's cut-off.
+#include <memory>
 #include <vector>
 
 #include "cosim/lockstep.hpp"
@@ -24,7 +25,9 @@ class VehicleParticipant final : public SteppedParticipant {
   std::string missing_inputs(SimTimeNs time_ns) const override;
   StepResult step(Step n, SimTimeNs time_ns) override;
 
-  InputPort<MotorState> motor;
+  /// One port per motor (topic `<motor>_state`), the first motor's first; their tractive
+  /// forces add up.
+  std::vector<std::unique_ptr<InputPort<MotorState>>> motors;
   InputPort<TerrainState> terrain;
 
  private:

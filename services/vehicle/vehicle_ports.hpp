@@ -2,12 +2,16 @@
 // The vehicle kind's ports (cosim/system.hpp). Topics `<component>_kinematics` (type
 // cosim::VehicleKinematics: the state, published before the step's inputs are needed) and
 // `<component>_state` (cosim::VehicleState: forces and acceleration at the step).
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "cosim/system.hpp"
 
 namespace cosim {
+
+/// The most motors one vehicle takes (VehicleInputs::kMaxMotorDrives).
+constexpr std::size_t kVehicleMaxMotors = 8;
 
 inline ComponentInterface vehicle_interface(const std::string& component) {
   const std::vector<std::string> inputs = {"shaft_torque_nm", "torque_speed_slope_nm_per_radps",

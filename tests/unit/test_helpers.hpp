@@ -144,7 +144,7 @@ class CoSimulation {
 
   explicit CoSimulation(const Scenario& scenario, Recorder* recorder = nullptr)
       : vehicle(scenario, kinematics, vehicle_state),
-        motor(scenario, motor_state),
+        motor(scenario, scenario.motor, motor_state),
         terrain(scenario, terrain_state) {
     kinematics.recorder = recorder;
     motor_state.recorder = recorder;
@@ -152,7 +152,7 @@ class CoSimulation {
     vehicle_state.recorder = recorder;
     kinematics.subscribe(motor.kinematics);
     kinematics.subscribe(terrain.kinematics);
-    motor_state.subscribe(vehicle.motor);
+    motor_state.subscribe(*vehicle.motors.front());
     terrain_state.subscribe(vehicle.terrain);
     for (SteppedParticipant* p : std::vector<SteppedParticipant*>{&vehicle, &motor, &terrain}) {
       runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));

@@ -119,11 +119,18 @@ class ParticipantHost {
   /// until the step's other outputs are out (HeldWriter).
   template <class T>
   Sink<T>& output() {
+    return output<T>(TopicTraits<T>::topic);
+  }
+  /// The same on `topic` (a second motor's `<motor>_state`), batched on its batch topic.
+  template <class T>
+  Sink<T>& output(const std::string& topic) {
     if (scenario_.network.batched()) {
       return add_output<T>(std::make_unique<BatchingWriter<T>>(
-          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch)));
+          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch,
+                                                      batch_topic_name(topic))));
     }
-    return add_output<T>(std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data)));
+    return add_output<T>(
+        std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data, topic)));
   }
 
   /// A step-data writer of SignalSample on `topic` (a component of a registered kind),
@@ -144,7 +151,7 @@ class ParticipantHost {
     };
     if constexpr (has_batch_v<T>) {
       if (scenario_.network.batched()) {
-        add_input<typename TopicTraits<T>::Batch>(TopicTraits<T>::batch_topic, to_port);
+        add_input<typename TopicTraits<T>::Batch>(batch_topic_name(port.topic()), to_port);
         return;
       }
     }

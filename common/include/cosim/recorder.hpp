@@ -77,14 +77,19 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  /// Adds one sample; commits when the uncommitted rows span the commit interval.
-  /// Returns false for a duplicate (step, vehicle) of that topic.
+  /// Adds one sample to the table of T's own topic (motor_state for MotorState); commits
+  /// when the uncommitted rows span the commit interval. Returns false for a duplicate
+  /// (step, vehicle) of that topic.
   template <class T>
   bool record(const T& sample) {
-    return record(typed_[index_of<T>()], sample);
+    const std::size_t table = typed_[index_of<T>()];
+    if (table == kNoTable)
+      throw RecorderError(std::string("the recording has no table for topic ") +
+                          TopicTraits<T>::topic);
+    return record(table, sample);
   }
-  /// The same into table number `table` (table_of), for a type whose topic the structure
-  /// names (SignalSample).
+  /// The same into table number `table` (table_of): a topic the structure names
+  /// (SignalSample, a second motor's `<motor>_state`).
   template <class T>
   bool record(std::size_t table, const T& sample) {
     RowInserter& inserter = *inserters_[table];
@@ -116,7 +121,8 @@ class Recorder {
   sqlite3* db_ = nullptr;
   std::vector<TopicInfo> topics_;
   std::vector<std::unique_ptr<RowInserter>> inserters_;  ///< one per topic, as topics_
-  std::size_t typed_[4] = {};  ///< the tables of the paper's types, by index_of
+  static constexpr std::size_t kNoTable = static_cast<std::size_t>(-1);
+  std::size_t typed_[4] = {};  ///< the tables of the paper's types' own topics, by index_of
   SimTimeNs commit_interval_ns_;
   SimTimeNs pending_since_ns_ = -1;
   SimTimeNs pending_latest_ns_ = -1;

@@ -33,11 +33,13 @@ T sample_from_row(const std::vector<std::string>& columns, const std::vector<Cel
   return sample;
 }
 
-/// Calls `on_sample` for every recorded sample of topic T, in (step, vehicle) order.
+/// Calls `on_sample` for every recorded sample of topic T (table `table`: by default T's
+/// own topic), in (step, vehicle) order.
 template <class T, class F>
-void for_each_recorded(const Recording& recording, F&& on_sample) {
-  const std::vector<std::string> columns = recording.columns(TopicTraits<T>::topic);
-  recording.for_each_row(TopicTraits<T>::topic, [&](const std::vector<CellValue>& row) {
+void for_each_recorded(const Recording& recording, F&& on_sample,
+                       const std::string& table = TopicTraits<T>::topic) {
+  const std::vector<std::string> columns = recording.columns(table);
+  recording.for_each_row(table, [&](const std::vector<CellValue>& row) {
     on_sample(sample_from_row<T>(columns, row));
   });
 }
@@ -46,15 +48,16 @@ void for_each_recorded(const Recording& recording, F&& on_sample) {
 template <class T>
 class RecordedTopic {
  public:
-  RecordedTopic(const Recording& recording, const std::vector<std::string>& vehicle_ids)
-      : path_(recording.path()), period_ns_(recording.topic(TopicTraits<T>::topic).period_ns) {
+  RecordedTopic(const Recording& recording, const std::vector<std::string>& vehicle_ids,
+                const std::string& table = TopicTraits<T>::topic)
+      : path_(recording.path()), period_ns_(recording.topic(table).period_ns) {
     std::map<std::string, std::size_t> index;
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index[vehicle_ids[i]] = i;
     samples_.resize(vehicle_ids.size());
     for_each_recorded<T>(recording, [&](const T& sample) {
       auto it = index.find(sample.vehicle_id().c_str());
       if (it != index.end()) samples_[it->second][static_cast<Step>(sample.step())] = sample;
-    });
+    }, table);
   }
 
   SimTimeNs period_ns() const { return period_ns_; }
@@ -74,17 +77,20 @@ class RecordedTopic {
 template <class Output, class Gate>
 class ReplayParticipant final : public SteppedParticipant {
  public:
+  /// `table`: the recorded topic it plays (by default Output's own).
   ReplayParticipant(std::string role, std::string name, const std::string& recording_path,
                     SimTimeNs period_ns, SimTimeNs gate_period_ns,
-                    const std::vector<std::string>& vehicle_ids, Sink<Output>& out)
+                    const std::vector<std::string>& vehicle_ids, Sink<Output>& out,
+                    const std::string& table = TopicTraits<Output>::topic)
       : gate(TopicTraits<Gate>::topic, gate_period_ns, vehicle_ids, period_ns),
         role_(std::move(role)),
         name_(std::move(name)),
+        table_(table),
         vehicle_ids_(vehicle_ids),
-        recorded_(Recording(recording_path), vehicle_ids),
+        recorded_(Recording(recording_path), vehicle_ids, table),
         out_(out) {
     if (recorded_.period_ns() != period_ns) {
-      throw RecordingError(recording_path + ": " + TopicTraits<Output>::topic +
+      throw RecordingError(recording_path + ": " + table_ +
                            " was recorded every " + std::to_string(recorded_.period_ns()) +
                            " ns, but the scenario's " + role_ + " period is " +
                            std::to_string(period_ns) + " ns");
@@ -102,7 +108,7 @@ class ReplayParticipant final : public SteppedParticipant {
     for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
       const Output* sample = recorded_.find(i, n);
       if (sample == nullptr) {
-        throw RecordingError("replay of " + std::string(TopicTraits<Output>::topic) + " from " +
+        throw RecordingError("replay of " + table_ + " from " +
                              recorded_.path() + ": step " + std::to_string(n) + " for " +
                              vehicle_ids_[i] + " is not in the recording");
       }
@@ -117,6 +123,7 @@ class ReplayParticipant final : public SteppedParticipant {
  private:
   std::string role_;
   std::string name_;
+  std::string table_;
   std::vector<std::string> vehicle_ids_;
   RecordedTopic<Output> recorded_;
   SimTimeNs period_ns_ = 0;

@@ -86,7 +86,10 @@ struct Scenario {
   /// vehicle, motor and terrain are the fields below.
   std::vector<ComponentConfig> components;
   DrivetrainConfig drivetrain;
+  /// The first (or only) motor; `extra_motors` the others of the components form, in file
+  /// order (several motors drive one vehicle, their forces summed).
   MotorConfig motor;
+  std::vector<MotorConfig> extra_motors;
   VehicleConfig vehicle;
   TerrainConfig terrain;
   LoggerConfig logger;
@@ -104,6 +107,19 @@ struct Scenario {
   NetworkConfig network;                             ///< `network:` transports and discovery
   std::map<std::string, HostConfig> hosts;           ///< `hosts:` by name
   std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
+
+  /// Every motor, the first one first.
+  std::vector<const MotorConfig*> motors() const {
+    std::vector<const MotorConfig*> all{&motor};
+    for (const MotorConfig& m : extra_motors) all.push_back(&m);
+    return all;
+  }
+  /// The motor named `component` in the structure, or nullptr.
+  const MotorConfig* motor_named(const std::string& component) const {
+    for (const MotorConfig* m : motors())
+      if (m->component == component) return m;
+    return nullptr;
+  }
 
   /// Vehicle number `i` of the fleet: `vehicle` with its overrides.
   VehicleConfig vehicle_config(std::size_t i) const {
