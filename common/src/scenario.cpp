@@ -545,8 +545,10 @@ void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m
 /// `id` holds who plays the role and its period; `s` the model's keys (the same section in
 /// the role form, `parameters:` in the components form).
 MotorConfig read_motor(const Section& id, const Section& s, const DrivetrainConfig& d,
-                       double supply_voltage_v, std::vector<Participant>& participants) {
+                       double supply_voltage_v, std::vector<Participant>& participants,
+                       const std::string& component = "motor") {
   MotorConfig m;
+  m.name = m.component = component;  // the participant's name unless `name:` says otherwise
   Participant who = read_identity(id, m, {true, true});
   read_period(id, m.period_ns, who);
   participants.push_back(who);
@@ -1108,8 +1110,7 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
                              std::to_string(kVehicleMaxMotors) + ")");
         const Section params = c.child("parameters", model_keys(kMotorKeys));
         MotorConfig m =
-            read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants);
-        m.component = name;
+            read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants, name);
         MotorConfig& slot = first ? sc.motor : sc.extra_motors.emplace_back();
         slot = std::move(m);
         decl.interface = motor_interface(name, slot);

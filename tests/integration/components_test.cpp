@@ -240,6 +240,95 @@ TEST(CameraCruise, ThePacksPowerIsTheMotorsElectricalInputAtEveryStep) {
   EXPECT_GT(powered, 15000u);
 }
 
+// ---------------------------------------------------------------------------------------
+// configs/examples/dual_motor.yaml: two motors of half Table 1's force each drive the
+// paper's flat-floor vehicle.
+
+constexpr const char* kDualMotor = "configs/examples/dual_motor.yaml";
+const std::vector<std::string> kDualTables{"vehicle_kinematics", "vehicle_state",
+                                           "motor_left_state", "motor_right_state",
+                                           "terrain_state"};
+
+const std::string& dual_motor_in_process() {
+  static const std::string dir = [] {
+    const std::string out = fresh_dir("dual-motor-in-process");
+    const ProcessResult r =
+        run_cosim({"run", source_path(kDualMotor), "--out", out, "--mode", "in-process"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return dir;
+}
+
+TEST(DualMotor, TwoHalfMotorsGiveTheSingleMotorVehicleWithin1e12) {
+  const std::string single = fresh_dir("dual-motor-single");
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", single, "--mode",
+                       "in-process"})
+                .exit_code,
+            0);
+  for (const char* table : {"vehicle_kinematics", "vehicle_state", "terrain_state"}) {
+    const std::string columns = std::string(table) == "terrain_state"
+                                    ? "slope_rad, rolling_coefficient"
+                                    : std::string(table) == "vehicle_kinematics"
+                                          ? "position_m, velocity_mps, shaft_speed_radps"
+                                          : "position_m, velocity_mps, acceleration_mps2, "
+                                            "tractive_force_n, rolling_resistance_n, "
+                                            "grade_resistance_n, aero_drag_n, inertia_force_n";
+    const std::string sql = "SELECT step, " + columns + " FROM " + table + " ORDER BY step";
+    const auto two = query_rows(dual_motor_in_process() + "/run.db", sql);
+    const auto one = query_rows(single + "/run.db", sql);
+    ASSERT_GT(one.size(), 40u) << table;
+    ASSERT_EQ(two.size(), one.size()) << table;
+    for (std::size_t r = 0; r < one.size(); ++r)
+      for (std::size_t c = 0; c < one[r].size(); ++c)
+        EXPECT_NEAR(two[r][c], one[r][c], 1e-12 * std::max(1.0, std::abs(one[r][c])))
+            << table << " row " << r << " column " << c;
+  }
+  // Each motor gives half the single motor's torque and current.
+  const auto whole = query_rows(single + "/run.db",
+                                "SELECT step, shaft_torque_nm, current_a FROM motor_state ORDER "
+                                "BY step");
+  for (const char* motor : {"motor_left_state", "motor_right_state"}) {
+    const auto half = query_rows(dual_motor_in_process() + "/run.db",
+                                 std::string("SELECT step, shaft_torque_nm, current_a FROM ") +
+                                     motor + " ORDER BY step");
+    ASSERT_EQ(half.size(), whole.size()) << motor;
+    for (std::size_t r = 0; r < whole.size(); ++r) {
+      EXPECT_NEAR(2 * half[r][1], whole[r][1], 1e-12 * std::abs(whole[r][1])) << motor << r;
+      EXPECT_NEAR(2 * half[r][2], whole[r][2], 1e-12 * std::abs(whole[r][2])) << motor << r;
+    }
+  }
+}
+
+/// Each table of the dual-motor run at `db` is the in-process run's, bit for bit.
+void expect_dual_like_in_process(const std::string& db) {
+  for (const std::string& table : kDualTables) {
+    const auto rows = table_bits(db, table);
+    EXPECT_GT(rows.size(), 40u) << table;
+    EXPECT_EQ(rows, table_bits(dual_motor_in_process() + "/run.db", table)) << table;
+  }
+}
+
+TEST(DualMotor, EachMotorIsItsOwnProcessAndTheRunIsBitIdenticalToInProcess) {
+  const std::string out = fresh_dir("dual-motor-distributed");
+  const ProcessResult r =
+      run_cosim({"run", source_path(kDualMotor), "--out", out, "--domain", "196"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_dual_like_in_process(out + "/run.db");
+}
+
+TEST(DualMotor, BatchedSamplesTravelOnEachMotorsOwnBatchTopic) {
+  const std::string dir = fresh_dir("dual-motor-batched");
+  std::ifstream in(source_path(kDualMotor));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::ofstream(dir + "/batched.yaml") << text.str() << "\nnetwork: { samples: batched }\n";
+  const ProcessResult r =
+      run_cosim({"run", dir + "/batched.yaml", "--out", dir + "/out", "--domain", "197"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_dual_like_in_process(dir + "/out/run.db");
+}
+
 TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {
   const std::string dir = fresh_dir("components-exec");
   // The program the launcher starts: it keeps its parameters, then becomes cosim-component.
