@@ -18,10 +18,12 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
 
+#include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
 
 namespace cosim {
@@ -310,8 +312,10 @@ std::string show(const Subject& subject) {
   return text;
 }
 
+/// `needed` (when given) must be allowed; `role` names it in messages.
 void check_permissions(const Checker& check, const std::string& file, const std::string& xml,
-                       X509* cert, const std::string& role, int domain_id, SampleLayout samples) {
+                       X509* cert, const std::string& role, int domain_id,
+                       const TopicAccess* needed_or_none) {
   tinyxml2::XMLDocument document;
   const XMLElement* root = parse_root(check, document, xml, file, "permissions");
   const Subject subject = subject_of(cert);
@@ -342,8 +346,8 @@ void check_permissions(const Checker& check, const std::string& file, const std:
                              text_of(validity->FirstChildElement("not_after")) + " UTC";
   if (now < *not_before) check.fail(file, "the grant is not valid yet: valid " + window);
   if (now > *not_after) check.fail(file, "the grant has expired: valid " + window);
-  if (role.empty()) return;
-  const TopicAccess needed = role_topics(role, samples);
+  if (needed_or_none == nullptr) return;
+  const TopicAccess& needed = *needed_or_none;
   for (const auto& [action, topics] :
        {std::pair{"publish", &needed.publish}, std::pair{"subscribe", &needed.subscribe}}) {
     for (const std::string& topic : *topics) {
@@ -391,6 +395,76 @@ TopicAccess role_topics(const std::string& role, SampleLayout samples) {
 
 void validate_identity(const SecurityConfig& config, const std::string& identity,
                        const std::string& role, int domain_id, SampleLayout samples) {
+  if (role.empty()) {
+    validate_identity(config, identity, "", nullptr, domain_id);
+    return;
+  }
+  const TopicAccess needed = role_topics(role, samples);
+  validate_identity(config, identity, role, &needed, domain_id);
+}
+
+void validate_identity(const SecurityConfig& config, const std::string& identity,
+                       const ParticipantAccess& access, int domain_id) {
+  validate_identity(config, identity, access.role, &access.topics, domain_id);
+}
+
+std::vector<ParticipantAccess> scenario_access(const Scenario& s) {
+  const bool batched = s.network.batched();
+  const std::string status = kParticipantStatusTopic;
+  const std::string control = kRunControlTopic;
+  // Wire names: the paper's IDL types travel batched under `<topic>_batch`.
+  std::vector<std::string> all;
+  std::vector<ParticipantAccess> out;
+  std::map<std::string, TopicAccess> of_participant;
+  std::map<std::string, std::string> role_of;
+  std::vector<std::string> order;
+  const auto participant = [&](const std::string& component) {
+    const ComponentDecl* c = s.structure.find(component);
+    const std::string name = c->participant.empty() ? c->name : c->participant;
+    if (role_of.emplace(name, c->kind).second) order.push_back(name);
+    return name;
+  };
+  for (const ComponentDecl& c : s.structure.components) participant(c.name);
+  for (const TopicPlan& plan : s.structure.topics()) {
+    const std::string wire =
+        batched && !plan.type_name.empty() ? batch_topic_name(plan.topic) : plan.topic;
+    all.push_back(wire);
+    of_participant[participant(plan.writer)].publish.push_back(wire);
+    for (const std::string& reader : plan.readers) {
+      auto& subscribed = of_participant[participant(reader)].subscribe;
+      if (std::find(subscribed.begin(), subscribed.end(), wire) == subscribed.end())
+        subscribed.push_back(wire);
+    }
+  }
+  out.push_back({"orchestrator", "orchestrator", {{control}, {status}}});
+  if (s.logger.enabled) {
+    TopicAccess logger{{status}, all};
+    logger.subscribe.push_back(control);
+    out.push_back({s.logger.name, "logger", logger});
+  }
+  for (const std::string& name : order) {
+    TopicAccess access = of_participant[name];
+    access.publish.push_back(status);
+    access.subscribe.push_back(control);
+    out.push_back({name, role_of[name], access});
+  }
+  out.push_back({"cosim-launcher", "launcher", {{}, {status}}});
+  TopicAccess cli{{}, all};
+  cli.subscribe.insert(cli.subscribe.end(), {status, control});
+  out.push_back({"cosim-cli", "cli", cli});
+  out.push_back({"cosim-replay", "replay", {all, {}}});
+  return out;
+}
+
+const ParticipantAccess* find_access(const std::vector<ParticipantAccess>& access,
+                                     const std::string& name) {
+  for (const ParticipantAccess& a : access)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
+void validate_identity(const SecurityConfig& config, const std::string& identity,
+                       const std::string& role, const TopicAccess* needed, int domain_id) {
   const SecurityFiles files = security_files(config, identity);
   const Checker check(identity);
   std::error_code ec;
@@ -419,7 +493,7 @@ void validate_identity(const SecurityConfig& config, const std::string& identity
                    domain_id);
   check_permissions(check, files.permissions,
                     signed_content(check, files.permissions, "permissions", ca.get(), files.ca),
-                    cert.get(), role, domain_id, samples);
+                    cert.get(), role, domain_id, needed);
 }
 
 void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityConfig& config,

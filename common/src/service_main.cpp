@@ -41,7 +41,13 @@ int run_service(int argc, char** argv, const std::string& role,
     const SecurityConfig security =
         args.secure_dir.empty() ? scenario.security : SecurityConfig{args.secure_dir};
     if (security.enabled()) {
-      validate_identity(security, name, role, args.host.domain_id, scenario.network.samples);
+      // What this participant publishes and reads, from the scenario's structure.
+      const std::vector<ParticipantAccess> access = scenario_access(scenario);
+      if (const ParticipantAccess* own = find_access(access, name)) {
+        validate_identity(security, name, *own, args.host.domain_id);
+      } else {
+        validate_identity(security, name, role, args.host.domain_id, scenario.network.samples);
+      }
       use_security_for_process(security, name);
     }
     install_interrupt_handlers();

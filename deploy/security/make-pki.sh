@@ -13,6 +13,11 @@
 #                            an explicit validity window (UTC) instead of --days
 #   --domains MIN-MAX        DDS domains the documents cover (0-232: every cosim domain)
 #   --organization O         the identities' O= (cosim)
+#   --scenario FILE          the participants of FILE and what each publishes and subscribes,
+#                            from its components and connections (`cosim permissions FILE`);
+#                            with no NAME, an identity for each of them
+#   --cosim PATH             the cosim binary for --scenario ($COSIM, else build/services/cosim
+#                            of this checkout, else cosim on PATH)
 # Default names: orchestrator logger motor vehicle terrain cosim-launcher cosim-cli.
 #
 # Layout written (OUTDIR/private/ holds the CA key: keep it off the machines of the run):
@@ -24,7 +29,7 @@
 # governance document is written only when it is missing.
 set -euo pipefail
 
-usage() { sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "make-pki: $*" >&2; exit 2; }
 
 [ $# -ge 1 ] || { usage >&2; exit 2; }
@@ -37,6 +42,8 @@ valid_until=""
 domain_min=0
 domain_max=232
 organization=cosim
+scenario=""
+cosim=${COSIM:-}
 names=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -47,6 +54,8 @@ while [ $# -gt 0 ]; do
       [[ $2 =~ ^([0-9]+)-([0-9]+)$ ]] || die "--domains must be MIN-MAX, got $2"
       domain_min=${BASH_REMATCH[1]}; domain_max=${BASH_REMATCH[2]}; shift 2 ;;
     --organization) [ $# -ge 2 ] || die "--organization needs a name"; organization=$2; shift 2 ;;
+    --scenario) [ $# -ge 2 ] || die "--scenario needs a file"; scenario=$2; shift 2 ;;
+    --cosim) [ $# -ge 2 ] || die "--cosim needs a path"; cosim=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) die "unknown option $1" ;;
     *) names+=("$1"); shift ;;
@@ -58,6 +67,26 @@ if [ -n "$valid_from$valid_until" ]; then
   [[ $valid_from =~ ^[0-9]{14}Z$ && $valid_until =~ ^[0-9]{14}Z$ ]] ||
     die "--valid-from and --valid-until go together, each as YYYYMMDDHHMMSSZ"
   [[ $valid_from < $valid_until ]] || die "--valid-from must be before --valid-until"
+fi
+# --- A scenario's participants: NAME ROLE PUBLISHED SUBSCRIBED, one per line.
+declare -A plan_role=() plan_publish=() plan_subscribe=()
+plan_order=()
+if [ -n "$scenario" ]; then
+  if [ -z "$cosim" ]; then
+    here=$(cd "$(dirname "$0")/../.." && pwd)
+    if [ -x "$here/build/services/cosim" ]; then cosim=$here/build/services/cosim; else cosim=cosim; fi
+  fi
+  command -v "$cosim" >/dev/null || die "no cosim binary at '$cosim' for --scenario (give --cosim PATH)"
+  mkdir -p "$out"  # a scenario naming OUTDIR as its security.dir loads once it exists
+  plan=$("$cosim" permissions "$scenario") || die "cannot read the participants of $scenario"
+  while IFS=$'\t' read -r p_name p_role p_publish p_subscribe; do
+    [ -n "$p_name" ] || continue
+    plan_role[$p_name]=$p_role
+    plan_publish[$p_name]=$([ "$p_publish" = - ] || echo "${p_publish//,/ }")
+    plan_subscribe[$p_name]=$([ "$p_subscribe" = - ] || echo "${p_subscribe//,/ }")
+    plan_order+=("$p_name")
+  done <<<"$plan"
+  [ ${#names[@]} -gt 0 ] || names=("${plan_order[@]}")
 fi
 [ ${#names[@]} -gt 0 ] ||
   names=(orchestrator logger motor vehicle terrain cosim-launcher cosim-cli)
@@ -87,6 +116,7 @@ role_subscribes() {
   esac
 }
 default_role() {
+  if [ -n "${plan_role[$1]+x}" ]; then echo "scenario"; return; fi
   case "$1" in
     orchestrator | logger | motor | vehicle | terrain) echo "$1" ;;
     cosim-launcher) echo launcher ;;
@@ -105,7 +135,7 @@ for item in "${names[@]}"; do
   [[ $name =~ ^[A-Za-z0-9_-]{1,63}$ ]] || die "participant name must be 1-63 of [A-Za-z0-9_-], got '$name'"
   [ -n "$role" ] || die "no role for '$name': give NAME:ROLE (roles: orchestrator logger motor vehicle terrain launcher cli replay)"
   case "$role" in
-    orchestrator | logger | motor | vehicle | terrain | launcher | cli | replay) ;;
+    orchestrator | logger | motor | vehicle | terrain | launcher | cli | replay | scenario) ;;
     *) die "unknown role '$role' for '$name' (roles: orchestrator logger motor vehicle terrain launcher cli replay)" ;;
   esac
   [ -z "${role_of[$name]+x}" ] || die "participant '$name' given twice"
@@ -229,10 +259,18 @@ for name in "${order[@]}"; do
   openssl ca -batch -config "$work/ca.cnf" -in "$work/$name.csr" -out "$dir/cert.pem" -notext \
     -startdate "$from" -enddate "$until" 2>"$work/ca.log" ||
     { cat "$work/ca.log" >&2; die "could not issue the certificate of $name"; }
-  # shellcheck disable=SC2046
-  publish=$(topics_xml "            " $(role_publishes "$role"))
-  # shellcheck disable=SC2046
-  subscribe=$(topics_xml "            " $(role_subscribes "$role"))
+  if [ "$role" = scenario ]; then
+    # shellcheck disable=SC2086
+    publish=$(topics_xml "            " ${plan_publish[$name]})
+    # shellcheck disable=SC2086
+    subscribe=$(topics_xml "            " ${plan_subscribe[$name]})
+    role="${plan_role[$name]}, from $scenario"
+  else
+    # shellcheck disable=SC2046
+    publish=$(topics_xml "            " $(role_publishes "$role"))
+    # shellcheck disable=SC2046
+    subscribe=$(topics_xml "            " $(role_subscribes "$role"))
+  fi
   {
     cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>

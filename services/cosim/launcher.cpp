@@ -248,28 +248,17 @@ std::vector<std::string> on_host(const Scenario& scenario, const std::string& ho
 
 void check_security_identities(const Scenario& scenario, int domain_id) {
   if (!scenario.security.enabled()) return;
-  if (!scenario.components.empty())
-    throw ScenarioError(scenario.file, "components." + scenario.components.front().name,
-                        "components of kind `" + scenario.components.front().kind +
-                            "` cannot run under DDS-Security yet (the permissions cover the "
-                            "paper's vehicle, motor and terrain)");
-  if (!scenario.extra_motors.empty())
-    throw ScenarioError(scenario.file, "components." + scenario.extra_motors.front().component,
-                        "a second motor cannot run under DDS-Security yet (the permissions "
-                        "cover one motor, publishing motor_state)");
-  std::vector<std::pair<std::string, std::string>> identities{{"orchestrator", "orchestrator"},
-                                                              {"cosim-launcher", "launcher"}};
-  if (scenario.logger.enabled) identities.emplace_back(scenario.logger.name, "logger");
-  // Roles played by an exec: command or an external process bring their own identity.
-  const std::pair<const char*, const ParticipantConfig*> roles[] = {
-      {"motor", &scenario.motor}, {"terrain", &scenario.terrain}, {"vehicle", &scenario.vehicle}};
-  for (const auto& [role, config] : roles) {
-    if (config->implementation == Implementation::builtin ||
-        config->implementation == Implementation::replay)
-      identities.emplace_back(config->name, role);
+  // Participants played by an exec: command or an external process bring their own
+  // identity; everyone the launcher starts, and the launcher itself, are checked here.
+  std::set<std::string> others;
+  for (const ComponentDecl& c : scenario.structure.components)
+    if (c.implementation == Implementation::exec || c.implementation == Implementation::external)
+      others.insert(c.participant.empty() ? c.name : c.participant);
+  for (const ParticipantAccess& access : scenario_access(scenario)) {
+    if (access.role == "cli" || access.role == "replay" || others.count(access.name) != 0)
+      continue;
+    validate_identity(scenario.security, access.name, access, domain_id);
   }
-  for (const auto& [name, role] : identities)
-    validate_identity(scenario.security, name, role, domain_id, scenario.network.samples);
 }
 
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,

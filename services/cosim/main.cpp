@@ -128,6 +128,13 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
       ->check(CLI::NonNegativeNumber);
 
+  std::string permissions_scenario;
+  CLI::App* permissions_cmd = app.add_subcommand(
+      "permissions",
+      "list what each participant of a scenario publishes and subscribes (for make-pki.sh)");
+  permissions_cmd->add_option("scenario", permissions_scenario, "scenario file (YAML)")
+      ->required();
+
   // Joining a secure domain from the command line: an identity of the security folder.
   SecurityConfig live_security;
   std::string live_identity = "cosim-cli";
@@ -161,6 +168,19 @@ int main(int argc, char** argv) {
         network_scenario.empty() ? NetworkConfig{} : load_scenario(network_scenario).network;
     replay_options.network = network;
     if (*info_cmd) return print_recording_info(info_db);
+    if (*permissions_cmd) {
+      // One line per participant: NAME ROLE PUBLISHED SUBSCRIBED (comma-separated, "-"
+      // for none), tab-separated; deploy/security/make-pki.sh --scenario reads it.
+      const auto list = [](const std::vector<std::string>& topics) {
+        std::string text;
+        for (const std::string& t : topics) text += (text.empty() ? "" : ",") + t;
+        return text.empty() ? std::string("-") : text;
+      };
+      for (const ParticipantAccess& a : scenario_access(load_scenario(permissions_scenario)))
+        std::cout << a.name << '\t' << a.role << '\t' << list(a.topics.publish) << '\t'
+                  << list(a.topics.subscribe) << '\n';
+      return static_cast<int>(kExitOk);
+    }
     if (*export_cmd) return export_topic(export_options);
     // Checked first, so a bad identity is one line (exit 2) before any participant exists.
     const auto secure = [](const SecurityConfig& security, const std::string& identity,

@@ -172,6 +172,63 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
   EXPECT_NO_THROW(motor.writer<TerrainState>(QosKind::step_data));
 }
 
+/// configs/examples/observed_flat.yaml (the paper's floor with a camera, a controller and a
+/// pack, each its own process) with a `security:` section naming `pki_dir`.
+std::string secure_observed_scenario(const std::string& dir, const std::string& pki_dir) {
+  const std::string path = dir + "/observed-secure.yaml";
+  std::ofstream(path) << read_text(source_path("configs/examples/observed_flat.yaml"))
+                      << "\nsecurity: {dir: " << fs::relative(pki_dir, dir).string() << "}\n";
+  return path;
+}
+
+TEST(SecureRun, ComponentsRunUnderPermissionsMadeFromTheScenariosStructure) {
+  // make-pki.sh --scenario: an identity per participant, each allowed its own topics and
+  // the ones its connections read, and nothing else.
+  const std::string dir = fresh_dir("secure-components");
+  const std::string scenario = secure_observed_scenario(dir, dir + "/pki");
+  make_pki(dir + "/pki", {"--scenario", scenario, "--cosim", COSIM_BINARY});
+  const std::string camera = read_text(dir + "/pki/camera/permissions.xml");
+  EXPECT_NE(camera.find("<topic>camera_state</topic>"), std::string::npos) << camera;
+  EXPECT_EQ(camera.find("pack_state"), std::string::npos) << camera;
+  const ProcessResult secure = run_cosim({"run", scenario, "--out", dir + "/secure", "--domain", "186"});
+  ASSERT_EQ(secure.exit_code, 0) << secure.err;
+  const ProcessResult plain =
+      run_cosim({"run", source_path("configs/examples/observed_flat.yaml"), "--out",
+                 dir + "/plain", "--mode", "in-process"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  expect_tables_identical(dir + "/secure/run.db", dir + "/plain/run.db");
+  for (const char* table : {"camera_state", "cruise_state", "pack_state"}) {
+    const auto rows = table_bits(dir + "/secure/run.db", table);
+    EXPECT_GT(rows.size(), 50u) << table;
+    EXPECT_EQ(rows, table_bits(dir + "/plain/run.db", table)) << table;
+  }
+}
+
+TEST(SecureRun, AComponentMayPublishOnlyItsOwnOutputs) {
+  const std::string dir = fresh_dir("secure-component-writer");
+  const std::string scenario = secure_observed_scenario(dir, dir + "/pki");
+  make_pki(dir + "/pki", {"--scenario", scenario, "--cosim", COSIM_BINARY});
+  use_security_for_process({dir + "/pki"}, "camera");
+  DdsParticipant camera(187, "camera");
+  try {
+    camera.writer<SignalSample>(QosKind::step_data, "pack_state");
+    ADD_FAILURE() << "the camera could write the pack's topic";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("pack_state"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(camera.writer<SignalSample>(QosKind::step_data, "camera_state"));
+  use_security_for_process({}, "");
+  // The launcher checks every identity against the structure before anything starts: the
+  // pack given the camera's permissions is refused in one line.
+  make_pki(dir + "/pki", {"pack:terrain"});
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "187"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("pack: the permissions do not allow publishing pack_state"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(SecureRun, ABatchedRunChecksThePermissionsOfTheBatchedTopics) {
   // make-pki grants each role its topics under both names; the check before the run asks for
   // the names the scenario's layout uses.

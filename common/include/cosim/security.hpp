@@ -44,6 +44,25 @@ struct TopicAccess {
 /// (`<topic>_batch` when batched). Throws std::invalid_argument for another role.
 TopicAccess role_topics(const std::string& role, SampleLayout samples = SampleLayout::per_vehicle);
 
+struct Scenario;
+
+/// One participant of a scenario and what it must be allowed to publish and subscribe.
+struct ParticipantAccess {
+  std::string name;  ///< participant name: its identity in the security folder
+  std::string role;  ///< orchestrator, logger, a component's kind, launcher, cli, replay
+  TopicAccess topics;
+};
+/// What every participant of `scenario` needs, from its system structure: the orchestrator,
+/// the logger (every step topic), each component's participant (its own topics, and those
+/// it reads), `cosim-launcher`, `cosim-cli` (every topic read) and `cosim-replay` (every
+/// step topic written), step topics under the scenario's wire names (`<topic>_batch` for
+/// the paper's types with `network.samples: batched`). For the paper's system this is
+/// role_topics of each role.
+std::vector<ParticipantAccess> scenario_access(const Scenario& scenario);
+/// The entry named `name`, or nullptr.
+const ParticipantAccess* find_access(const std::vector<ParticipantAccess>& access,
+                                     const std::string& name);
+
 /// A security file that cannot be used. what() is one line: "FILE: IDENTITY: problem".
 class SecurityError : public std::invalid_argument {
  public:
@@ -59,6 +78,12 @@ class SecurityError : public std::invalid_argument {
 void validate_identity(const SecurityConfig& config, const std::string& identity,
                        const std::string& role, int domain_id,
                        SampleLayout samples = SampleLayout::per_vehicle);
+/// The same, the permissions checked against `access` (scenario_access).
+void validate_identity(const SecurityConfig& config, const std::string& identity,
+                       const ParticipantAccess& access, int domain_id);
+/// The same against `needed` (nullptr: any topics); `role` names it in messages.
+void validate_identity(const SecurityConfig& config, const std::string& identity,
+                       const std::string& role, const TopicAccess* needed, int domain_id);
 
 /// Adds the properties that make a participant join with `identity` under DDS-Security.
 void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,
