@@ -29,9 +29,44 @@ struct NodeArgs {
   bool listener = false;
 };
 
-/// What the host needs to know of the run: its end, its timeouts, no logger.
+/// The federation as a system structure, so that the host's topology is the run's: the
+/// hub's vehicle_state read by every spoke, each spoke's motor_state read by the hub. Each
+/// writer then waits for its readers before it reports READY, as in any run.
+SystemStructure federation_structure(const NodeArgs& args) {
+  SystemStructure system;
+  ComponentDecl hub;
+  hub.name = hub.participant = kHubName;
+  hub.kind = "bench_hub";
+  hub.period_ns = args.period_ns;
+  hub.interface.inputs = {input_port("reply", "1", "a spoke's answer")};
+  hub.interface.inputs.front().many = true;
+  hub.interface.outputs = {{"state", "1", SignalType::real, {}, "the hub's step"}};
+  hub.interface.topics = {{TopicTraits<VehicleState>::topic, {"state"}, "cosim::VehicleState"}};
+  system.components.push_back(hub);
+  for (const std::string& spoke : spoke_names(args.participants)) {
+    ComponentDecl c;
+    c.name = c.participant = spoke;
+    c.kind = "bench_spoke";
+    c.period_ns = args.period_ns;
+    c.interface.inputs = {input_port("state", "1", "the hub's step")};
+    c.interface.outputs = {{"reply", "1", SignalType::real, {"state"}, "the answer"}};
+    c.interface.topics = {{TopicTraits<MotorState>::topic, {"reply"}, "cosim::MotorState"}};
+    system.components.push_back(c);
+    Connection to_spoke, to_hub;
+    parse_port_ref(std::string(kHubName) + ".state", to_spoke.from);
+    parse_port_ref(spoke + ".state", to_spoke.to);
+    parse_port_ref(spoke + ".reply", to_hub.from);
+    parse_port_ref(std::string(kHubName) + ".reply", to_hub.to);
+    system.connections.push_back(to_spoke);
+    system.connections.push_back(to_hub);
+  }
+  return system;
+}
+
+/// What the host needs to know of the run: its end, its timeouts, no logger, the topology.
 Scenario federation_scenario(const NodeArgs& args) {
   Scenario s;
+  s.structure = federation_structure(args);
   s.name = "bench-federation";
   s.file = "(cosim-bench-node)";
   s.logger.enabled = false;
