@@ -184,9 +184,9 @@ std::vector<bool> ComponentParticipant::present_at(SimTimeNs time_ns) const {
   return present;
 }
 
-bool ComponentParticipant::ready(const Topic& topic, SimTimeNs time_ns) const {
+bool ComponentParticipant::ready(const Topic& topic, const std::vector<bool>& present) const {
   for (std::size_t u : topic.needs)
-    if (!upstreams_[u]->missing_at(time_ns, vehicle_ids_).empty()) return false;
+    if (!present[u]) return false;
   return true;
 }
 
@@ -210,12 +210,12 @@ void ComponentParticipant::gather(std::size_t vehicle, SimTimeNs time_ns,
   }
 }
 
-void ComponentParticipant::publish(Topic& topic, Step n, SimTimeNs time_ns) {
+void ComponentParticipant::publish(Topic& topic, Step n, SimTimeNs time_ns,
+                                   const std::vector<bool>& present) {
   SignalSample sample;
   sample.step(static_cast<std::uint64_t>(n));
   sample.sim_time_ns(time_ns);
   const double step_s = to_seconds(period_ns_);
-  const std::vector<bool> present = present_at(time_ns);
   for (std::size_t v = 0; v < vehicle_ids_.size(); ++v) {
     gather(v, time_ns, present);
     models_[v]->outputs({n, time_ns, step_s, v}, input_values_, output_values_);
@@ -233,10 +233,17 @@ void ComponentParticipant::publish_state_outputs(Step n, SimTimeNs time_ns) {
 }
 
 bool ComponentParticipant::publish_ready_outputs(Step n, SimTimeNs time_ns) {
+  if (std::all_of(topics_.begin(), topics_.end(), [](const Topic& t) { return t.published; }))
+    return false;
+  return publish_ready(n, time_ns, present_at(time_ns));
+}
+
+bool ComponentParticipant::publish_ready(Step n, SimTimeNs time_ns,
+                                         const std::vector<bool>& present) {
   bool any = false;
   for (Topic& topic : topics_) {
-    if (topic.published || !ready(topic, time_ns)) continue;
-    publish(topic, n, time_ns);
+    if (topic.published || !ready(topic, present)) continue;
+    publish(topic, n, time_ns, present);
     any = true;
   }
   return any;
@@ -251,9 +258,9 @@ std::string ComponentParticipant::missing_inputs(SimTimeNs time_ns) const {
 }
 
 StepResult ComponentParticipant::step(Step n, SimTimeNs time_ns) {
-  publish_ready_outputs(n, time_ns);  // every input is there: whatever is left
+  const std::vector<bool> present(upstreams_.size(), true);  // phase C: every input is there
+  publish_ready(n, time_ns, present);                        // whatever is left
   const double step_s = to_seconds(period_ns_);
-  const std::vector<bool> present(upstreams_.size(), true);
   for (std::size_t v = 0; v < vehicle_ids_.size(); ++v) {
     gather(v, time_ns, present);
     models_[v]->advance({n, time_ns, step_s, v}, input_values_);

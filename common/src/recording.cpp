@@ -68,6 +68,18 @@ Recording::Recording(const std::string& path) : path_(path) {
                          {},
                          {}});
     }
+    // Schema 2 names each topic's columns and their units (docs/recording.md).
+    if (schema >= 2) {
+      Statement c = prepare(db_, path, "SELECT topic, name, unit FROM columns ORDER BY rowid");
+      while (sqlite3_step(c.get()) == SQLITE_ROW) {
+        const std::string topic = std::get<std::string>(cell(c.get(), 0));
+        for (TopicInfo& info : topics_) {
+          if (info.topic != topic) continue;
+          info.columns.push_back(std::get<std::string>(cell(c.get(), 1)));
+          info.units.push_back(std::get<std::string>(cell(c.get(), 2)));
+        }
+      }
+    }
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -586,6 +586,89 @@ std::string floor_suffix(const PlotRun& run) {
   return run.floor.description.empty() ? "" : ", " + run.floor.description;
 }
 
+/// The tables of the paper's figures; every other table is a component's.
+bool is_paper_table(const std::string& topic) {
+  for (const char* t : {"vehicle_kinematics", "vehicle_state", "motor_state", "terrain_state"})
+    if (topic == t) return true;
+  return false;
+}
+
+/// Panels of one figure: a component's outputs against time.
+constexpr std::size_t kMaxComponentPanels = 8;
+
+/// <stem>_<topic>.png for each component table of the run (a battery's, a controller's,
+/// a second motor's): one panel per output, against time, each vehicle a curve; its data in
+/// data/<stem>_<topic>.dat. Outputs past kMaxComponentPanels go into further figures
+/// (<stem>_<topic>_2.png ...).
+void draw_component_tables(const Canvas& canvas, const PlotRun& run, int run_index,
+                           PlotOutput& output) {
+  const Recording recording(run.db_path);
+  for (const TopicInfo& topic : recording.topics()) {
+    if (is_paper_table(topic.topic) || topic.columns.empty()) continue;
+    // The data: time, then every output; one block per vehicle.
+    std::map<std::string, std::vector<std::vector<double>>> by_vehicle;
+    std::vector<std::string> order;
+    const std::vector<std::string> columns = recording.columns(topic.topic);
+    recording.for_each_row(topic.topic, [&](const std::vector<CellValue>& row) {
+      std::vector<double> values;
+      std::string vehicle;
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        if (columns[c] == "vehicle_id") {
+          vehicle = text(row[c]);
+        } else if (columns[c] == "sim_time_ns") {
+          values.insert(values.begin(), number(row[c], recording, columns[c]) * 1e-9);
+        } else if (columns[c] != "step") {
+          values.push_back(number(row[c], recording, columns[c]));
+        }
+      }
+      if (by_vehicle.find(vehicle) == by_vehicle.end()) order.push_back(vehicle);
+      by_vehicle[vehicle].push_back(std::move(values));
+    });
+    if (order.empty()) continue;
+    const std::string stem = run.stem + "_" + topic.topic;
+    const std::string data = "data/" + stem + ".dat";
+    std::ostringstream dat;
+    dat << "# cosim plot: " << topic.topic << " of " << run.db_path << " (scenario "
+        << run.scenario << ", writer " << topic.writer << "); one block per vehicle\n# columns: 1 time_s";
+    for (std::size_t c = 0; c < topic.columns.size(); ++c)
+      dat << ", " << c + 2 << ' ' << topic.columns[c] << " [" << topic.units[c] << "]";
+    dat << "\n";
+    for (std::size_t v = 0; v < order.size(); ++v) {
+      if (v > 0) dat << "\n\n";
+      dat << "# vehicle " << order[v] << " (index " << v << ")\n";
+      for (const std::vector<double>& values : by_vehicle[order[v]]) {
+        for (std::size_t c = 0; c < values.size(); ++c) dat << (c ? " " : "") << num(values[c]);
+        dat << '\n';
+      }
+    }
+    write_file(canvas.dir / data, dat.str(), output);
+    for (std::size_t first = 0, part = 1; first < topic.columns.size();
+         first += kMaxComponentPanels, ++part) {
+      const std::size_t panels = std::min(kMaxComponentPanels, topic.columns.size() - first);
+      const std::string name = part == 1 ? stem : stem + "_" + std::to_string(part);
+      const std::string title = run.scenario + ": " + topic.topic + " (" + topic.writer + ", every " +
+                                num(static_cast<double>(topic.period_ns) * 1e-6, 6) + " ms)";
+      std::ostringstream gp;
+      gp << preamble(name + ".png", static_cast<int>(std::max<std::size_t>(panels * 180, 420)))
+         << "set multiplot layout " << panels << ",1 title " << quoted(title) << " font ',14'\n"
+         << "set lmargin 12\nset rmargin 4\nset offsets 0, 0, graph 0.08, graph 0.05\n";
+      for (std::size_t p = 0; p < panels; ++p) {
+        const std::size_t c = first + p;
+        gp << "set ylabel " << quoted(topic.columns[c] + " [" + topic.units[c] + "]") << "\n"
+           << (p + 1 == panels ? "set xlabel 'time [s]'\n" : "unset xlabel\n")
+           << (p == 0 && order.size() > 1 ? "set key top left box opaque\n" : "unset key\n");
+        std::vector<Curve> curves;
+        for (std::size_t v = 0; v < order.size(); ++v)
+          curves.push_back({data, v, "1:" + std::to_string(c + 2),
+                            "with steps lw 2 lc rgb '" + run_color(v) + "'", order[v]});
+        gp << plot_command(curves);
+      }
+      gp << "unset multiplot\n";
+      draw(canvas, name, title, run_index, gp.str(), output);
+    }
+  }
+}
+
 void draw_run(const Canvas& canvas, const PlotRun& run, int run_index, PlotOutput& output) {
   write_file(canvas.dir / data_path(run), data_file_text(run), output);
   const std::string motion_title =
@@ -598,6 +681,7 @@ void draw_run(const Canvas& canvas, const PlotRun& run, int run_index, PlotOutpu
       figure_ref(run.floor.forces_figure, "as the paper's Figs. 3, 5, 7") + floor_suffix(run) + ")";
   draw(canvas, run.stem + "_forces", forces_title, run_index,
        forces_script(run.stem + "_forces.png", forces_title, run), output);
+  draw_component_tables(canvas, run, run_index, output);
 }
 
 }  // namespace

@@ -31,7 +31,10 @@ struct PlotOutput {
 /// Draws into out_dir, for each recording, <scenario>_motion.png (distance, velocity and
 /// acceleration against time: the paper's Fig. 2/4/6) and <scenario>_forces.png (tractive,
 /// rolling, grade and inertia force against time: Fig. 3/5/7); for all recordings together
-/// tractive_vs_velocity.png (Fig. 8) and, with several, motion_comparison.png. Writes
+/// tractive_vs_velocity.png (Fig. 8) and, with several, motion_comparison.png; for each
+/// component table of a recording (any table but the paper's four: a battery's, a
+/// controller's, a second motor's) <scenario>_<topic>.png, its outputs against time, one
+/// panel each with its unit (at most 8 a figure: the rest in <scenario>_<topic>_2.png ...). Writes
 /// data/<scenario>.dat and <image>.gp beside them. A scenario name given twice gets "-2"...
 /// Throws RecordingError for a recording that cannot be read, PlotError otherwise.
 PlotOutput draw_figures(const std::vector<std::string>& db_paths, const std::string& out_dir);

@@ -186,6 +186,26 @@ TEST(Plot, OneRecordingGetsItsFiguresAndFig8ButNoComparison) {
   EXPECT_NE(read_text(out + "/paper-upslope_forces.gp").find("Fig. 5"), std::string::npos);
 }
 
+TEST(Plot, EachComponentTableGetsAFigureOfItsOutputsWithTheirUnits) {
+  const std::string run = run_in_process({"configs/examples/observed_flat.yaml"}, "plot-components");
+  const std::string out = fresh_dir("plot-components-figures");
+  const ProcessResult r = run_cosim({"plot", run + "/run.db", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* table : {"camera_state", "cruise_state", "pack_state"}) {
+    const std::string stem = out + "/paper-flat-observed_" + table;
+    expect_png(stem + ".png");
+    EXPECT_TRUE(fs::is_regular_file(out + "/data/paper-flat-observed_" + table + ".dat")) << table;
+  }
+  // One panel per output, labelled with its unit from the recording.
+  const std::string pack = read_text(out + "/paper-flat-observed_pack_state.gp");
+  EXPECT_NE(pack.find("'terminal_voltage_v [V]'"), std::string::npos) << pack;
+  EXPECT_NE(pack.find("'soc [1]'"), std::string::npos) << pack;
+  EXPECT_NE(pack.find("layout 7,1"), std::string::npos) << pack;
+  // The data file holds every recorded step of the camera (50 ms, until the vehicle rests).
+  const std::string camera = read_text(out + "/data/paper-flat-observed_camera_state.dat");
+  EXPECT_GT(std::count(camera.begin(), camera.end(), '\n'), 150);
+}
+
 TEST(Plot, TheSameScenarioTwiceGetsTwoSetsOfFigures) {
   const std::string run = run_in_process({"configs/paper/flat.yaml"}, "plot-twice");
   const std::string out = fresh_dir("plot-twice-figures");

@@ -81,13 +81,15 @@ class ComponentParticipant final : public SteppedParticipant {
     Sink<SignalSample>* sink = nullptr;
     bool published = false;  ///< in the step under way
   };
-  bool ready(const Topic& topic, SimTimeNs time_ns) const;
+  bool ready(const Topic& topic, const std::vector<bool>& present) const;
+  /// Publishes the topics not yet out whose upstreams are `present`.
+  bool publish_ready(Step n, SimTimeNs time_ns, const std::vector<bool>& present);
   /// Which upstreams hold every vehicle's sample for `time_ns`.
   std::vector<bool> present_at(SimTimeNs time_ns) const;
   /// Every input's value for vehicle number `vehicle` at `time_ns` (NaN where its upstream
   /// is not `present` yet).
   void gather(std::size_t vehicle, SimTimeNs time_ns, const std::vector<bool>& present);
-  void publish(Topic& topic, Step n, SimTimeNs time_ns);
+  void publish(Topic& topic, Step n, SimTimeNs time_ns, const std::vector<bool>& present);
 
   std::string kind_;
   std::string name_;

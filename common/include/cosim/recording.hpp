@@ -42,7 +42,8 @@ class Recording {
   const std::string& path() const { return path_; }
   /// A metadata value, or `fallback` when the key is absent.
   std::string metadata(const std::string& key, const std::string& fallback = "") const;
-  /// The recorded step topics, in the order of the `topics` table.
+  /// The recorded step topics, in the order of the `topics` table; with schema 2 each with
+  /// its output columns and their units (from the `columns` table; empty for schema 1).
   std::vector<TopicInfo> topics() const;
   /// Throws RecordingError naming the topic if it is not recorded.
   const TopicInfo& topic(const std::string& name) const;
