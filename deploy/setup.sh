@@ -20,7 +20,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libsqlite3-dev sqlite3 nlohmann-json3-dev
-  cyclonedds-dev cyclonedds-tools gnuplot-nox
+  cyclonedds-dev cyclonedds-tools libcjson-dev gnuplot-nox
   openssl libssl-dev libtinyxml2-dev
   procps iproute2 iptables
 )

@@ -33,6 +33,12 @@ if(TARGET cosim-cyclone-terrain)
   target_compile_definitions(cosim_integration_tests PRIVATE
     COSIM_CYCLONE_TERRAIN="$<TARGET_FILE:cosim-cyclone-terrain>")
   add_dependencies(cosim_integration_tests cosim-cyclone-terrain)
+  # The speed_controller component in C (needs cJSON too): its tests in interop_test.cpp.
+  if(TARGET cosim-cyclone-speed-controller)
+    target_compile_definitions(cosim_integration_tests PRIVATE
+      COSIM_CYCLONE_SPEED_CONTROLLER="$<TARGET_FILE:cosim-cyclone-speed-controller>")
+    add_dependencies(cosim_integration_tests cosim-cyclone-speed-controller)
+  endif()
 endif()
 add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor cosim-component
   cosim-terrain cosim-vehicle)
