@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -42,16 +43,21 @@ std::vector<std::vector<double>> query_rows(const std::string& db_path, const st
   return rows;
 }
 
-const std::string& in_process_run() {
-  static const std::string dir = [] {
-    const std::string out = fresh_dir("components-in-process");
+/// The folder of one in-process run of `scenario` (a path in the source tree), made once
+/// per test binary and shared by the tests that read it.
+const std::string& in_process_of(const std::string& scenario) {
+  static std::map<std::string, std::string> runs;
+  auto [it, fresh] = runs.try_emplace(scenario);
+  if (fresh) {
+    it->second = fresh_dir("in-process-" + fs::path(scenario).stem().string());
     const ProcessResult r =
-        run_cosim({"run", source_path(kObserved), "--out", out, "--mode", "in-process"});
+        run_cosim({"run", source_path(scenario), "--out", it->second, "--mode", "in-process"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return out;
-  }();
-  return dir;
+  }
+  return it->second;
 }
+
+const std::string& in_process_run() { return in_process_of(kObserved); }
 
 /// configs/examples/observed_flat.yaml's text.
 std::string observed_text() {
@@ -165,16 +171,7 @@ const std::vector<std::string> kCruiseTables{
     "vehicle_kinematics", "vehicle_state", "motor_state",  "motor_supply",
     "terrain_state",      "pack_state",    "camera_state", "cruise_state"};
 
-const std::string& camera_cruise_in_process() {
-  static const std::string dir = [] {
-    const std::string out = fresh_dir("camera-cruise-in-process");
-    const ProcessResult r =
-        run_cosim({"run", source_path(kCameraCruise), "--out", out, "--mode", "in-process"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return out;
-  }();
-  return dir;
-}
+const std::string& camera_cruise_in_process() { return in_process_of(kCameraCruise); }
 
 TEST(CameraCruise, DistributedIsBitIdenticalToInProcess) {
   const std::string distributed = fresh_dir("camera-cruise-distributed");
@@ -249,16 +246,7 @@ const std::vector<std::string> kDualTables{"vehicle_kinematics", "vehicle_state"
                                            "motor_left_state", "motor_right_state",
                                            "terrain_state"};
 
-const std::string& dual_motor_in_process() {
-  static const std::string dir = [] {
-    const std::string out = fresh_dir("dual-motor-in-process");
-    const ProcessResult r =
-        run_cosim({"run", source_path(kDualMotor), "--out", out, "--mode", "in-process"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return out;
-  }();
-  return dir;
-}
+const std::string& dual_motor_in_process() { return in_process_of(kDualMotor); }
 
 TEST(DualMotor, TwoHalfMotorsGiveTheSingleMotorVehicleWithin1e12) {
   const std::string single = fresh_dir("dual-motor-single");
