@@ -13,6 +13,7 @@ add_library(cosim_core STATIC
   src/lockstep.cpp
   src/topics.cpp
   src/step_times.cpp
+  src/topology.cpp
 )
 target_include_directories(cosim_core PUBLIC include ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(cosim_core PUBLIC cosim_idl Eigen3::Eigen spdlog::spdlog yaml-cpp

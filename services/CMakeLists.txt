@@ -32,6 +32,17 @@ add_library(cosim_participants STATIC
 target_link_libraries(cosim_participants PUBLIC cosim_models cosim_core)
 target_compile_options(cosim_participants PRIVATE ${COSIM_WARNINGS})
 
+# The orchestrator's judgement (who is expected, status reports, matching, hang
+# diagnosis), apart from its DDS endpoints, so that unit tests reach it.
+add_library(cosim_orchestration STATIC orchestrator/supervision.cpp)
+target_link_libraries(cosim_orchestration PUBLIC cosim_core)
+target_compile_options(cosim_orchestration PRIVATE ${COSIM_WARNINGS})
+
+# The logger's bookkeeping (which steps each topic holds, how a sample is taken).
+add_library(cosim_logger_ledger STATIC logger/ledger.cpp)
+target_link_libraries(cosim_logger_ledger PUBLIC cosim_core)
+target_compile_options(cosim_logger_ledger PRIVATE ${COSIM_WARNINGS})
+
 function(cosim_service name)
   add_executable(cosim-${name} ${ARGN})
   target_link_libraries(cosim-${name} PRIVATE cosim_participants cosim_dds)
@@ -42,7 +53,9 @@ cosim_service(motor motor/main.cpp)
 cosim_service(vehicle vehicle/main.cpp)
 cosim_service(terrain terrain/main.cpp)
 cosim_service(logger logger/main.cpp)
+target_link_libraries(cosim-logger PRIVATE cosim_logger_ledger)
 cosim_service(orchestrator orchestrator/main.cpp)
+target_link_libraries(cosim-orchestrator PRIVATE cosim_orchestration)
 cosim_service(component component/main.cpp)
 
 add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosim/results.cpp

@@ -7,58 +7,18 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <deque>
-#include <limits>
 #include <map>
-#include <set>
 #include <thread>
 
 #include "cosim/host.hpp"
 #include "cosim/recorder.hpp"
 #include "cosim/service_main.hpp"
+#include "logger/ledger.hpp"
 
 namespace cosim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// Which steps of one topic have been recorded, per vehicle.
-class Completeness {
- public:
-  Completeness(SimTimeNs period_ns, const std::vector<std::string>& vehicle_ids)
-      : period_ns_(period_ns) {
-    for (const auto& id : vehicle_ids) next_[id] = 0;
-  }
-  void note(const std::string& vehicle_id, Step step) {
-    auto it = next_.find(vehicle_id);
-    if (it == next_.end()) return;
-    auto& extra = ahead_[vehicle_id];
-    extra.insert(step);
-    while (!extra.empty() && *extra.begin() <= it->second) {
-      if (*extra.begin() == it->second) ++it->second;
-      extra.erase(extra.begin());
-    }
-  }
-  /// The latest instant up to which every vehicle's steps are all held (-1: none).
-  SimTimeNs complete_through_ns() const {
-    Step next = std::numeric_limits<Step>::max();
-    for (const auto& entry : next_) next = std::min(next, entry.second);
-    return next == 0 ? -1 : (next - 1) * period_ns_;
-  }
-  /// "" when every step up to final_time_ns is held, else the first gap.
-  std::string missing(const std::string& topic, SimTimeNs final_time_ns) const {
-    const Step last = held_step(final_time_ns, period_ns_);
-    for (const auto& [id, next] : next_) {
-      if (next <= last) return topic + " step " + std::to_string(next) + " for " + id;
-    }
-    return {};
-  }
-
- private:
-  SimTimeNs period_ns_;
-  std::map<std::string, Step> next_;
-  std::map<std::string, std::set<Step>> ahead_;
-};
 
 constexpr auto kBatch = std::chrono::milliseconds(10);
 
@@ -69,19 +29,23 @@ class LoggerService {
         args_(args),
         dds_(args.host.domain_id, scenario.logger.name, scenario.network),
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
-        recorder_(args.db_path, scenario, "distributed") {
+        recorder_(args.db_path, scenario, "distributed"),
+        ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids) {
     control_.attach(waitset_);
-    for (const TopicInfo& t : Recorder::topics_of(scenario)) {
-      if (t.type_name == TopicTraits<VehicleKinematics>::type_name) {
-        add_topic<VehicleKinematics>(t.topic, t.period_ns);
-      } else if (t.type_name == TopicTraits<MotorState>::type_name) {
-        add_topic<MotorState>(t.topic, t.period_ns);
-      } else if (t.type_name == TopicTraits<TerrainState>::type_name) {
-        add_topic<TerrainState>(t.topic, t.period_ns);
-      } else if (t.type_name == TopicTraits<VehicleState>::type_name) {
-        add_topic<VehicleState>(t.topic, t.period_ns);
+    const std::vector<TopicInfo> topics = Recorder::topics_of(scenario);
+    for (std::size_t t = 0; t < topics.size(); ++t) {
+      LedgerEntry& entry = ledger_.entries()[t];
+      const std::string& type = topics[t].type_name;
+      if (type == TopicTraits<VehicleKinematics>::type_name) {
+        add_topic<VehicleKinematics>(entry);
+      } else if (type == TopicTraits<MotorState>::type_name) {
+        add_topic<MotorState>(entry);
+      } else if (type == TopicTraits<TerrainState>::type_name) {
+        add_topic<TerrainState>(entry);
+      } else if (type == TopicTraits<VehicleState>::type_name) {
+        add_topic<VehicleState>(entry);
       } else {
-        add_signal_topic(t.topic, t.period_ns, t.columns.size());
+        add_topic<SignalSample>(entry);
       }
     }
   }
@@ -138,55 +102,24 @@ class LoggerService {
   }
 
  private:
-  /// Records T from `topic`, or from its batch topic with `network.samples: batched`.
+  /// Records T from its entry's topic, or from its batch topic with `network.samples:
+  /// batched` (SignalSample travels per vehicle in either layout).
   template <class T>
-  void add_topic(const std::string& topic, SimTimeNs period_ns) {
-    completeness_.emplace_back(topic, Completeness(period_ns, scenario_.vehicle_ids));
-    Completeness* done = &completeness_.back().second;
-    const std::size_t table = recorder_.table_of(topic);
-    auto record = [this, done, period_ns, table](const T& s, const SampleOrigin& origin,
-                                                 const std::string& from) {
+  void add_topic(LedgerEntry& entry) {
+    auto record = [this, &entry](const T& s, const SampleOrigin& origin, const std::string& from) {
       if (!control_.admit(from, origin)) return;
-      std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
-      if (problem.empty() && !recorder_.record(table, s)) problem = "duplicate step";
-      if (!problem.empty()) {
-        ++rejected_;
-        spdlog::warn("rejected sample on {} from writer {}: {}", from, origin.writer(), problem);
+      const std::string problem = take_sample(recorder_, entry, s);
+      if (problem.empty()) return;
+      ++rejected_;
+      spdlog::warn("rejected sample on {} from writer {}: {}", from, origin.writer(), problem);
+    };
+    if constexpr (has_batch_v<T>) {
+      if (scenario_.network.batched()) {
+        add_reader<typename TopicTraits<T>::Batch>(record, batch_topic_name(entry.topic));
         return;
       }
-      done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
-    };
-    if (scenario_.network.batched()) {
-      add_reader<typename TopicTraits<T>::Batch>(record, batch_topic_name(topic));
-    } else {
-      add_reader<T>(record, topic);
     }
-  }
-
-  /// Records the SignalSample topic of a component of a registered kind (per vehicle in
-  /// either layout), each sample carrying `values` numbers.
-  void add_signal_topic(const std::string& topic, SimTimeNs period_ns, std::size_t values) {
-    completeness_.emplace_back(topic, Completeness(period_ns, scenario_.vehicle_ids));
-    Completeness* done = &completeness_.back().second;
-    const std::size_t table = recorder_.table_of(topic);
-    add_reader<SignalSample>(
-        [this, done, period_ns, values, table](const SignalSample& s, const SampleOrigin& origin,
-                                               const std::string& from) {
-          if (!control_.admit(from, origin)) return;
-          std::string problem = ParticipantHost::validate_step_sample(s, period_ns);
-          if (problem.empty() && s.values().size() != values)
-            problem = "carries " + std::to_string(s.values().size()) + " values, expected " +
-                      std::to_string(values);
-          if (problem.empty() && !recorder_.record(table, s)) problem = "duplicate step";
-          if (!problem.empty()) {
-            ++rejected_;
-            spdlog::warn("rejected sample on {} from writer {}: {}", from, origin.writer(),
-                         problem);
-            return;
-          }
-          done->note(s.vehicle_id().c_str(), static_cast<Step>(s.step()));
-        },
-        topic);
+    add_reader<T>(record, entry.topic);
   }
 
   /// A reader of W (step samples, or their batches) on `topic` (default: W's own) whose
@@ -217,22 +150,8 @@ class LoggerService {
     return true;
   }
 
-  std::string missing() const {
-    for (const auto& [topic, c] : completeness_) {
-      std::string gap = c.missing(topic, control_.final_time_ns());
-      if (!gap.empty()) return gap;
-    }
-    return {};
-  }
-
-  /// The instant up to which every topic holds every step: a recording cut there is
-  /// complete and has no gaps.
-  SimTimeNs complete_through_ns() const {
-    SimTimeNs through = std::numeric_limits<SimTimeNs>::max();
-    for (const auto& entry : completeness_)
-      through = std::min(through, entry.second.complete_through_ns());
-    return through;
-  }
+  std::string missing() const { return ledger_.missing(control_.final_time_ns()); }
+  SimTimeNs complete_through_ns() const { return ledger_.complete_through_ns(); }
 
   int finish_interrupted() {
     const SimTimeNs through = complete_through_ns();
@@ -253,7 +172,7 @@ class LoggerService {
   WaitSet waitset_;
   std::vector<std::unique_ptr<ReaderBase>> readers_;
   std::vector<std::function<void()>> drains_;
-  std::deque<std::pair<std::string, Completeness>> completeness_;  // stable addresses
+  Ledger ledger_;
   std::size_t rejected_ = 0;
   bool reported_running_ = false;
 };

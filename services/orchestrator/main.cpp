@@ -11,32 +11,12 @@
 #include "cosim/host.hpp"
 #include "cosim/recorder.hpp"
 #include "cosim/service_main.hpp"
+#include "orchestrator/supervision.hpp"
 
 namespace cosim {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-struct Expected {
-  Expected() = default;
-  Expected(std::string role_name, bool stepped, std::string host_name)
-      : role(std::move(role_name)), steps(stepped), host(std::move(host_name)) {}
-  std::string role;
-  bool steps = true;  ///< a stepped participant (not the logger)
-  std::string host;   ///< the scenario's `host:` for it ("" when not given)
-  ParticipantState state = ParticipantState::joining;
-  bool seen = false;
-  SimTimeNs last_time_ns = -1;
-  std::string message;
-  std::string guid_prefix;  ///< of the participant admitted under this name
-  Step last_step = -1;
-  Wait waiting;
-  std::map<std::string, std::set<std::string>> matched;  ///< topic -> matched prefixes
-  Clock::time_point last_report{};
-  Clock::time_point last_progress{};
-  Clock::time_point absent_since{};  ///< when its status writer was last seen to vanish
-  bool absent = false;
-};
+using Clock = SupervisionClock;
 
 /// How long an admitted participant's status writer must stay unmatched before the
 /// participant counts as lost: long enough for a last status (`failed`, with its reason)
@@ -52,14 +32,7 @@ class Orchestrator {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
-    for (const MotorConfig* m : scenario.motors())
-      expected_[m->name] = Expected("motor", true, m->host);
-    expected_[scenario.vehicle.name] = Expected("vehicle", true, scenario.vehicle.host);
-    expected_[scenario.terrain.name] = Expected("terrain", true, scenario.terrain.host);
-    for (const ComponentConfig& c : scenario.components)
-      expected_[c.name] = Expected(c.kind, true, c.host);
-    if (scenario.logger.enabled)
-      expected_[scenario.logger.name] = Expected("logger", false, scenario.logger.host);
+    expected_ = expected_participants(scenario);
   }
 
   int run() {
@@ -82,36 +55,32 @@ class Orchestrator {
  private:
   void poll() {
     status_->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
-      if (s.run_id() != args_.host.run_id) return;
-      auto it = expected_.find(s.name().c_str());
-      if (it == expected_.end() || it->second.role != s.role().c_str()) {
-        if (strangers_.insert(origin.participant()).second) {
-          spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
-                       s.name().c_str(), s.role().c_str());
-        }
-        return;
+      const StatusReport report{s.run_id().c_str(),
+                                s.name().c_str(),
+                                s.role().c_str(),
+                                static_cast<ParticipantState>(s.state()),
+                                s.last_step(),
+                                s.last_sim_time_ns(),
+                                Wait{s.waiting_topic().c_str(), s.waiting_step()},
+                                s.matched().c_str(),
+                                s.message().c_str(),
+                                origin.participant()};
+      switch (apply_status(expected_, args_.host.run_id, report, Clock::now())) {
+        case StatusVerdict::taken:
+        case StatusVerdict::other_run:
+          return;
+        case StatusVerdict::stranger:
+          if (strangers_.insert(report.origin).second)
+            spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
+                         report.name, report.role);
+          return;
+        case StatusVerdict::refused:
+          if (strangers_.insert(report.origin).second)
+            spdlog::warn("participant {} (role {}) from {} refused: that role is already taken by {}",
+                         report.name, report.role, report.origin,
+                         expected_.at(report.name).guid_prefix);
+          return;
       }
-      // The first participant to claim a name holds it; a second claimant is refused and
-      // everything it writes is ignored by everyone (START lists who was admitted).
-      if (it->second.guid_prefix.empty()) it->second.guid_prefix = origin.participant();
-      if (it->second.guid_prefix != origin.participant()) {
-        if (strangers_.insert(origin.participant()).second) {
-          spdlog::warn("participant {} (role {}) from {} refused: that role is already taken by {}",
-                       it->first, it->second.role, origin.participant(), it->second.guid_prefix);
-        }
-        return;
-      }
-      Expected& e = it->second;
-      const auto now = Clock::now();
-      if (!e.seen || s.last_step() != e.last_step) e.last_progress = now;
-      e.seen = true;
-      e.state = static_cast<ParticipantState>(s.state());
-      e.last_time_ns = s.last_sim_time_ns();
-      e.last_step = s.last_step();
-      e.waiting = Wait{s.waiting_topic().c_str(), s.waiting_step()};
-      if (s.matched().size() > 0) e.matched = parse_matched(s.matched().c_str());
-      e.message = s.message().c_str();
-      e.last_report = now;
     });
   }
 
@@ -217,27 +186,7 @@ class Orchestrator {
     }
   }
 
-  /// The first writer/reader pair of the topology that the admitted participants have not
-  /// both matched ("" when all are). A participant that does not report `matched` (another
-  /// implementation) is trusted on its side.
-  std::string unmatched_pair() const {
-    for (const TopicLink& link : topology(scenario_)) {
-      const Expected& writer = expected_.at(link.writer);
-      for (const std::string& reader_name : link.readers) {
-        const Expected& reader = expected_.at(reader_name);
-        const auto has = [&](const Expected& side, const Expected& peer) {
-          if (side.matched.empty()) return true;
-          const auto it = side.matched.find(link.topic);
-          return it != side.matched.end() && it->second.count(peer.guid_prefix) > 0;
-        };
-        if (!has(writer, reader))
-          return link.writer + "'s " + link.topic + " writer has not matched " + reader_name;
-        if (!has(reader, writer))
-          return reader_name + "'s " + link.topic + " reader has not matched " + link.writer;
-      }
-    }
-    return {};
-  }
+  std::string unmatched_pair() const { return cosim::unmatched_pair(topology(scenario_), expected_); }
 
   /// "" once START can reach every admitted participant: the run_control writer has matched
   /// each of them and each (when it reports `matched`) has matched the writer. Without this,
@@ -281,58 +230,8 @@ class Orchestrator {
     }
   }
 
-  /// "" while the run moves; once no stepped participant has completed a step for the
-  /// scenario's step timeout, who waits for what and who has not delivered it.
   std::string diagnose_hang() const {
-    const auto now = Clock::now();
-    // A paced run takes period / factor of wall time per step by design.
-    SimTimeNs largest_period_ns = 0;
-    for (const ComponentDecl& c : scenario_.structure.components)
-      largest_period_ns = std::max(largest_period_ns, c.period_ns);
-    const double paced_s = args_.host.realtime_factor > 0.0
-                               ? to_seconds(largest_period_ns) / args_.host.realtime_factor
-                               : 0.0;
-    const auto timeout = std::chrono::nanoseconds(scenario_.step_timeout_ns) +
-                         std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             std::chrono::duration<double>(paced_s));
-    bool anyone_stepping = false;
-    for (const auto& [name, e] : expected_) {
-      if (!e.steps || e.state == ParticipantState::finished) continue;
-      anyone_stepping = true;
-      if (now - e.last_progress < timeout) return {};
-    }
-    if (!anyone_stepping) return {};
-    std::map<std::string, std::string> producer;  // topic -> participant name
-    for (const TopicInfo& t : Recorder::topics_of(scenario_)) producer[t.topic] = t.writer;
-    std::string blocking, waits;
-    std::set<std::string> named;
-    auto silent_for = [&](const Expected& e) {
-      return std::chrono::duration<double>(now - e.last_report).count();
-    };
-    for (const auto& [name, e] : expected_) {
-      // A silent participant's last report of what it waited for is stale: it is itself
-      // the suspect, named by those who wait for it.
-      if (!e.steps || e.waiting.topic.empty() || silent_for(e) > 1.0) continue;
-      waits +=
-          "; " + name + " waits for " + e.waiting.topic + " step " + std::to_string(e.waiting.step);
-      const std::string& culprit = producer[e.waiting.topic];
-      if (!named.insert(culprit).second) continue;
-      const Expected& c = expected_.at(culprit);
-      const double silent_s = silent_for(c);
-      blocking += (blocking.empty() ? "" : ", ") + culprit + " (role " + c.role +
-                  ") has not delivered " + e.waiting.topic + " step " +
-                  std::to_string(e.waiting.step) + " (last completed step " +
-                  std::to_string(c.last_step) +
-                  (silent_s > 1.0 ? ", silent for " + fixed_seconds(silent_s) + ")" : ")");
-    }
-    return "run stuck for " + fixed_seconds(std::chrono::duration<double>(timeout).count()) + ": " +
-           (blocking.empty() ? "no participant reports what it waits for" : blocking) + waits;
-  }
-
-  static std::string fixed_seconds(double s) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.1f s", s);
-    return text;
+    return cosim::diagnose_hang(scenario_, expected_, args_.host.realtime_factor, Clock::now());
   }
 
   bool await_committed() {
@@ -364,7 +263,7 @@ class Orchestrator {
   WaitSet waitset_;
   std::unique_ptr<DdsWriter<RunControl>> control_;
   std::unique_ptr<DdsReader<ParticipantStatus>> status_;
-  std::map<std::string, Expected> expected_;
+  Roster expected_;
   std::set<std::string> strangers_;  ///< participants already reported as refused or unknown
   int exit_code_ = kExitFailed;
 };

@@ -20,6 +20,7 @@
 #include "cosim/dds.hpp"
 #include "cosim/lockstep.hpp"
 #include "cosim/scenario.hpp"
+#include "cosim/topology.hpp"
 
 namespace cosim {
 
@@ -43,24 +44,6 @@ enum ExitCode : int {
 /// Set by SIGINT/SIGTERM; every wait in the host returns within a short slice to see it.
 std::atomic<bool>& interrupt_requested();
 void install_interrupt_handlers();
-
-/// Who writes and who reads a step topic in the scenario (participant names).
-struct TopicLink {
-  std::string topic;
-  std::string writer;
-  std::vector<std::string> readers;
-};
-std::vector<TopicLink> topology(const Scenario& scenario);
-
-/// The readers of a step topic in the scenario's topology (participant names; none for a
-/// topic it does not have).
-std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic);
-
-/// Text for ParticipantStatus.matched from each endpoint's matched participants.
-std::string matched_text(
-    const std::vector<std::pair<std::string, std::map<std::string, int>>>& endpoints);
-/// The reverse: topic -> matched participant prefixes.
-std::map<std::string, std::set<std::string>> parse_matched(const std::string& text);
 
 /// A participant's side of the run control: its status out, the orchestrator's commands in.
 class ControlChannel {
@@ -270,32 +253,9 @@ class ParticipantHost {
   std::string bad_sample_;  ///< the first rejected sample, when the scenario aborts on one
 };
 
-/// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.
 template <class T>
 std::string ParticipantHost::validate_step_sample(const T& sample, SimTimeNs producer_period_ns) {
-  // A step from the wire may be any 64-bit value: the product must not overflow.
-  SimTimeNs stamp_ns = 0;
-  if (sample.step() > static_cast<std::uint64_t>(std::numeric_limits<SimTimeNs>::max()) ||
-      __builtin_mul_overflow(static_cast<SimTimeNs>(sample.step()), producer_period_ns,
-                             &stamp_ns)) {
-    return "step " + std::to_string(sample.step()) + " is out of range";
-  }
-  if (sample.sim_time_ns() != stamp_ns) {
-    return "stamp sim_time_ns " + std::to_string(sample.sim_time_ns()) + " is not step " +
-           std::to_string(sample.step()) + " x period " + std::to_string(producer_period_ns);
-  }
-  std::string problem;
-  struct Check {
-    std::string& problem;
-    void operator()(const char*, std::int64_t) {}
-    void operator()(const char*, std::string_view) {}
-    void operator()(const char* column, double value) {
-      if (problem.empty() && !std::isfinite(value))
-        problem = std::string(column) + " is not finite";
-    }
-  };
-  visit_sample(sample, Check{problem});
-  return problem;
+  return cosim::validate_step_sample(sample, producer_period_ns);
 }
 
 }  // namespace cosim

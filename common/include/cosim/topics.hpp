@@ -2,6 +2,8 @@
 // The project's topics: names, IDL types and their fields, in one place. The logger's
 // tables, the exporters and the DDS wrapper all read these traits, so a field added to
 // the IDL is added here once.
+#include <cmath>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -9,6 +11,7 @@
 #include <type_traits>
 
 #include "control.h"
+#include "cosim/sim_time.hpp"
 #include "motor_state.h"
 #include "signals.h"
 #include "terrain_state.h"
@@ -192,5 +195,33 @@ enum class ParticipantState : std::int32_t {
 enum class RunCommand : std::int32_t { start = 1, stop = 2, abort = 3 };
 
 std::string_view to_string(ParticipantState state);
+
+/// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.
+template <class T>
+std::string validate_step_sample(const T& sample, SimTimeNs producer_period_ns) {
+  // A step from the wire may be any 64-bit value: the product must not overflow.
+  SimTimeNs stamp_ns = 0;
+  if (sample.step() > static_cast<std::uint64_t>(std::numeric_limits<SimTimeNs>::max()) ||
+      __builtin_mul_overflow(static_cast<SimTimeNs>(sample.step()), producer_period_ns,
+                             &stamp_ns)) {
+    return "step " + std::to_string(sample.step()) + " is out of range";
+  }
+  if (sample.sim_time_ns() != stamp_ns) {
+    return "stamp sim_time_ns " + std::to_string(sample.sim_time_ns()) + " is not step " +
+           std::to_string(sample.step()) + " x period " + std::to_string(producer_period_ns);
+  }
+  std::string problem;
+  struct Check {
+    std::string& problem;
+    void operator()(const char*, std::int64_t) {}
+    void operator()(const char*, std::string_view) {}
+    void operator()(const char* column, double value) {
+      if (problem.empty() && !std::isfinite(value))
+        problem = std::string(column) + " is not finite";
+    }
+  };
+  visit_sample(sample, Check{problem});
+  return problem;
+}
 
 }  // namespace cosim
