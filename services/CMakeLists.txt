@@ -1,26 +1,20 @@
 # Each service folder holds its model (plain C++, no DDS), its config, its lockstep
 # participant (the model behind ports) and its main.
+include(kinds.cmake)
 add_library(cosim_models STATIC
   motor/motor_model.cpp
   vehicle/vehicle_model.cpp
   terrain/terrain_model.cpp
-  battery/battery_model.cpp
-  speed_controller/speed_controller_model.cpp
-  position_sensor/position_sensor_model.cpp
+  ${COSIM_KIND_MODEL_SOURCES}
 )
 target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(cosim_models PUBLIC Eigen3::Eigen)
 target_compile_options(cosim_models PRIVATE ${COSIM_WARNINGS})
 
-# The component kinds of the registry (cosim/components.hpp): each in its own folder, all
-# registered in kinds.cpp.
-add_library(cosim_kinds STATIC
-  kinds.cpp
-  battery/battery_kind.cpp
-  position_sensor/position_sensor_kind.cpp
-  speed_controller/speed_controller_kind.cpp
-)
+# The component kinds of the registry (cosim/components.hpp): each in its own folder
+# (kinds.cmake finds them), all registered in kinds.cpp.
+add_library(cosim_kinds STATIC kinds.cpp ${COSIM_KIND_SOURCES})
 target_link_libraries(cosim_kinds PUBLIC cosim_models cosim_core)
 target_compile_options(cosim_kinds PRIVATE ${COSIM_WARNINGS})
 

@@ -48,7 +48,9 @@ set(COSIM_IDL_SOURCE_DIR ${COSIM_ROOT}/idl)
 include(${COSIM_ROOT}/cmake/idl.cmake)
 target_compile_options(cosim_idl PRIVATE -w)
 
-# The project sources under test, compiled here with the sanitizers.
+# The project sources under test, compiled here with the sanitizers; the kinds as the main
+# build finds them.
+include(${COSIM_ROOT}/services/kinds.cmake)
 # The loader with what it calls: the structure's checks and the registered kinds (their
 # parameter parsing and models).
 add_library(cosim_fuzz_scenario STATIC
@@ -57,12 +59,8 @@ add_library(cosim_fuzz_scenario STATIC
   ${COSIM_ROOT}/common/src/system.cpp
   ${COSIM_ROOT}/common/src/components.cpp
   ${COSIM_ROOT}/services/kinds.cpp
-  ${COSIM_ROOT}/services/battery/battery_kind.cpp
-  ${COSIM_ROOT}/services/battery/battery_model.cpp
-  ${COSIM_ROOT}/services/position_sensor/position_sensor_kind.cpp
-  ${COSIM_ROOT}/services/position_sensor/position_sensor_model.cpp
-  ${COSIM_ROOT}/services/speed_controller/speed_controller_kind.cpp
-  ${COSIM_ROOT}/services/speed_controller/speed_controller_model.cpp)
+  ${COSIM_KIND_SOURCES}
+  ${COSIM_KIND_MODEL_SOURCES})
 target_include_directories(cosim_fuzz_scenario PUBLIC ${COSIM_ROOT}/common/include
                                                       ${COSIM_ROOT}/services)
 target_link_libraries(cosim_fuzz_scenario PUBLIC yaml-cpp)
