@@ -12,9 +12,6 @@
 #include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
 
-struct sqlite3;
-struct sqlite3_stmt;
-
 namespace cosim {
 
 inline constexpr int kRecordingSchemaVersion = 2;
@@ -24,26 +21,50 @@ class RecorderError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A prepared INSERT into one topic table; binds fields in TopicTraits order.
-class RowInserter {
+/// One topic's rows as a storage takes them: the fields of a sample bound in column order
+/// (step, sim_time_ns, vehicle_id, then the outputs), then insert().
+class RowSink {
  public:
-  RowInserter(sqlite3* db, std::string table, const std::vector<std::string>& columns);
-  ~RowInserter();
-  RowInserter(const RowInserter&) = delete;
-  RowInserter& operator=(const RowInserter&) = delete;
-
-  void operator()(const char* column, std::int64_t value);
-  void operator()(const char* column, double value);
-  void operator()(const char* column, std::string_view value);
-  /// Inserts the bound row. Returns false if a row for that step and vehicle exists.
-  bool insert();
-
- private:
-  sqlite3* db_;
-  std::string table_;
-  sqlite3_stmt* statement_ = nullptr;
-  int next_index_ = 1;
+  virtual ~RowSink() = default;
+  virtual void operator()(const char* column, std::int64_t value) = 0;
+  virtual void operator()(const char* column, double value) = 0;
+  virtual void operator()(const char* column, std::string_view value) = 0;
+  /// Stores the bound row. Returns false, storing nothing, if a row for that step and
+  /// vehicle exists.
+  virtual bool insert() = 0;
 };
+
+/// A step topic as the recording holds it: a table of its own.
+struct TopicInfo {
+  std::string topic;
+  std::string type_name;
+  std::string writer;  ///< participant name
+  SimTimeNs period_ns = 0;
+  std::vector<std::string> columns;  ///< after step, sim_time_ns, vehicle_id: the outputs
+  std::vector<std::string> units;    ///< one per column
+};
+
+/// Where a recording goes: the back end behind the Recorder (as rosbag2's storage plugins
+/// are behind its writer). The Recorder decides what is recorded and when it is made
+/// durable; the storage how. SqliteStorage writes run.db (docs/recording.md).
+class StepStorage {
+ public:
+  virtual ~StepStorage() = default;
+  /// Creates a table per topic, from its columns and their units, and the metadata store.
+  virtual void create(const std::vector<TopicInfo>& topics) = 0;
+  /// The rows of topic number `table` (in the order given to create()).
+  virtual RowSink& rows(std::size_t table) = 0;
+  virtual void set_metadata(const std::string& key, const std::string& value) = 0;
+  /// Makes everything written so far durable.
+  virtual void commit() = 0;
+  /// Removes every row stamped after `time_ns` (samples computed past the run's end).
+  virtual void drop_after(SimTimeNs time_ns) = 0;
+  /// Commits and closes; nothing is written after.
+  virtual void close() = 0;
+};
+
+/// run.db in SQLite: a table per topic keyed by (step, vehicle_id), WAL journal.
+std::unique_ptr<StepStorage> open_sqlite_storage(const std::string& path);
 
 /// Column names of a topic, in IDL order.
 template <class T>
@@ -59,20 +80,14 @@ std::vector<std::string> topic_columns() {
   return columns;
 }
 
-/// A step topic as the recording holds it: a table of its own.
-struct TopicInfo {
-  std::string topic;
-  std::string type_name;
-  std::string writer;  ///< participant name
-  SimTimeNs period_ns = 0;
-  std::vector<std::string> columns;  ///< after step, sim_time_ns, vehicle_id: the outputs
-  std::vector<std::string> units;    ///< one per column
-};
 
 class Recorder {
  public:
   /// Creates (replacing) the database at `path` with the scenario's tables and metadata.
   Recorder(const std::string& path, const Scenario& scenario, const std::string& mode);
+  /// The same into `storage`.
+  Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenario,
+           const std::string& mode);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -92,9 +107,9 @@ class Recorder {
   /// (SignalSample, a second motor's `<motor>_state`).
   template <class T>
   bool record(std::size_t table, const T& sample) {
-    RowInserter& inserter = *inserters_[table];
-    visit_sample(sample, inserter);
-    const bool inserted = inserter.insert();
+    RowSink& rows = storage_->rows(table);
+    visit_sample(sample, rows);
+    const bool inserted = rows.insert();
     note_pending(static_cast<SimTimeNs>(sample.sim_time_ns()));
     return inserted;
   }
@@ -116,18 +131,16 @@ class Recorder {
   template <class T>
   static constexpr std::size_t index_of();
   void note_pending(SimTimeNs time_ns);
-  void exec(const std::string& sql);
 
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<StepStorage> storage_;
   std::vector<TopicInfo> topics_;
-  std::vector<std::unique_ptr<RowInserter>> inserters_;  ///< one per topic, as topics_
   static constexpr std::size_t kNoTable = static_cast<std::size_t>(-1);
   std::size_t typed_[4] = {};  ///< the tables of the paper's types' own topics, by index_of
   SimTimeNs commit_interval_ns_;
   SimTimeNs pending_since_ns_ = -1;
   SimTimeNs pending_latest_ns_ = -1;
   SimTimeNs committed_time_ns_ = -1;
-  bool in_transaction_ = false;
+  bool finished_ = false;
 };
 
 template <>

@@ -1,0 +1,136 @@
+// The recorder behind its storage interface (cosim/recorder.hpp): what it hands the storage
+// (tables from the structure's ports, metadata, rows, commits, the cut at the run's end),
+// checked against a storage that keeps everything in memory. The SQLite storage itself is
+// exercised by every run that writes run.db (integration tests, baseline checksums).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cosim/recorder.hpp"
+#include "test_helpers.hpp"
+
+namespace cosim {
+namespace {
+
+/// Keeps what the recorder stores: rows as text cells, keyed like run.db by (step, vehicle).
+class MemoryStorage final : public StepStorage {
+ public:
+  struct Table {
+    std::vector<std::vector<std::string>> rows;
+    std::set<std::pair<std::string, std::string>> keys;  ///< (step, vehicle_id)
+  };
+  class Rows final : public RowSink {
+   public:
+    explicit Rows(Table& table) : table_(table) {}
+    void operator()(const char*, std::int64_t v) override { row_.push_back(std::to_string(v)); }
+    void operator()(const char*, double v) override { row_.push_back(std::to_string(v)); }
+    void operator()(const char*, std::string_view v) override { row_.emplace_back(v); }
+    bool insert() override {
+      std::vector<std::string> row;
+      row.swap(row_);
+      if (!table_.keys.insert({row.at(0), row.at(2)}).second) return false;
+      table_.rows.push_back(std::move(row));
+      return true;
+    }
+
+   private:
+    Table& table_;
+    std::vector<std::string> row_;
+  };
+
+  void create(const std::vector<TopicInfo>& topics) override {
+    created = topics;
+    tables.resize(topics.size());
+    for (Table& t : tables) sinks.push_back(std::make_unique<Rows>(t));
+  }
+  RowSink& rows(std::size_t table) override { return *sinks.at(table); }
+  void set_metadata(const std::string& key, const std::string& value) override {
+    metadata[key] = value;
+  }
+  void commit() override { ++commits; }
+  void drop_after(SimTimeNs time_ns) override {
+    for (Table& t : tables)
+      t.rows.erase(std::remove_if(t.rows.begin(), t.rows.end(),
+                                  [&](const auto& row) { return std::stoll(row.at(1)) > time_ns; }),
+                   t.rows.end());
+  }
+  void close() override { closed = true; }
+
+  std::vector<TopicInfo> created;
+  std::vector<Table> tables;
+  std::vector<std::unique_ptr<Rows>> sinks;
+  std::map<std::string, std::string> metadata;
+  int commits = 0;
+  bool closed = false;
+};
+
+Scenario camera_cruise() {
+  return load_scenario(test::source_path("configs/examples/camera_cruise.yaml"));
+}
+
+SignalSample pack_sample(Step n, double soc) {
+  SignalSample s;
+  s.vehicle_id("ev1");
+  s.step(static_cast<std::uint64_t>(n));
+  s.sim_time_ns(n * 1'000'000);  // the pack's 1 ms
+  s.values({7.9, soc, 0.5, 8.0, 0.0, 0.0, 0.0});
+  return s;
+}
+
+TEST(RecorderStorage, TablesComeFromTheStructuresPortsWithTheirUnits) {
+  auto storage = std::make_unique<MemoryStorage>();
+  MemoryStorage& memory = *storage;
+  const Recorder recorder(std::move(storage), camera_cruise(), "test");
+  std::vector<std::string> topics;
+  for (const TopicInfo& t : memory.created) topics.push_back(t.topic);
+  EXPECT_EQ(topics, (std::vector<std::string>{"vehicle_kinematics", "vehicle_state",
+                                               "motor_state", "motor_supply", "terrain_state",
+                                               "pack_state", "camera_state", "cruise_state"}));
+  const TopicInfo& pack = memory.created.at(recorder.table_of("pack_state"));
+  EXPECT_EQ(pack.type_name, "cosim::SignalSample");
+  EXPECT_EQ(pack.writer, "pack");
+  EXPECT_EQ(pack.period_ns, 1'000'000);
+  ASSERT_EQ(pack.columns.size(), pack.units.size());
+  EXPECT_EQ(pack.columns.front(), "terminal_voltage_v");
+  EXPECT_EQ(pack.units.front(), "V");
+  EXPECT_EQ(memory.metadata.at("schema_version"), std::to_string(kRecordingSchemaVersion));
+  EXPECT_EQ(memory.metadata.at("scenario"), "camera-cruise");
+  EXPECT_EQ(memory.metadata.at("outcome"), "running");
+  EXPECT_EQ(nlohmann::json::parse(memory.metadata.at("participants")).size(), 7u);
+  EXPECT_EQ(memory.commits, 1);  // the tables and metadata, before any sample
+}
+
+TEST(RecorderStorage, RowsGoToTheirTopicsTableAndCommitsFollowTheCommitInterval) {
+  Scenario scenario = camera_cruise();
+  scenario.logger.commit_interval_ns = 10'000'000;  // 10 ms
+  auto storage = std::make_unique<MemoryStorage>();
+  MemoryStorage& memory = *storage;
+  Recorder recorder(std::move(storage), scenario, "test");
+  const std::size_t pack = recorder.table_of("pack_state");
+  for (Step n = 0; n < 25; ++n) ASSERT_TRUE(recorder.record(pack, pack_sample(n, 0.85)));
+  EXPECT_FALSE(recorder.record(pack, pack_sample(3, 0.5)));  // a step already held
+  EXPECT_EQ(memory.tables.at(pack).rows.size(), 25u);
+  EXPECT_EQ(memory.tables.at(pack).rows.front().at(2), "ev1");
+  // Rows spanning 10 ms were committed at 10 ms and 21 ms (0-10, 11-21).
+  EXPECT_EQ(memory.commits, 1 + 2);
+  EXPECT_EQ(recorder.committed_time_ns(), 21'000'000);
+}
+
+TEST(RecorderStorage, FinishingCutsTheRowsPastTheEndWritesTheOutcomeAndCloses) {
+  auto storage = std::make_unique<MemoryStorage>();
+  MemoryStorage& memory = *storage;
+  Recorder recorder(std::move(storage), camera_cruise(), "test");
+  const std::size_t pack = recorder.table_of("pack_state");
+  for (Step n = 0; n < 10; ++n) recorder.record(pack, pack_sample(n, 0.85));
+  recorder.finish(6'000'000, "completed");
+  EXPECT_EQ(memory.tables.at(pack).rows.size(), 7u);  // steps 0..6
+  EXPECT_EQ(memory.metadata.at("final_time_ns"), "6000000");
+  EXPECT_EQ(memory.metadata.at("outcome"), "completed");
+  EXPECT_TRUE(memory.closed);
+}
+
+}  // namespace
+}  // namespace cosim
