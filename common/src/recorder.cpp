@@ -152,7 +152,9 @@ class SqliteStorage final : public StepStorage {
     if (!in_transaction_) return;
     exec("COMMIT");
     in_transaction_ = false;
-    exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    // Back to a rollback journal: the WAL is checkpointed into run.db and removed, so a
+    // finished recording is one file, and readers of it make no -wal/-shm beside it.
+    exec("PRAGMA journal_mode=DELETE");
   }
 
  private:

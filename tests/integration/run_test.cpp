@@ -81,6 +81,27 @@ INSTANTIATE_TEST_SUITE_P(
                                  1.1524}),
     [](const auto& test) { return fs::path(test.param.file).stem().string(); });
 
+TEST(DistributedRun, AFinishedRecordingIsOneFileInEitherMode) {
+  // The write-ahead log is checkpointed into run.db and removed at the end; reading the
+  // recording (the summary, `cosim info`) leaves nothing beside it either.
+  for (const bool distributed : {false, true}) {
+    const std::string out = fresh_dir(distributed ? "one-file-distributed" : "one-file-in-process");
+    std::vector<std::string> args{"run", source_path("configs/paper/flat.yaml"), "--out", out};
+    if (distributed) {
+      args.insert(args.end(), {"--domain", "188"});
+    } else {
+      args.insert(args.end(), {"--mode", "in-process"});
+    }
+    const ProcessResult r = run_cosim(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(run_cosim({"info", out + "/run.db"}).exit_code, 0);
+    ASSERT_TRUE(fs::is_regular_file(out + "/run.db"));
+    EXPECT_GT(fs::file_size(out + "/run.db"), 4096u);
+    for (const char* suffix : {"-wal", "-shm", "-journal"})
+      EXPECT_FALSE(fs::exists(out + "/run.db" + suffix)) << suffix << " distributed " << distributed;
+  }
+}
+
 TEST(DistributedRun, TwoRunsGiveBitIdenticalRecordings) {
   const std::string first = fresh_dir("repeat-1");
   const std::string second = fresh_dir("repeat-2");
