@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -74,6 +75,47 @@ INSTANTIATE_TEST_SUITE_P(Services, Crash,
                          ::testing::Values(Victim{"motor", 134}, Victim{"vehicle", 135},
                                            Victim{"terrain", 136}, Victim{"logger", 137}),
                          [](const auto& test) { return test.param.role; });
+
+TEST(Crash, AKilledComponentIsNamedByItsNameAndKindAndTheRecordingStaysComplete) {
+  // A component of a registered kind is supervised as the paper's roles are.
+  const std::string dir = fresh_dir("crash-component");
+  const std::string scenario = dir + "/camera.yaml";
+  std::ofstream(scenario) << R"(scenario: crash-component
+components:
+  vehicle: { kind: vehicle, period_ms: 10 }
+  motor:
+    kind: motor
+    period_ms: 10
+    parameters: { max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+  terrain: { kind: terrain, period_ms: 10 }
+  camera: { kind: position_sensor, period_ms: 50, parameters: { noise_std_m: 0.002, seed: 3 } }
+connections:
+  - { from: vehicle.shaft_speed_radps, to: motor.shaft_speed_radps }
+  - { from: vehicle.position_m, to: [terrain.position_m, camera.position_m] }
+  - { from: motor.shaft_torque_nm, to: vehicle.shaft_torque_nm }
+  - { from: motor.torque_speed_slope_nm_per_radps, to: vehicle.torque_speed_slope_nm_per_radps }
+  - { from: terrain.slope_rad, to: vehicle.slope_rad }
+  - { from: terrain.rolling_coefficient, to: vehicle.rolling_coefficient }
+drive: { cutoff_s: 500 }
+end: { max_time_s: 600, stop_when_at_rest: false }
+logger: { commit_interval_s: 0.1 }
+)";
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "189", "--realtime-factor", "2"});
+  const int pid = wait_until_under_way(run, scenario, "cosim-component", dir + "/run.db", 40);
+  ASSERT_GT(pid, 0);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  const ProcessResult r = run.wait();
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("participant camera (role position_sensor, pid " + std::to_string(pid) +
+                       ") killed by signal 9"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
+  expect_gap_free(dir + "/run.db");
+  EXPECT_GT(table_bits(dir + "/run.db", "camera_state").size(), 0u);
+}
 
 /// Seconds since local midnight of a log line's "[HH:MM:SS.mmm]" stamp, for the first line
 /// containing `needle`; -1 if there is none.
