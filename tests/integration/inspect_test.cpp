@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -170,6 +171,32 @@ TEST(ReplayCommand, PublishesBatchesWhenTheScenarioOfItsNetworkIsBatched) {
   const auto rows = table_bits(recording(), "motor_state");
   ASSERT_EQ(steps.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(steps[i], rows[i][0]);
+}
+
+TEST(ReplayCommand, PublishesAComponentsTableAsSignalSamplesOfItsPortValues) {
+  const std::string dir = fresh_dir("replay-component");
+  ASSERT_EQ(run_cosim({"run", source_path("tests/fixtures/camera_flat.yaml"), "--out", dir,
+                       "--mode", "in-process"})
+                .exit_code,
+            0);
+  DdsParticipant dds(104, "replay-test-reader");
+  auto reader = dds.reader<SignalSample>(QosKind::step_data, "camera_state");
+  const ProcessResult r =
+      run_cosim({"replay", dir + "/run.db", "--topics", "camera_state", "--domain", "104"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Each sample as the table's row: step, time, vehicle and the port values, bit for bit.
+  std::map<std::uint64_t, std::vector<std::string>> by_step;
+  reader->take_all([&](const SignalSample& s, const SampleOrigin&) {
+    std::vector<std::string> row{std::to_string(s.step()), std::to_string(s.sim_time_ns()),
+                                 s.vehicle_id().to_string()};
+    for (double v : s.values()) row.push_back(double_bits(v));
+    by_step[s.step()] = row;
+  });
+  const auto rows = table_bits(dir + "/run.db", "camera_state");
+  ASSERT_GT(rows.size(), 50u);
+  ASSERT_EQ(by_step.size(), rows.size());
+  std::size_t i = 0;
+  for (const auto& [step, row] : by_step) EXPECT_EQ(row, rows[i++]) << "step " << step;
 }
 
 }  // namespace
