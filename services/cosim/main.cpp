@@ -132,8 +132,7 @@ int main(int argc, char** argv) {
   CLI::App* permissions_cmd = app.add_subcommand(
       "permissions",
       "list what each participant of a scenario publishes and subscribes (for make-pki.sh)");
-  permissions_cmd->add_option("scenario", permissions_scenario, "scenario file (YAML)")
-      ->required();
+  permissions_cmd->add_option("scenario", permissions_scenario, "scenario file (YAML)")->required();
 
   // Joining a secure domain from the command line: an identity of the security folder.
   SecurityConfig live_security;

@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
         Sink<SignalSample>* supply =
             supply_topic.empty() ? nullptr : &host.signal_output(supply_topic);
         ParticipantHost::Inputs inputs(host);
-        auto motor = make_motor_participant(s, config, host.output<MotorState>(config.state_topic()),
-                                            kinematics, supply, &inputs);
+        auto motor = make_motor_participant(
+            s, config, host.output<MotorState>(config.state_topic()), kinematics, supply, &inputs);
         host.input(*kinematics);
         return host.run(*motor);
       });

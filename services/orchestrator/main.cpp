@@ -71,14 +71,14 @@ class Orchestrator {
           return;
         case StatusVerdict::stranger:
           if (strangers_.insert(report.origin).second)
-            spdlog::warn("participant '{}' (role {}) is not part of this run; ignored",
-                         report.name, report.role);
+            spdlog::warn("participant '{}' (role {}) is not part of this run; ignored", report.name,
+                         report.role);
           return;
         case StatusVerdict::refused:
           if (strangers_.insert(report.origin).second)
-            spdlog::warn("participant {} (role {}) from {} refused: that role is already taken by {}",
-                         report.name, report.role, report.origin,
-                         expected_.at(report.name).guid_prefix);
+            spdlog::warn(
+                "participant {} (role {}) from {} refused: that role is already taken by {}",
+                report.name, report.role, report.origin, expected_.at(report.name).guid_prefix);
           return;
       }
     });
@@ -186,7 +186,9 @@ class Orchestrator {
     }
   }
 
-  std::string unmatched_pair() const { return cosim::unmatched_pair(topology(scenario_), expected_); }
+  std::string unmatched_pair() const {
+    return cosim::unmatched_pair(topology(scenario_), expected_);
+  }
 
   /// "" once START can reach every admitted participant: the run_control writer has matched
   /// each of them and each (when it reports `matched`) has matched the writer. Without this,

@@ -71,9 +71,9 @@ std::string diagnose_hang(const Scenario& scenario, const Roster& roster, double
     largest_period_ns = std::max(largest_period_ns, c.period_ns);
   const double paced_s =
       realtime_factor > 0.0 ? to_seconds(largest_period_ns) / realtime_factor : 0.0;
-  const auto timeout = std::chrono::nanoseconds(scenario.step_timeout_ns) +
-                       std::chrono::duration_cast<std::chrono::nanoseconds>(
-                           std::chrono::duration<double>(paced_s));
+  const auto timeout =
+      std::chrono::nanoseconds(scenario.step_timeout_ns) +
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(paced_s));
   bool anyone_stepping = false;
   for (const auto& [name, e] : roster) {
     if (!e.steps || e.state == ParticipantState::finished) continue;

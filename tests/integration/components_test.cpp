@@ -167,9 +167,9 @@ TEST(Components, TheRecordingNamesEveryPortAndItsUnit) {
 // supplies.
 
 constexpr const char* kCameraCruise = "configs/examples/camera_cruise.yaml";
-const std::vector<std::string> kCruiseTables{
-    "vehicle_kinematics", "vehicle_state", "motor_state",  "motor_supply",
-    "terrain_state",      "pack_state",    "camera_state", "cruise_state"};
+const std::vector<std::string> kCruiseTables{"vehicle_kinematics", "vehicle_state", "motor_state",
+                                             "motor_supply",       "terrain_state", "pack_state",
+                                             "camera_state",       "cruise_state"};
 
 const std::string& camera_cruise_in_process() { return in_process_of(kCameraCruise); }
 
@@ -196,9 +196,9 @@ TEST(CameraCruise, TheControllerHoldsTheTargetSpeedWithinTwoPercentFromFiveSecon
   }
   EXPECT_EQ(held, 1501u);  // 5 s to 20 s at 10 ms
   // It got there by control: the duty cycle moved, and stayed below full.
-  const auto duty =
-      query_rows(camera_cruise_in_process() + "/run.db", "SELECT MIN(duty), MAX(duty) FROM "
-                                                         "cruise_state WHERE sim_time_ns >= 5e9");
+  const auto duty = query_rows(camera_cruise_in_process() + "/run.db",
+                               "SELECT MIN(duty), MAX(duty) FROM "
+                               "cruise_state WHERE sim_time_ns >= 5e9");
   ASSERT_EQ(duty.size(), 1u);
   EXPECT_LT(duty[0][0], duty[0][1]);
   EXPECT_LT(duty[0][1], 1.0);
@@ -257,11 +257,11 @@ TEST(DualMotor, TwoHalfMotorsGiveTheSingleMotorVehicleWithin1e12) {
   for (const char* table : {"vehicle_kinematics", "vehicle_state", "terrain_state"}) {
     const std::string columns = std::string(table) == "terrain_state"
                                     ? "slope_rad, rolling_coefficient"
-                                    : std::string(table) == "vehicle_kinematics"
-                                          ? "position_m, velocity_mps, shaft_speed_radps"
-                                          : "position_m, velocity_mps, acceleration_mps2, "
-                                            "tractive_force_n, rolling_resistance_n, "
-                                            "grade_resistance_n, aero_drag_n, inertia_force_n";
+                                : std::string(table) == "vehicle_kinematics"
+                                    ? "position_m, velocity_mps, shaft_speed_radps"
+                                    : "position_m, velocity_mps, acceleration_mps2, "
+                                      "tractive_force_n, rolling_resistance_n, "
+                                      "grade_resistance_n, aero_drag_n, inertia_force_n";
     const std::string sql = "SELECT step, " + columns + " FROM " + table + " ORDER BY step";
     const auto two = query_rows(dual_motor_in_process() + "/run.db", sql);
     const auto one = query_rows(single + "/run.db", sql);
@@ -277,9 +277,9 @@ TEST(DualMotor, TwoHalfMotorsGiveTheSingleMotorVehicleWithin1e12) {
                                 "SELECT step, shaft_torque_nm, current_a FROM motor_state ORDER "
                                 "BY step");
   for (const char* motor : {"motor_left_state", "motor_right_state"}) {
-    const auto half = query_rows(dual_motor_in_process() + "/run.db",
-                                 std::string("SELECT step, shaft_torque_nm, current_a FROM ") +
-                                     motor + " ORDER BY step");
+    const auto half = query_rows(
+        dual_motor_in_process() + "/run.db",
+        std::string("SELECT step, shaft_torque_nm, current_a FROM ") + motor + " ORDER BY step");
     ASSERT_EQ(half.size(), whole.size()) << motor;
     for (std::size_t r = 0; r < whole.size(); ++r) {
       EXPECT_NEAR(2 * half[r][1], whole[r][1], 1e-12 * std::abs(whole[r][1])) << motor << r;

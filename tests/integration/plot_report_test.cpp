@@ -187,7 +187,8 @@ TEST(Plot, OneRecordingGetsItsFiguresAndFig8ButNoComparison) {
 }
 
 TEST(Plot, EachComponentTableGetsAFigureOfItsOutputsWithTheirUnits) {
-  const std::string run = run_in_process({"configs/examples/observed_flat.yaml"}, "plot-components");
+  const std::string run =
+      run_in_process({"configs/examples/observed_flat.yaml"}, "plot-components");
   const std::string out = fresh_dir("plot-components-figures");
   const ProcessResult r = run_cosim({"plot", run + "/run.db", "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;

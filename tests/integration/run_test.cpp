@@ -98,7 +98,8 @@ TEST(DistributedRun, AFinishedRecordingIsOneFileInEitherMode) {
     ASSERT_TRUE(fs::is_regular_file(out + "/run.db"));
     EXPECT_GT(fs::file_size(out + "/run.db"), 4096u);
     for (const char* suffix : {"-wal", "-shm", "-journal"})
-      EXPECT_FALSE(fs::exists(out + "/run.db" + suffix)) << suffix << " distributed " << distributed;
+      EXPECT_FALSE(fs::exists(out + "/run.db" + suffix))
+          << suffix << " distributed " << distributed;
   }
 }
 

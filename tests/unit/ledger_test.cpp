@@ -43,8 +43,8 @@ class LedgerTest : public ::testing::Test {
              ("cosim-ledger-" + std::to_string(::getpid()) + ".db"))
                 .string();
     recorder_ = std::make_unique<Recorder>(path_, scenario_, "test");
-    ledger_ = std::make_unique<Ledger>(Recorder::topics_of(scenario_), *recorder_,
-                                       scenario_.vehicle_ids);
+    ledger_ =
+        std::make_unique<Ledger>(Recorder::topics_of(scenario_), *recorder_, scenario_.vehicle_ids);
   }
   void TearDown() override {
     recorder_.reset();

@@ -2,6 +2,8 @@
 // (tables from the structure's ports, metadata, rows, commits, the cut at the run's end),
 // checked against a storage that keeps everything in memory. The SQLite storage itself is
 // exercised by every run that writes run.db (integration tests, baseline checksums).
+#include "cosim/recorder.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "cosim/recorder.hpp"
 #include "test_helpers.hpp"
 
 namespace cosim {
@@ -86,9 +87,9 @@ TEST(RecorderStorage, TablesComeFromTheStructuresPortsWithTheirUnits) {
   const Recorder recorder(std::move(storage), camera_cruise(), "test");
   std::vector<std::string> topics;
   for (const TopicInfo& t : memory.created) topics.push_back(t.topic);
-  EXPECT_EQ(topics, (std::vector<std::string>{"vehicle_kinematics", "vehicle_state",
-                                               "motor_state", "motor_supply", "terrain_state",
-                                               "pack_state", "camera_state", "cruise_state"}));
+  EXPECT_EQ(topics, (std::vector<std::string>{"vehicle_kinematics", "vehicle_state", "motor_state",
+                                              "motor_supply", "terrain_state", "pack_state",
+                                              "camera_state", "cruise_state"}));
   const TopicInfo& pack = memory.created.at(recorder.table_of("pack_state"));
   EXPECT_EQ(pack.type_name, "cosim::SignalSample");
   EXPECT_EQ(pack.writer, "pack");

@@ -32,8 +32,10 @@ StatusReport report(const std::string& name, const std::string& role, const std:
 TEST(Supervision, TheRunExpectsEveryComponentsParticipantUnderItsKindAndTheLogger) {
   const Roster roster = expected_participants(camera_cruise());
   const std::map<std::string, std::string> roles{
-      {"vehicle", "vehicle"}, {"motor", "motor"},   {"terrain", "terrain"},        {"pack", "battery"},
-      {"camera", "position_sensor"}, {"cruise", "speed_controller"}, {"logger", "logger"}};
+      {"vehicle", "vehicle"},        {"motor", "motor"},
+      {"terrain", "terrain"},        {"pack", "battery"},
+      {"camera", "position_sensor"}, {"cruise", "speed_controller"},
+      {"logger", "logger"}};
   ASSERT_EQ(roster.size(), roles.size());
   for (const auto& [name, role] : roles) {
     ASSERT_EQ(roster.count(name), 1u) << name;

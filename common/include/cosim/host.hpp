@@ -108,9 +108,9 @@ class ParticipantHost {
   template <class T>
   Sink<T>& output(const std::string& topic) {
     if (scenario_.network.batched()) {
-      return add_output<T>(std::make_unique<BatchingWriter<T>>(
-          dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_batch,
-                                                      batch_topic_name(topic))));
+      return add_output<T>(
+          std::make_unique<BatchingWriter<T>>(dds_.writer<typename TopicTraits<T>::Batch>(
+              QosKind::step_batch, batch_topic_name(topic))));
     }
     return add_output<T>(
         std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data, topic)));

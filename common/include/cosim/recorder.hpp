@@ -80,14 +80,12 @@ std::vector<std::string> topic_columns() {
   return columns;
 }
 
-
 class Recorder {
  public:
   /// Creates (replacing) the database at `path` with the scenario's tables and metadata.
   Recorder(const std::string& path, const Scenario& scenario, const std::string& mode);
   /// The same into `storage`.
-  Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenario,
-           const std::string& mode);
+  Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenario, const std::string& mode);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;

@@ -54,10 +54,13 @@ class RecordedTopic {
     std::map<std::string, std::size_t> index;
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index[vehicle_ids[i]] = i;
     samples_.resize(vehicle_ids.size());
-    for_each_recorded<T>(recording, [&](const T& sample) {
-      auto it = index.find(sample.vehicle_id().c_str());
-      if (it != index.end()) samples_[it->second][static_cast<Step>(sample.step())] = sample;
-    }, table);
+    for_each_recorded<T>(
+        recording,
+        [&](const T& sample) {
+          auto it = index.find(sample.vehicle_id().c_str());
+          if (it != index.end()) samples_[it->second][static_cast<Step>(sample.step())] = sample;
+        },
+        table);
   }
 
   SimTimeNs period_ns() const { return period_ns_; }
@@ -90,10 +93,9 @@ class ReplayParticipant final : public SteppedParticipant {
         recorded_(Recording(recording_path), vehicle_ids, table),
         out_(out) {
     if (recorded_.period_ns() != period_ns) {
-      throw RecordingError(recording_path + ": " + table_ +
-                           " was recorded every " + std::to_string(recorded_.period_ns()) +
-                           " ns, but the scenario's " + role_ + " period is " +
-                           std::to_string(period_ns) + " ns");
+      throw RecordingError(recording_path + ": " + table_ + " was recorded every " +
+                           std::to_string(recorded_.period_ns()) + " ns, but the scenario's " +
+                           role_ + " period is " + std::to_string(period_ns) + " ns");
     }
     period_ns_ = period_ns;
   }
@@ -108,9 +110,9 @@ class ReplayParticipant final : public SteppedParticipant {
     for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
       const Output* sample = recorded_.find(i, n);
       if (sample == nullptr) {
-        throw RecordingError("replay of " + table_ + " from " +
-                             recorded_.path() + ": step " + std::to_string(n) + " for " +
-                             vehicle_ids_[i] + " is not in the recording");
+        throw RecordingError("replay of " + table_ + " from " + recorded_.path() + ": step " +
+                             std::to_string(n) + " for " + vehicle_ids_[i] +
+                             " is not in the recording");
       }
       out_.write(*sample);
     }

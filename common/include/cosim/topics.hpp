@@ -3,9 +3,9 @@
 // tables, the exporters and the DDS wrapper all read these traits, so a field added to
 // the IDL is added here once.
 #include <cmath>
-#include <limits>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <type_traits>
