@@ -317,6 +317,31 @@ TEST(DualMotor, BatchedSamplesTravelOnEachMotorsOwnBatchTopic) {
   expect_dual_like_in_process(dir + "/out/run.db");
 }
 
+TEST(DualMotor, EchoPrintsASecondMotorsTypedTopicByItsName) {
+  const std::string dir = fresh_dir("dual-motor-echo");
+  const std::string scenario = source_path(kDualMotor);
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "131", "--realtime-factor", "2"});
+  const ProcessResult echoed = run_cosim({"echo", "motor_right_state", "--domain", "131",
+                                          "--scenario", scenario, "--count", "5", "--seconds", "30"});
+  const ProcessResult finished = run.wait();
+  ASSERT_EQ(echoed.exit_code, 0) << echoed.err;
+  ASSERT_EQ(finished.exit_code, 0) << finished.err;
+  const auto recorded = table_bits(dir + "/run.db", "motor_right_state");
+  ASSERT_GT(recorded.size(), 40u);
+  std::stringstream lines(echoed.out);
+  int compared = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::ordered_json::parse(line);
+    std::vector<std::string> row;
+    for (const auto& [key, value] : j.items()) row.push_back(json_cell_bits(value));
+    EXPECT_TRUE(j.contains("shaft_torque_nm")) << line;
+    EXPECT_NE(std::find(recorded.begin(), recorded.end(), row), recorded.end()) << line;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5) << echoed.out;
+}
+
 TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {
   const std::string dir = fresh_dir("components-exec");
   // The program the launcher starts: it keeps its parameters, then becomes cosim-component.
