@@ -835,25 +835,6 @@ std::string read_host(const Section& s, const std::map<std::string, HostConfig>&
   fail(file, at.key, problem + (at.given ? "" : " (the default)"), at.line);
 }
 
-/// Every period is a whole multiple of the smallest (the base tick of the lockstep).
-SimTimeNs check_periods(const std::string& file, const std::vector<Participant>& participants) {
-  const Participant* base = nullptr;
-  for (const auto& p : participants)
-    if (p.period_ns > 0 && (base == nullptr || p.period_ns < base->period_ns)) base = &p;
-  SimTimeNs largest = 0;
-  if (base == nullptr) return largest;
-  for (const auto& p : participants) {
-    if (p.period_ns == 0) continue;
-    if (p.period_ns % base->period_ns != 0)
-      fail_at(file, p.period_at,
-              std::to_string(p.period_ns) + " ns must be a multiple of the base tick " +
-                  std::to_string(base->period_ns) + " ns (the smallest period, " +
-                  ticked(base->period_at.key) + ")");
-    largest = std::max(largest, p.period_ns);
-  }
-  return largest;
-}
-
 /// Participant names are unique across roles; the one given in the file is blamed.
 void check_names(const std::string& file, const std::vector<Participant>& participants) {
   for (std::size_t j = 0; j < participants.size(); ++j) {
@@ -946,7 +927,8 @@ std::vector<std::string> known_kinds() { return concat({kPaperKinds, kind_regist
 
 /// The role form (sections motor, vehicle, terrain) as a system structure: the paper's
 /// system, the vehicle's kinematics to the motor and the terrain, their states back.
-SystemStructure role_structure(const Scenario& sc, const Section& top) {
+SystemStructure role_structure(const Scenario& sc, const Section& top,
+                               const std::vector<Participant>& participants) {
   SystemStructure system;
   auto add = [&](const std::string& name, const std::string& kind, const ParticipantConfig& role,
                  SimTimeNs period_ns, ComponentInterface interface) {
@@ -960,6 +942,8 @@ SystemStructure role_structure(const Scenario& sc, const Section& top) {
     c.interface = std::move(interface);
     c.at = {name, top.has(name) ? top.get(name).line() : 0};
     c.period_at = {name + ".period_ms", c.at.line};
+    for (const Participant& p : participants)
+      if (p.name == role.name && p.period_ns > 0) c.period_at = {p.period_at.key, p.period_at.line};
     system.components.push_back(std::move(c));
   };
   add("vehicle", "vehicle", sc.vehicle, sc.vehicle.period_ns, vehicle_interface("vehicle"));
@@ -1216,16 +1200,20 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   sc.logger = read_logger(logger, participants);
   sc.logger.host = read_host(logger, sc.hosts, sc.logger.implementation);
   check_vehicle_drives(sc, top);
-  const SimTimeNs largest_period_ns = check_periods(file, participants);
   check_names(file, participants);
   if (components_form) {
     sc.structure.connections = read_connections(top);
     read_motor_supply(sc, file);
   } else {
-    sc.structure = role_structure(sc, top);
+    sc.structure = role_structure(sc, top, participants);
   }
   check_structure(sc.structure, file);
   if (components_form) check_paper_wiring(sc.structure, file, top.get("components"));
+  // Every stepped participant is a component: check_structure checked their periods
+  // against the base tick.
+  SimTimeNs largest_period_ns = 0;
+  for (const ComponentDecl& c : sc.structure.components)
+    largest_period_ns = std::max(largest_period_ns, c.period_ns);
   sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);
   const Section analysis = top.child("analysis", kAnalysisKeys);
   sc.analysis.cruise_speed_fraction = analysis.number(
