@@ -1100,7 +1100,8 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
         decl.interface = motor_interface(name, slot);
         decl.period_ns = slot.period_ns;
         role = &slot;
-      } else if (kind == "vehicle") {        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
+      } else if (kind == "vehicle") {
+        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
         decl.interface = vehicle_interface(name);
         decl.period_ns = sc.vehicle.period_ns;
         role = &sc.vehicle;
