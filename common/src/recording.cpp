@@ -33,7 +33,22 @@ CellValue cell(sqlite3_stmt* s, int column) {
 
 }  // namespace
 
-Recording::Recording(const std::string& path) : path_(path) {
+namespace {
+
+/// `path` itself, or the run.db of the run folder `path` (what `cosim run --out` made).
+std::string recording_file(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(path, error)) return path;
+  const std::string inside = (std::filesystem::path(path) / "run.db").string();
+  if (!std::filesystem::is_regular_file(inside, error))
+    throw RecordingError(path + ": a folder without run.db (give a recording or a run folder)");
+  return inside;
+}
+
+}  // namespace
+
+Recording::Recording(const std::string& given) : path_(recording_file(given)) {
+  const std::string& path = path_;
   if (!std::filesystem::is_regular_file(path)) throw RecordingError(path + ": no such file");
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     const std::string message = path + ": cannot open: " + sqlite3_errmsg(db_);

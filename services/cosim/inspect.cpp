@@ -81,7 +81,7 @@ nlohmann::ordered_json json_cell(const CellValue& value) {
 int print_recording_info(const std::string& db_path) {
   return guarded([&] {
     const Recording recording(db_path);
-    std::cout << db_path << "\n";
+    std::cout << recording.path() << "\n";
     std::cout << "  scenario      " << recording.metadata("scenario") << " ("
               << recording.metadata("scenario_file") << ")\n";
     std::cout << "  mode          " << recording.metadata("mode") << ", outcome "

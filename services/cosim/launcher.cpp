@@ -269,6 +269,9 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                                   "--run-id",          run_id,
                                   "--log-level",       options.service_log_level,
                                   "--realtime-factor", std::to_string(options.realtime_factor)};
+  // Where to look at it live (cosim topics/participants/echo --domain N) and what an
+  // external participant must join with.
+  spdlog::info("{}: DDS domain {}, run id {}", scenario.name, domain_id, run_id);
   if (scenario.security.enabled()) {
     common.push_back("--secure");
     common.push_back(scenario.security.dir);

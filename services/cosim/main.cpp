@@ -155,6 +155,20 @@ int main(int argc, char** argv) {
                      "scenario whose network: section (transports, discovery) to join with");
   }
 
+  // A first word that is no command is named as such, with the commands there are (CLI11
+  // would only say that a subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string commands;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      commands += (commands.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "cosim: unknown command `" << argv[1] << "` (commands: " << commands << ")\n";
+      return kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

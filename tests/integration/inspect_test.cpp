@@ -112,6 +112,30 @@ std::vector<std::pair<std::string, std::string>> unreadable_recordings() {
           {newer, "schema version 99 is newer"}};
 }
 
+TEST(Info, ARunFolderStandsForItsRecordingAndAFolderWithoutOneIsNamed) {
+  const std::string run = fs::path(recording()).parent_path().string();
+  const ProcessResult info = run_cosim({"info", run});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_EQ(info.out.substr(0, info.out.find('\n')), run + "/run.db");
+  const ProcessResult exported = run_cosim({"export", run, "--topic", "motor_state"});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_EQ(std::count(exported.out.begin(), exported.out.end(), '\n'),
+            static_cast<long>(table_bits(recording(), "motor_state").size()) + 1);
+  const std::string empty = fresh_dir("info-empty-folder");
+  const ProcessResult none = run_cosim({"info", empty});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_EQ(none.err, empty + ": a folder without run.db (give a recording or a run folder)\n");
+}
+
+TEST(Cli, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
+  const ProcessResult r = run_cosim({"frobnicate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("unknown command `frobnicate` (commands: run, info, export"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(InspectErrors, UnreadableRecordingsGiveOneLineAndExitCode2) {
   for (const auto& [path, problem] : unreadable_recordings()) {
     for (const std::vector<std::string>& args :

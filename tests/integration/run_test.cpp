@@ -94,6 +94,10 @@ TEST(DistributedRun, AFinishedRecordingIsOneFileInEitherMode) {
     }
     const ProcessResult r = run_cosim(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
+    // A distributed run says where to look at it live.
+    if (distributed) {
+      EXPECT_NE(r.err.find("paper-flat: DDS domain 188, run id "), std::string::npos) << r.err;
+    }
     ASSERT_EQ(run_cosim({"info", out + "/run.db"}).exit_code, 0);
     ASSERT_TRUE(fs::is_regular_file(out + "/run.db"));
     EXPECT_GT(fs::file_size(out + "/run.db"), 4096u);

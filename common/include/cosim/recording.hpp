@@ -32,8 +32,9 @@ struct TableStats {
 
 class Recording {
  public:
-  /// Opens `path` read-only. Throws RecordingError if it is missing, not SQLite, not a
-  /// recording, or of a newer schema version than this build reads.
+  /// Opens `path` read-only: a run.db, or a run folder holding one. Throws RecordingError
+  /// if it is missing, not SQLite, not a recording, or of a newer schema version than this
+  /// build reads.
   explicit Recording(const std::string& path);
   ~Recording();
   Recording(const Recording&) = delete;
