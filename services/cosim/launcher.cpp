@@ -9,6 +9,7 @@
 #include <wordexp.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -208,6 +209,25 @@ std::vector<std::string> exec_words(const std::string& command,
   return out;
 }
 
+/// "" when `program` (a path, or a name looked up in PATH as execvp does) can be run, else
+/// why not.
+std::string not_runnable(const std::string& program) {
+  const auto executable = [](const fs::path& p) {
+    std::error_code error;
+    return fs::is_regular_file(p, error) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (program.find('/') != std::string::npos) {
+    std::error_code error;
+    if (!fs::exists(program, error)) return "no such file";
+    return executable(program) ? "" : "not an executable file";
+  }
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "/usr/local/bin:/usr/bin:/bin");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (executable(fs::path(dir.empty() ? "." : dir) / program)) return {};
+  return "not found in PATH";
+}
+
 /// `word` quoted for a POSIX shell.
 std::string shell_quoted(const std::string& word) {
   std::string out = "'";
@@ -300,6 +320,24 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   };
   std::string vehicles;
   for (const auto& id : scenario.vehicle_ids) vehicles += (vehicles.empty() ? "" : ",") + id;
+  // The words of `config`'s exec: command, its placeholders filled in.
+  auto exec_command = [&](const std::string& role, const ParticipantConfig& config,
+                          SimTimeNs period_ns, const std::string& params_json) {
+    return exec_words(config.exec_command,
+                      {{"domain", std::to_string(domain_id)},
+                       {"run_id", run_id},
+                       {"name", config.name},
+                       {"role", role},
+                       {"scenario", scenario.file},
+                       {"period_ns", std::to_string(period_ns)},
+                       {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
+                       {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
+                       {"vehicles", vehicles},
+                       {"security_dir", scenario.security.dir},
+                       {"params_json", shell_quoted(params_json)},
+                       {"bindir", service_binary(role).parent_path().string()}},
+                      scenario.file);
+  };
   // Starts a stepped role as the scenario says: our service, a command line, or nobody.
   auto start_role = [&](const std::string& role, const ParticipantConfig& config,
                         SimTimeNs period_ns, const std::string& params_json = "{}",
@@ -314,23 +352,28 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       start(role, config.name, config.host, extra);
       return;
     }
-    const std::vector<std::string> words =
-        exec_words(config.exec_command,
-                   {{"domain", std::to_string(domain_id)},
-                    {"run_id", run_id},
-                    {"name", config.name},
-                    {"role", role},
-                    {"scenario", scenario.file},
-                    {"period_ns", std::to_string(period_ns)},
-                    {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
-                    {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
-                    {"vehicles", vehicles},
-                    {"security_dir", scenario.security.dir},
-                    {"params_json", shell_quoted(params_json)},
-                    {"bindir", service_binary(role).parent_path().string()}},
-                   scenario.file);
-    launch(role, config.name, config.host, words);
+    launch(role, config.name, config.host, exec_command(role, config, period_ns, params_json));
   };
+  // Every exec: program that runs on this machine exists and may be run, before anything
+  // starts (else the child's exit 127 would be all the user gets).
+  for (const ComponentDecl& c : scenario.structure.components) {
+    if (c.implementation != Implementation::exec || !c.host.empty()) continue;
+    const ParticipantConfig* config = scenario.motor_named(c.name);
+    std::string params = "{}";
+    if (c.kind == "vehicle") config = &scenario.vehicle;
+    if (c.kind == "terrain") config = &scenario.terrain;
+    for (const ComponentConfig& k : scenario.components) {
+      if (k.name != c.name) continue;
+      config = &k;
+      params = k.setup->parameters_json;
+    }
+    if (config == nullptr) continue;
+    const std::string program = exec_command(c.kind, *config, c.period_ns, params).front();
+    const std::string problem = not_runnable(program);
+    if (!problem.empty())
+      throw ScenarioError(scenario.file, c.at.key + ".exec",
+                          "cannot run `" + program + "`: " + problem);
+  }
   try {
     start("orchestrator", "orchestrator", scenario.orchestrator_host);
     if (scenario.logger.enabled)

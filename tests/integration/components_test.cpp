@@ -59,13 +59,16 @@ const std::string& in_process_of(const std::string& scenario) {
 
 const std::string& in_process_run() { return in_process_of(kObserved); }
 
-/// configs/examples/observed_flat.yaml's text.
-std::string observed_text() {
-  std::ifstream in(source_path(kObserved));
+/// A file's text.
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
 }
+
+/// configs/examples/observed_flat.yaml's text.
+std::string observed_text() { return read_text(source_path(kObserved)); }
 
 /// Every table of `db` (the paper's and the added components') is the in-process run's.
 void expect_like_in_process(const std::string& db) {
@@ -322,8 +325,9 @@ TEST(DualMotor, EchoPrintsASecondMotorsTypedTopicByItsName) {
   const std::string scenario = source_path(kDualMotor);
   BackgroundProcess run = start_process(
       COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "131", "--realtime-factor", "2"});
-  const ProcessResult echoed = run_cosim({"echo", "motor_right_state", "--domain", "131",
-                                          "--scenario", scenario, "--count", "5", "--seconds", "30"});
+  const ProcessResult echoed =
+      run_cosim({"echo", "motor_right_state", "--domain", "131", "--scenario", scenario, "--count",
+                 "5", "--seconds", "30"});
   const ProcessResult finished = run.wait();
   ASSERT_EQ(echoed.exit_code, 0) << echoed.err;
   ASSERT_EQ(finished.exit_code, 0) << finished.err;
@@ -340,6 +344,30 @@ TEST(DualMotor, EchoPrintsASecondMotorsTypedTopicByItsName) {
     ++compared;
   }
   EXPECT_EQ(compared, 5) << echoed.out;
+}
+
+TEST(Components, AnExecProgramThatCannotRunIsNamedBeforeAnythingStarts) {
+  // Not found in PATH, and a file that is not executable: one line naming the component's
+  // exec key and the program, exit code 2, nothing started, no recording.
+  const std::string dir = fresh_dir("components-exec-missing");
+  std::ofstream(dir + "/not-a-program") << "plain text\n";
+  for (const auto& [command, problem] : std::vector<std::pair<std::string, std::string>>{
+           {"no-such-camera-program {params_json}", "`no-such-camera-program`: not found in PATH"},
+           {"./not-a-program {domain}", "not-a-program`: not an executable file"}}) {
+    std::string text = read_text(source_path("tests/fixtures/camera_flat.yaml"));
+    const std::string camera = "  camera:\n    kind: position_sensor\n";
+    ASSERT_NE(text.find(camera), std::string::npos);
+    text.replace(text.find(camera), camera.size(),
+                 camera + "    implementation: exec\n    exec: \"" + command + "\"\n");
+    const std::string scenario = dir + "/exec.yaml";
+    std::ofstream(scenario) << text;
+    const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "132"});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(scenario + ": components.camera.exec: cannot run "), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out/run.db"));
+  }
 }
 
 TEST(Components, AnExecComponentIsGivenItsResolvedParametersAndMatchesTheBuiltinOne) {

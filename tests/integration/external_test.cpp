@@ -59,9 +59,11 @@ TEST(ExecParticipant, ACommandThatCannotStartFailsTheRunNamingIt) {
   const std::string dir = fresh_dir("exec-missing");
   const std::string scenario = flat_with_terrain(dir, "  exec: \"./no-such-program {domain}\"\n");
   const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "125"});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("terrain"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("could not be started"), std::string::npos) << r.err;
+  // Checked before anything starts: one line naming the key and the program, exit code 2.
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("terrain.exec: cannot run `"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-such-program`: no such file"), std::string::npos) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 
 TEST(ExternalParticipant, ThatNeverJoinsFailsTheRunAfterTheTimeoutNamingTheRole) {
