@@ -79,10 +79,8 @@ std::unique_ptr<UpstreamTopic> make_upstream(const std::string& topic, const std
   if (type_name.empty())
     return std::make_unique<SignalUpstream>(topic, values, producer_period_ns, vehicle_ids,
                                             consumer_period_ns);
-  if (type_name == TopicTraits<VehicleKinematics>::type_name) return typed(VehicleKinematics{});
-  if (type_name == TopicTraits<VehicleState>::type_name) return typed(VehicleState{});
-  if (type_name == TopicTraits<MotorState>::type_name) return typed(MotorState{});
-  if (type_name == TopicTraits<TerrainState>::type_name) return typed(TerrainState{});
+  std::unique_ptr<UpstreamTopic> upstream;
+  if (with_step_type(type_name, [&](auto sample) { upstream = typed(sample); })) return upstream;
   throw std::logic_error("no upstream for the type " + type_name + " of topic " + topic);
 }
 

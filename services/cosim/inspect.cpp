@@ -249,14 +249,11 @@ class SignalPlayer final : public TopicPlayer {
 std::unique_ptr<TopicPlayer> make_player(const std::string& topic, const Recording& recording,
                                          DdsParticipant& dds, bool batched) {
   const std::string type = recording.topic(topic).type_name;  // names the recorded topics
-  if (type == TopicTraits<MotorState>::type_name)
-    return std::make_unique<TypedPlayer<MotorState>>(topic, recording, dds, batched);
-  if (type == TopicTraits<TerrainState>::type_name)
-    return std::make_unique<TypedPlayer<TerrainState>>(topic, recording, dds, batched);
-  if (type == TopicTraits<VehicleState>::type_name)
-    return std::make_unique<TypedPlayer<VehicleState>>(topic, recording, dds, batched);
-  if (type == TopicTraits<VehicleKinematics>::type_name)
-    return std::make_unique<TypedPlayer<VehicleKinematics>>(topic, recording, dds, batched);
+  std::unique_ptr<TopicPlayer> player;
+  const auto typed = [&](auto sample) {
+    player = std::make_unique<TypedPlayer<decltype(sample)>>(topic, recording, dds, batched);
+  };
+  if (with_step_type(type, typed)) return player;
   if (type == TopicTraits<SignalSample>::type_name)
     return std::make_unique<SignalPlayer>(topic, recording, dds);
   throw std::invalid_argument("--topics: cannot replay '" + topic + "' of type " + type);

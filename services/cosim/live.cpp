@@ -297,16 +297,13 @@ bool echo_step_topic(const std::string& topic, DdsParticipant& dds, long long co
 int echo_typed_topic(const std::string& type_name, bool batched, const std::string& topic,
                      DdsParticipant& dds, long long count, double seconds) {
   int code = kExitFailed;
-  const auto as = [&](auto sample) {
+  const auto echo = [&](auto sample) {
     using T = decltype(sample);
     using Batch = typename TopicTraits<T>::Batch;
-    if (type_name != TopicTraits<T>::type_name) return false;
     code = batched ? echo_samples<Batch>(dds, step_kind<Batch>, topic, count, seconds)
                    : echo_samples<T>(dds, step_kind<T>, topic, count, seconds);
-    return true;
   };
-  if (as(VehicleKinematics{}) || as(MotorState{}) || as(TerrainState{}) || as(VehicleState{}))
-    return code;
+  if (with_step_type(type_name, echo)) return code;
   throw std::invalid_argument("echo: topic '" + topic + "' has the unknown type " + type_name);
 }
 

@@ -38,7 +38,7 @@ std::string Completeness::missing(const std::string& topic, SimTimeNs final_time
 Ledger::Ledger(const std::vector<TopicInfo>& topics, const Recorder& recorder,
                const std::vector<std::string>& vehicle_ids) {
   for (const TopicInfo& t : topics)
-    entries_.push_back({t.topic, recorder.table_of(t.topic), t.columns.size(),
+    entries_.push_back({t.topic, t.type_name, recorder.table_of(t.topic), t.columns.size(),
                         Completeness(t.period_ns, vehicle_ids)});
 }
 

@@ -39,6 +39,7 @@ class Completeness {
 /// One topic the logger records: its table and how complete it is.
 struct LedgerEntry {
   std::string topic;
+  std::string type_name;   ///< its IDL type (TopicInfo::type_name)
   std::size_t table = 0;   ///< Recorder::table_of(topic)
   std::size_t values = 0;  ///< the outputs a SignalSample of it carries
   Completeness completeness;

@@ -32,21 +32,9 @@ class LoggerService {
         recorder_(args.db_path, scenario, "distributed"),
         ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids) {
     control_.attach(waitset_);
-    const std::vector<TopicInfo> topics = Recorder::topics_of(scenario);
-    for (std::size_t t = 0; t < topics.size(); ++t) {
-      LedgerEntry& entry = ledger_.entries()[t];
-      const std::string& type = topics[t].type_name;
-      if (type == TopicTraits<VehicleKinematics>::type_name) {
-        add_topic<VehicleKinematics>(entry);
-      } else if (type == TopicTraits<MotorState>::type_name) {
-        add_topic<MotorState>(entry);
-      } else if (type == TopicTraits<TerrainState>::type_name) {
-        add_topic<TerrainState>(entry);
-      } else if (type == TopicTraits<VehicleState>::type_name) {
-        add_topic<VehicleState>(entry);
-      } else {
-        add_topic<SignalSample>(entry);
-      }
+    for (LedgerEntry& entry : ledger_.entries()) {
+      const auto typed = [&](auto sample) { add_topic<decltype(sample)>(entry); };
+      if (!with_step_type(entry.type_name, typed)) add_topic<SignalSample>(entry);
     }
   }
 

@@ -59,11 +59,10 @@ MotorInputs MotorParticipant::inputs_of(std::size_t i, SimTimeNs time_ns,
   return in;
 }
 
-void MotorParticipant::publish_supply(Step n, SimTimeNs time_ns) {
+void MotorParticipant::publish_supply(Step n, SimTimeNs time_ns, const Present& there) {
   SignalSample sample;
   sample.step(static_cast<std::uint64_t>(n));
   sample.sim_time_ns(time_ns);
-  const Present there = present_at(time_ns);
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     sample.vehicle_id(vehicle_ids_[i]);
     sample.values() = {motors_[i]->supply_current_a(inputs_of(i, time_ns, there))};
@@ -73,21 +72,26 @@ void MotorParticipant::publish_supply(Step n, SimTimeNs time_ns) {
 }
 
 bool MotorParticipant::publish_ready_outputs(Step n, SimTimeNs time_ns) {
-  if (supply_ == nullptr || supply_published_ || !present(duty_, time_ns)) return false;
-  // The quasi-static motor's current follows every input of the step (eq. 4).
-  if (motors_.front()->direct_feedthrough() && !missing_inputs(time_ns).empty()) return false;
-  publish_supply(n, time_ns);
+  if (supply_ == nullptr || supply_published_) return false;
+  const Present there = present_at(time_ns);
+  // The dynamic motor's supply current needs the duty of the step; the quasi-static
+  // motor's follows every input of the step (eq. 4).
+  const bool ready = motors_.front()->direct_feedthrough()
+                         ? there.kinematics && there.supply_voltage && there.duty
+                         : there.duty;
+  if (!ready) return false;
+  publish_supply(n, time_ns, there);
   return true;
 }
 
 StepResult MotorParticipant::step(Step n, SimTimeNs time_ns) {
-  if (supply_ != nullptr && !supply_published_) publish_supply(n, time_ns);
+  const Present there{true, true, true};  // phase C: every input is there
+  if (supply_ != nullptr && !supply_published_) publish_supply(n, time_ns, there);
   supply_published_ = false;
   const double step_s = to_seconds(config_.period_ns);
   MotorState sample;
   sample.step(static_cast<std::uint64_t>(n));
   sample.sim_time_ns(time_ns);
-  const Present there{true, true, true};  // phase C: every input is there
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
     const MotorOutputs o = motors_[i]->step(inputs_of(i, time_ns, there), step_s);
     sample.vehicle_id(vehicle_ids_[i]);

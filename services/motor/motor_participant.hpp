@@ -44,7 +44,7 @@ class MotorParticipant final : public SteppedParticipant {
   /// Vehicle number `i`'s inputs at `time_ns`; those not `there` yet are NaN.
   MotorInputs inputs_of(std::size_t i, SimTimeNs time_ns, const Present& there) const;
   bool present(const ConnectedInput& input, SimTimeNs time_ns) const;
-  void publish_supply(Step n, SimTimeNs time_ns);
+  void publish_supply(Step n, SimTimeNs time_ns, const Present& there);
 
   const std::string role_ = "motor";
   MotorConfig config_;

@@ -34,7 +34,6 @@ class VehicleParticipant final : public SteppedParticipant {
   const std::string role_ = "vehicle";
   VehicleConfig config_;
   DrivetrainConfig drivetrain_;
-  DriveSchedule drive_;
   SimTimeNs latest_cutoff_ns_ = 0;  ///< the last vehicle's cut-off
   EndCondition end_;
   std::vector<std::string> vehicle_ids_;

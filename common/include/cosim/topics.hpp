@@ -196,6 +196,20 @@ enum class RunCommand : std::int32_t { start = 1, stop = 2, abort = 3 };
 
 std::string_view to_string(ParticipantState state);
 
+/// Calls `f(T{})` for the paper's IDL type T registered as `type_name` (VehicleKinematics,
+/// MotorState, TerrainState, VehicleState); false, calling nothing, for any other name
+/// (SignalSample's included): where a topic's type comes as text (the structure, a
+/// recording), the code for that type is chosen once, here.
+template <class F>
+bool with_step_type(std::string_view type_name, F&& f) {
+  const auto as = [&](auto sample) {
+    if (type_name != TopicTraits<decltype(sample)>::type_name) return false;
+    f(sample);
+    return true;
+  };
+  return as(VehicleKinematics{}) || as(MotorState{}) || as(TerrainState{}) || as(VehicleState{});
+}
+
 /// Checks a sample's stamp and values: sim_time_ns == step * period, finite numbers.
 template <class T>
 std::string validate_step_sample(const T& sample, SimTimeNs producer_period_ns) {
