@@ -74,11 +74,7 @@ std::string observed_text() { return read_text(source_path(kObserved)); }
 void expect_like_in_process(const std::string& db) {
   const std::string reference = in_process_run() + "/run.db";
   expect_tables_identical(db, reference, 50);
-  for (const std::string& table : kAddedTables) {
-    const auto rows = table_bits(db, table);
-    EXPECT_GT(rows.size(), 50u) << table;
-    EXPECT_EQ(rows, table_bits(reference, table)) << table;
-  }
+  expect_tables_identical(db, reference, 50, kAddedTables);
 }
 
 TEST(Components, ADistributedRunWithAddedComponentsIsBitIdenticalToInProcess) {
@@ -181,11 +177,8 @@ TEST(CameraCruise, DistributedIsBitIdenticalToInProcess) {
   const ProcessResult r =
       run_cosim({"run", source_path(kCameraCruise), "--out", distributed, "--domain", "195"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const std::string& table : kCruiseTables) {
-    const auto rows = table_bits(distributed + "/run.db", table);
-    EXPECT_GT(rows.size(), 400u) << table;
-    EXPECT_EQ(rows, table_bits(camera_cruise_in_process() + "/run.db", table)) << table;
-  }
+  expect_tables_identical(distributed + "/run.db", camera_cruise_in_process() + "/run.db", 400,
+                          kCruiseTables);
 }
 
 TEST(CameraCruise, TheControllerHoldsTheTargetSpeedWithinTwoPercentFromFiveSeconds) {
@@ -293,11 +286,7 @@ TEST(DualMotor, TwoHalfMotorsGiveTheSingleMotorVehicleWithin1e12) {
 
 /// Each table of the dual-motor run at `db` is the in-process run's, bit for bit.
 void expect_dual_like_in_process(const std::string& db) {
-  for (const std::string& table : kDualTables) {
-    const auto rows = table_bits(db, table);
-    EXPECT_GT(rows.size(), 40u) << table;
-    EXPECT_EQ(rows, table_bits(dual_motor_in_process() + "/run.db", table)) << table;
-  }
+  expect_tables_identical(db, dual_motor_in_process() + "/run.db", 40, kDualTables);
 }
 
 TEST(DualMotor, EachMotorIsItsOwnProcessAndTheRunIsBitIdenticalToInProcess) {

@@ -113,12 +113,9 @@ TEST(CycloneSpeedController, PlaysTheCruiseControllerBitIdenticalToTheBuiltInOne
 
   const ProcessResult r = run_cosim({"run", path, "--out", dir, "--domain", "198"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* table : {"vehicle_kinematics", "vehicle_state", "motor_state", "motor_supply",
-                            "terrain_state", "pack_state", "camera_state", "cruise_state"}) {
-    const auto rows = table_bits(dir + "/run.db", table);
-    ASSERT_FALSE(rows.empty()) << table << " of the run with the controller in C is empty";
-    EXPECT_EQ(rows, table_bits(reference + "/run.db", table)) << table;
-  }
+  expect_tables_identical(dir + "/run.db", reference + "/run.db", 0,
+                          {"vehicle_kinematics", "vehicle_state", "motor_state", "motor_supply",
+                           "terrain_state", "pack_state", "camera_state", "cruise_state"});
 }
 
 struct BadCommandLine {

@@ -188,7 +188,13 @@ long long recorded_rows(const std::string& db_path, const std::string& table) {
 
 void expect_tables_identical(const std::string& db, const std::string& reference_db,
                              std::size_t more_than) {
-  for (const char* table : {"vehicle_state", "motor_state", "terrain_state", "vehicle_kinematics"}) {
+  expect_tables_identical(db, reference_db, more_than,
+                          {"vehicle_state", "motor_state", "terrain_state", "vehicle_kinematics"});
+}
+
+void expect_tables_identical(const std::string& db, const std::string& reference_db,
+                             std::size_t more_than, const std::vector<std::string>& tables) {
+  for (const std::string& table : tables) {
     const auto rows = table_bits(db, table);
     EXPECT_GT(rows.size(), more_than) << table << " of " << db;
     EXPECT_EQ(rows, table_bits(reference_db, table))

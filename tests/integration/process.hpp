@@ -80,10 +80,13 @@ int wait_until_under_way(BackgroundProcess& run, const std::string& scenario,
                          const std::string& binary_name, const std::string& db_path,
                          long long steps);
 
-/// Checks that every step table of `db` has more than `more_than` rows and is, bit for bit,
-/// the table of `reference_db`.
+/// Checks that every step table of the paper's system in `db` has more than `more_than` rows
+/// and is, bit for bit, the table of `reference_db`.
 void expect_tables_identical(const std::string& db, const std::string& reference_db,
                              std::size_t more_than = 0);
+/// The same for `tables` (a component's, a second motor's).
+void expect_tables_identical(const std::string& db, const std::string& reference_db,
+                             std::size_t more_than, const std::vector<std::string>& tables);
 
 /// `PRAGMA integrity_check` of a database: "ok" when sound.
 std::string integrity_check(const std::string& db_path);

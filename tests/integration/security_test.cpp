@@ -42,12 +42,19 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-/// The paper's flat floor with a `security:` section naming `pki_dir`.
-std::string secure_flat_scenario(const std::string& dir, const std::string& pki_dir) {
-  const std::string path = dir + "/flat-secure.yaml";
-  std::ofstream(path) << read_text(source_path("configs/paper/flat.yaml"))
+/// A copy in `dir` of the scenario `source` (in the source tree) with a `security:` section
+/// naming `pki_dir`.
+std::string secured_copy(const std::string& dir, const std::string& source,
+                         const std::string& pki_dir) {
+  const std::string path = dir + "/" + fs::path(source).stem().string() + "-secure.yaml";
+  std::ofstream(path) << read_text(source_path(source))
                       << "\nsecurity: {dir: " << fs::relative(pki_dir, dir).string() << "}\n";
   return path;
+}
+
+/// The paper's flat floor with a `security:` section naming `pki_dir`.
+std::string secure_flat_scenario(const std::string& dir, const std::string& pki_dir) {
+  return secured_copy(dir, "configs/paper/flat.yaml", pki_dir);
 }
 
 TEST(SecureRun, FlatFloorUnderDdsSecurityIsBitIdenticalToThePlainRun) {
@@ -176,10 +183,7 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
 /// with a `security:` section naming `pki_dir`. One component only: every secured pair
 /// risks Fast DDS 2.9's handshake stall (docs/security.md), so the test keeps them few.
 std::string secure_camera_scenario(const std::string& dir, const std::string& pki_dir) {
-  const std::string path = dir + "/camera-secure.yaml";
-  std::ofstream(path) << read_text(source_path("tests/fixtures/camera_flat.yaml"))
-                      << "\nsecurity: {dir: " << fs::relative(pki_dir, dir).string() << "}\n";
-  return path;
+  return secured_copy(dir, "tests/fixtures/camera_flat.yaml", pki_dir);
 }
 
 TEST(SecureRun, ComponentsRunUnderPermissionsMadeFromTheScenariosStructure) {
@@ -193,15 +197,14 @@ TEST(SecureRun, ComponentsRunUnderPermissionsMadeFromTheScenariosStructure) {
   EXPECT_EQ(camera.find("<topic>terrain_state</topic>"), std::string::npos) << camera;
   const std::string logger = read_text(dir + "/pki/logger/permissions.xml");
   EXPECT_NE(logger.find("<topic>camera_state</topic>"), std::string::npos) << logger;
-  const ProcessResult secure = run_cosim({"run", scenario, "--out", dir + "/secure", "--domain", "186"});
+  const ProcessResult secure =
+      run_cosim({"run", scenario, "--out", dir + "/secure", "--domain", "186"});
   ASSERT_EQ(secure.exit_code, 0) << secure.err;
   const ProcessResult plain = run_cosim({"run", source_path("tests/fixtures/camera_flat.yaml"),
                                          "--out", dir + "/plain", "--mode", "in-process"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   expect_tables_identical(dir + "/secure/run.db", dir + "/plain/run.db");
-  const auto rows = table_bits(dir + "/secure/run.db", "camera_state");
-  EXPECT_GT(rows.size(), 50u);
-  EXPECT_EQ(rows, table_bits(dir + "/plain/run.db", "camera_state"));
+  expect_tables_identical(dir + "/secure/run.db", dir + "/plain/run.db", 50, {"camera_state"});
 }
 
 TEST(SecureRun, AComponentMayPublishOnlyItsOwnOutputs) {
