@@ -1,12 +1,7 @@
 # Each service folder holds its model (plain C++, no DDS), its config, its lockstep
 # participant (the model behind ports) and its main.
 include(kinds.cmake)
-add_library(cosim_models STATIC
-  motor/motor_model.cpp
-  vehicle/vehicle_model.cpp
-  terrain/terrain_model.cpp
-  ${COSIM_KIND_MODEL_SOURCES}
-)
+add_library(cosim_models STATIC ${COSIM_KIND_MODEL_SOURCES})
 target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(cosim_models PUBLIC Eigen3::Eigen)

@@ -219,10 +219,6 @@ Recorder::Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenari
       if (topics_[t].topic == typed[i]) typed_[i] = t;
   }
   nlohmann::json participants = nlohmann::json::array();
-  for (const MotorConfig* m : scenario.motors())
-    participants.push_back({{"role", "motor"}, {"name", m->name}});
-  participants.push_back({{"role", "vehicle"}, {"name", scenario.vehicle.name}});
-  participants.push_back({{"role", "terrain"}, {"name", scenario.terrain.name}});
   for (const ComponentConfig& c : scenario.components)
     participants.push_back({{"role", c.kind}, {"name", c.name}});
   participants.push_back({{"role", "logger"}, {"name", scenario.logger.name}});

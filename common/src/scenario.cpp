@@ -22,16 +22,13 @@
 #include <system_error>
 #include <utility>
 
+#include "cosim/components.hpp"
 #include "cosim/parameters.hpp"
-#include "motor/motor_ports.hpp"
-#include "terrain/terrain_ports.hpp"
-#include "vehicle/vehicle_ports.hpp"
 
 namespace cosim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxNs = 9.0e18;  ///< durations must fit SimTimeNs with room to spare
 
 int line_of(const YAML::Node& node) {
@@ -304,10 +301,11 @@ class Section {
 // ---------------------------------------------------------------------------------------
 // Keys of each section.
 
+/// Ours, after `scenario`, `description`, `vehicles` and the sections of the kinds and of
+/// the role form (top_keys()).
 const std::vector<std::string> kTopKeys{
-    "scenario", "description", "vehicles",     "drivetrain", "motor",      "vehicle",    "terrain",
-    "logger",   "drive",       "end",          "analysis",   "timeouts",   "reference",  "faults",
-    "network",  "hosts",       "orchestrator", "security",   "components", "connections"};
+    "logger",    "drive", "end",          "analysis", "timeouts",   "reference",  "faults",
+    "network",   "hosts", "orchestrator", "security", "components", "connections"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 const std::vector<std::string> kSecurityKeys{"dir"};
 // Published values that the results table puts beside ours (keys of the table's rows).
@@ -333,27 +331,6 @@ const std::vector<std::pair<std::string, double>> kPeriodUnits{
     {"period_ns", 1.0}, {"period_us", 1e3}, {"period_ms", 1e6}, {"period_s", 1e9}};
 const std::vector<std::string> kPeriodKeys{"period_ns", "period_us", "period_ms", "period_s"};
 
-const std::vector<std::string> kDrivetrainKeys{"gear_ratio", "efficiency", "wheel_radius_m"};
-const std::vector<std::string> kWheelForm{"max_tractive_force_n", "wheel_torque_slope_nm_per_mps"};
-const std::vector<std::string> kShaftForm{"stall_torque_nm", "torque_slope_nm_per_radps"};
-const std::vector<std::string> kElectricalKeys{
-    "armature_resistance_ohm", "torque_constant_nm_per_a", "back_emf_constant_v_per_radps"};
-const std::vector<std::string> kMotorKeys =
-    concat({kIdentityKeys,
-            kPeriodKeys,
-            {"model", "armature_inductance_h", "replay", "exec"},
-            kWheelForm,
-            kShaftForm,
-            kElectricalKeys});
-const std::vector<std::string> kVehicleKeys =
-    concat({kIdentityKeys,
-            kPeriodKeys,
-            {"mass_kg", "gravity_mps2", "air_density_kgpm3", "frontal_area_m2", "drag_coefficient",
-             "integrator", "initial_position_m", "initial_velocity_mps", "exec"}});
-const std::vector<std::string> kTerrainKeys =
-    concat({kIdentityKeys, kPeriodKeys, {"segments", "replay", "exec"}});
-const std::vector<std::string> kSegmentKeys{"start_m", "slope_deg", "slope_rad",
-                                            "rolling_coefficient"};
 const std::vector<std::string> kLoggerKeys =
     concat({kIdentityKeys, {"enabled", "commit_interval_s"}});
 const std::vector<std::string> kDriveKeys{"power_on_s", "cutoff_s", "supply_voltage_v"};
@@ -363,7 +340,6 @@ const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest"};
 const std::vector<std::string> kAnalysisKeys{"cruise_speed_fraction"};
 const std::vector<std::string> kTimeoutKeys{"step_s", "join_s", "liveliness_s"};
 
-constexpr double kDefaultInductanceH = 0.005;
 
 /// Nanoseconds per unit of a period key.
 double ns_per_unit(const std::string& period_key) {
@@ -457,14 +433,6 @@ void read_period(const Section& s, SimTimeNs& period_ns, Participant& who) {
   who.period_at = where(s, given.empty() ? "period_ms" : given[0]);
 }
 
-DrivetrainConfig read_drivetrain(const Section& s) {
-  DrivetrainConfig d;
-  d.gear_ratio = s.number("gear_ratio", d.gear_ratio, kPositive);
-  d.efficiency = s.number("efficiency", d.efficiency, Range{0.0, false, 1.0, true});
-  d.wheel_radius_m = s.number("wheel_radius_m", d.wheel_radius_m, kPositive);
-  return d;
-}
-
 DriveSchedule read_drive(const Section& s) {
   DriveSchedule d;
   d.power_on_ns = s.seconds("power_on_s", d.power_on_ns, kNonNegative);
@@ -490,140 +458,6 @@ void require_all(const Section& s, const std::vector<std::string>& group) {
     if (!s.has(key))
       s.fail(key, "missing, but required with " + ticked(s.path(given[0])) + " (give all of " +
                       join(group) + ")");
-}
-
-/// The torque-speed line T = T_stall - K * omega, in the wheel or the shaft form.
-/// Returns the key of the slope, for errors about it.
-std::string read_line(const Section& s, const DrivetrainConfig& d, MotorConfig& m) {
-  const std::vector<std::string> given = s.present(concat({kWheelForm, kShaftForm}));
-  if (given.empty())
-    s.fail("", "missing the torque-speed line: give " + join(kWheelForm) + " (wheel form) or " +
-                   join(kShaftForm) + " (shaft form)");
-  // The form of the first line key in the file is the one meant; keys of the other are extra.
-  const bool is_wheel =
-      std::find(kWheelForm.begin(), kWheelForm.end(), given[0]) != kWheelForm.end();
-  const std::vector<std::string>& form = is_wheel ? kWheelForm : kShaftForm;
-  forbid(s, is_wheel ? kShaftForm : kWheelForm,
-         "cannot be mixed with " + ticked(s.path(given[0])) + ": give either the wheel form (" +
-             join(kWheelForm) + ") or the shaft form (" + join(kShaftForm) + ")");
-  require_all(s, form);
-  const double stall = s.get(form[0]).number(kPositive);
-  const double slope = s.get(form[1]).number(kNonNegative);
-  const double reduction = d.efficiency * d.gear_ratio;  // eta * G
-  m.stall_torque_nm = is_wheel ? stall * d.wheel_radius_m / reduction : stall;
-  m.torque_slope_nm_per_radps =
-      is_wheel ? slope * d.wheel_radius_m / (reduction * d.gear_ratio) : slope;
-  return form[1];
-}
-
-/// Dynamic model: R, k_t, k_e either given (the line is then derived) or derived from the line.
-void read_electrical(const Section& s, const DrivetrainConfig& d, MotorConfig& m) {
-  const double v = m.rated_voltage_v;
-  m.armature_inductance_h = s.number("armature_inductance_h", kDefaultInductanceH, kPositive);
-  if (s.present(kElectricalKeys).empty()) {
-    const std::string slope_key = read_line(s, d, m);
-    if (!(m.torque_slope_nm_per_radps > 0.0))
-      s.fail(slope_key,
-             "must be > 0 for the dynamic model (k_t = k_e = K*V/T_stall is derived from it)");
-    m.torque_constant_nm_per_a = m.torque_slope_nm_per_radps * v / m.stall_torque_nm;
-    m.back_emf_constant_v_per_radps = m.torque_constant_nm_per_a;
-    m.armature_resistance_ohm = m.torque_constant_nm_per_a * v / m.stall_torque_nm;
-    return;
-  }
-  require_all(s, kElectricalKeys);
-  forbid(s, concat({kWheelForm, kShaftForm}),
-         "not allowed when " + join(kElectricalKeys) +
-             " are given (the torque-speed line is derived from them)");
-  m.armature_resistance_ohm = s.get("armature_resistance_ohm").number(kPositive);
-  m.torque_constant_nm_per_a = s.get("torque_constant_nm_per_a").number(kPositive);
-  m.back_emf_constant_v_per_radps = s.get("back_emf_constant_v_per_radps").number(kPositive);
-  m.stall_torque_nm = m.torque_constant_nm_per_a * v / m.armature_resistance_ohm;
-  m.torque_slope_nm_per_radps =
-      m.torque_constant_nm_per_a * m.back_emf_constant_v_per_radps / m.armature_resistance_ohm;
-}
-
-/// `id` holds who plays the role and its period; `s` the model's keys (the same section in
-/// the role form, `parameters:` in the components form).
-MotorConfig read_motor(const Section& id, const Section& s, const DrivetrainConfig& d,
-                       double supply_voltage_v, std::vector<Participant>& participants,
-                       const std::string& component = "motor") {
-  MotorConfig m;
-  m.name = m.component = component;  // the participant's name unless `name:` says otherwise
-  Participant who = read_identity(id, m, {true, true});
-  read_period(id, m.period_ns, who);
-  participants.push_back(who);
-  m.rated_voltage_v = supply_voltage_v;
-  m.model = s.choice<MotorModelKind>(
-      "model", m.model,
-      {{"quasi_static", MotorModelKind::quasi_static}, {"dynamic", MotorModelKind::dynamic}});
-  if (m.implementation != Implementation::builtin) {
-    return m;  // someone else's model (or a recording) answers for the torque line
-  }
-  if (m.model == MotorModelKind::dynamic) {
-    read_electrical(s, d, m);
-  } else {
-    forbid(s, concat({{"armature_inductance_h"}, kElectricalKeys}),
-           "only used by the dynamic model (`" + s.path("model") + "` is quasi_static)");
-    read_line(s, d, m);
-  }
-  return m;
-}
-
-VehicleConfig read_vehicle(const Section& id, const Section& s,
-                           std::vector<Participant>& participants) {
-  VehicleConfig v;
-  Participant who = read_identity(id, v, {false, true});
-  read_period(id, v.period_ns, who);
-  participants.push_back(who);
-  v.mass_kg = s.number("mass_kg", v.mass_kg, kPositive);
-  v.gravity_mps2 = s.number("gravity_mps2", v.gravity_mps2, kPositive);
-  v.air_density_kgpm3 = s.number("air_density_kgpm3", v.air_density_kgpm3, kNonNegative);
-  v.frontal_area_m2 = s.number("frontal_area_m2", v.frontal_area_m2, kNonNegative);
-  v.drag_coefficient = s.number("drag_coefficient", v.drag_coefficient, kNonNegative);
-  v.integrator = s.choice<Integrator>("integrator", v.integrator,
-                                      {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
-  v.initial_position_m = s.number("initial_position_m", v.initial_position_m, kAnyFinite);
-  v.initial_velocity_mps = s.number("initial_velocity_mps", v.initial_velocity_mps, kNonNegative);
-  return v;
-}
-
-FloorSegment read_segment(const Section& s) {
-  FloorSegment seg;
-  seg.start_m = s.number("start_m", seg.start_m, kAnyFinite);
-  const std::vector<std::string> slope = s.present({"slope_deg", "slope_rad"});
-  if (slope.size() > 1) s.fail(slope[1], "give only one of slope_deg, slope_rad");
-  if (s.has("slope_deg"))
-    seg.slope_rad = s.get("slope_deg").number(Range{-90.0, false, 90.0, false}) * kPi / 180.0;
-  if (s.has("slope_rad"))
-    seg.slope_rad = s.get("slope_rad").number(Range{-kPi / 2, false, kPi / 2, false});
-  seg.rolling_coefficient = s.number("rolling_coefficient", seg.rolling_coefficient, kNonNegative);
-  return seg;
-}
-
-/// The floor: segments sorted by start_m, the first at 0.
-std::vector<FloorSegment> read_segments(const Section& terrain) {
-  std::vector<FloorSegment> out;
-  for (const Value& item : terrain.items("segments")) {
-    const Section s(item, kSegmentKeys);
-    out.push_back(read_segment(s));
-    if (out.size() == 1 && out[0].start_m != 0.0)
-      s.fail("start_m", "the first segment must start at 0, got " + show(out[0].start_m));
-    if (out.size() > 1 && !(out.back().start_m > out[out.size() - 2].start_m))
-      s.fail("start_m", "must be greater than the previous segment's start_m (" +
-                            show(out[out.size() - 2].start_m) + "), got " +
-                            show(out.back().start_m));
-  }
-  return out;
-}
-
-TerrainConfig read_terrain(const Section& id, const Section& s,
-                           std::vector<Participant>& participants) {
-  TerrainConfig t;
-  Participant who = read_identity(id, t, {true, true});
-  read_period(id, t.period_ns, who);
-  participants.push_back(who);
-  if (s.has("segments")) t.segments = read_segments(s);
-  return t;
 }
 
 LoggerConfig read_logger(const Section& s, std::vector<Participant>& participants) {
@@ -862,166 +696,243 @@ EndCondition read_end(const Section& s, SimTimeNs largest_period_ns) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The components form (docs/scenario.md "System structure").
+// The components (docs/scenario.md "System structure"), in either form.
 
 const std::vector<std::string> kComponentKeys =
     concat({{"kind", "implementation", "host", "exec", "replay", "parameters"}, kPeriodKeys});
 const std::vector<std::string> kConnectionKeys{"from", "to"};
-/// The kinds whose participants and IDL types are the paper's.
-const std::vector<std::string> kPaperKinds{"vehicle", "motor", "terrain"};
-
-/// A role's keys without those the components form gives at the component's level.
-std::vector<std::string> model_keys(const std::vector<std::string>& role_keys) {
-  const std::vector<std::string> identity =
-      concat({kIdentityKeys, kPeriodKeys, {"replay", "exec"}});
-  std::vector<std::string> out;
-  for (const auto& key : role_keys) {
-    if (std::find(identity.begin(), identity.end(), key) == identity.end()) out.push_back(key);
-  }
-  return out;
-}
-
-/// The paper's wiring, as the paper's participants read their inputs.
-struct Wire {
-  std::string from;
-  std::string to;
-};
-/// For the motors named `motors` (the role form's one: `motor`): each motor reads the
-/// vehicle's shaft speed and its torque line drives the vehicle, whose position gives the
-/// floor, whose slope and rolling coefficient act on the vehicle.
-std::vector<Wire> paper_wiring(const std::vector<std::string>& motors) {
-  std::vector<Wire> wires;
-  for (const std::string& m : motors) {
-    wires.push_back({"vehicle.shaft_speed_radps", m + ".shaft_speed_radps"});
-    if (&m == &motors.front()) wires.push_back({"vehicle.position_m", "terrain.position_m"});
-    wires.push_back({m + ".shaft_torque_nm", "vehicle.shaft_torque_nm"});
-    wires.push_back(
-        {m + ".torque_speed_slope_nm_per_radps", "vehicle.torque_speed_slope_nm_per_radps"});
-  }
-  wires.push_back({"terrain.slope_rad", "vehicle.slope_rad"});
-  wires.push_back({"terrain.rolling_coefficient", "vehicle.rolling_coefficient"});
-  return wires;
-}
-
-/// The names of the motors in `system`, in file order.
-std::vector<std::string> motor_names(const SystemStructure& system) {
-  std::vector<std::string> out;
-  for (const ComponentDecl& c : system.components)
-    if (c.kind == "motor") out.push_back(c.name);
-  return out;
-}
-
-/// The paper kinds' inputs that any output may feed (the others are read only as the paper
-/// wires them): the motor's supply (a battery) and PWM duty cycle (a controller).
-bool is_open_input(const SystemStructure& system, const PortRef& to) {
-  const ComponentDecl* c = system.find(to.component);
-  return c != nullptr && c->kind == "motor" && (to.port == "supply_voltage_v" || to.port == "duty");
-}
-
-bool is_wire(const Connection& k, const Wire& wire) {
-  return k.from.text() == wire.from && k.to.text() == wire.to;
-}
+/// The old form's shorthand: a top-level section per component of the paper's system,
+/// named as its kind and holding both who plays it and its parameters. It reads as
+/// `components:` with those three and the connections their participants read.
+const std::vector<std::string> kRoleSections{"motor", "vehicle", "terrain"};
+/// The structure's order of the role form's components.
+const std::vector<std::string> kRoleOrder{"vehicle", "motor", "terrain"};
 
 /// The kinds a component may have, for messages.
-std::vector<std::string> known_kinds() { return concat({kPaperKinds, kind_registry().names()}); }
+std::vector<std::string> known_kinds() { return kind_registry().names(); }
 
-/// The role form (sections motor, vehicle, terrain) as a system structure: the paper's
-/// system, the vehicle's kinematics to the motor and the terrain, their states back.
-SystemStructure role_structure(const Scenario& sc, const Section& top,
-                               const std::vector<Participant>& participants) {
-  SystemStructure system;
-  auto add = [&](const std::string& name, const std::string& kind, const ParticipantConfig& role,
-                 SimTimeNs period_ns, ComponentInterface interface) {
-    ComponentDecl c;
-    c.name = name;
-    c.participant = role.name;
-    c.kind = kind;
-    c.implementation = role.implementation;
-    c.period_ns = period_ns;
-    c.host = role.host;
-    c.interface = std::move(interface);
-    c.at = {name, top.has(name) ? top.get(name).line() : 0};
-    c.period_at = {name + ".period_ms", c.at.line};
-    for (const Participant& p : participants)
-      if (p.name == role.name && p.period_ns > 0) c.period_at = {p.period_at.key, p.period_at.line};
-    system.components.push_back(std::move(c));
-  };
-  add("vehicle", "vehicle", sc.vehicle, sc.vehicle.period_ns, vehicle_interface("vehicle"));
-  add("motor", "motor", sc.motor, sc.motor.period_ns, motor_interface("motor", sc.motor));
-  add("terrain", "terrain", sc.terrain, sc.terrain.period_ns, terrain_interface("terrain"));
-  for (const Wire& wire : paper_wiring({"motor"})) {
-    Connection k;
-    parse_port_ref(wire.from, k.from);
-    parse_port_ref(wire.to, k.to);
-    k.from.at = k.to.at = {k.to.component, 0};
-    system.connections.push_back(std::move(k));
-  }
-  return system;
+/// The top level's keys: ours, the role form's sections and the sections kinds read.
+std::vector<std::string> top_keys() {
+  std::vector<std::string> shared;
+  for (const std::string& name : kind_registry().names())
+    for (const std::string& section : kind_registry().find(name)->scenario_sections)
+      if (std::find(shared.begin(), shared.end(), section) == shared.end())
+        shared.push_back(section);
+  return concat({{"scenario", "description", "vehicles"}, shared, kRoleSections, kTopKeys});
 }
 
-/// Every connection into the paper's kinds is the paper's, and each of those is given: their
-/// participants read their inputs from the paper's topics.
-void check_paper_wiring(const SystemStructure& system, const std::string& file,
-                        const Value& components) {
-  const std::vector<Wire> wiring = paper_wiring(motor_names(system));
-  auto wired = [&wiring](const Connection& k) {
-    return std::any_of(wiring.begin(), wiring.end(),
-                       [&](const Wire& wire) { return is_wire(k, wire); });
+/// A component while the scenario is read: its setup may still change (kind.connected).
+struct Reading {
+  const ComponentKind* kind = nullptr;
+  std::shared_ptr<ComponentSetup> setup;
+};
+
+/// One component: `id` holds who plays it and its period, `params` its kind's parameters
+/// (the same map in the role form, `parameters:` in the components form).
+ComponentDecl read_component(const std::string& name, const ComponentKind& kind,
+                             const Section& id, const Section& params, const Section& top,
+                             Scenario& sc, std::vector<Participant>& participants,
+                             std::vector<Reading>& readings) {
+  ComponentConfig component;
+  component.name = component.component = name;
+  component.kind = kind.name;
+  Participant who = read_identity(id, component, {kind.replayable, true});
+  component.period_ns = kind.default_period_ns;
+  read_period(id, component.period_ns, who);
+  if (component.period_ns == 0) id.fail("", "missing a period (period_ms, or period_ns/us/s)");
+  participants.push_back(who);
+  component.host = read_host(id, sc.hosts, component.implementation);
+  const KindContext context{
+      component, sc.drive,
+      [&top, &kind](const std::string& section, const std::vector<std::string>& keys) {
+        if (std::find(kind.scenario_sections.begin(), kind.scenario_sections.end(), section) ==
+            kind.scenario_sections.end())
+          throw std::logic_error("kind " + kind.name + " reads `" + section +
+                                 "` without declaring it");
+        return Parameters(std::make_shared<const Parameters::Impl>(top.child(section, keys)));
+      }};
+  auto setup = std::make_shared<ComponentSetup>(
+      kind.configure(Parameters(std::make_shared<const Parameters::Impl>(params)), context));
+  ComponentDecl decl;
+  decl.name = name;
+  decl.kind = kind.name;
+  decl.participant = component.name;
+  decl.implementation = component.implementation;
+  decl.host = component.host;
+  decl.period_ns = component.period_ns;
+  decl.interface = setup->interface;
+  decl.period_at = {who.period_at.key, who.period_at.line};
+  component.setup = setup;
+  sc.components.push_back(std::move(component));
+  readings.push_back({&kind, std::move(setup)});
+  return decl;
+}
+
+/// `components:`, in file order.
+void read_components(const Section& top, Scenario& sc, std::vector<Participant>& participants,
+                     std::vector<Reading>& readings) {
+  const Value& all = top.get("components");
+  if (!all.node().IsMap() || all.node().size() == 0)
+    all.fail("expected a map of component names to {kind: KIND, ...}, got " +
+             (all.node().IsMap() ? std::string("an empty map") : kind_of(all.node())));
+  for (const auto& item : all.node()) {
+    const Value key(top.file(), item.first, all.path(), line_of(item.first));
+    const std::string name = key.identifier(31);
+    // Its name starts its topics' names, which are the recording's table names.
+    if (!is_column_name(name))
+      key.fail(
+          "a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
+          "got " +
+          ticked(name));
+    const std::string path = all.path() + "." + name;
+    const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
+    if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(known_kinds()) + ")");
+    const std::string kind_name = c.get("kind").text();
+    const ComponentKind* kind = kind_registry().find(kind_name);
+    if (kind == nullptr) {
+      const std::vector<std::string> kinds = known_kinds();
+      c.fail("kind", "unknown kind " + ticked(kind_name) + " (kinds: " + join(kinds) + ")" +
+                         did_you_mean(kind_name, kinds));
+    }
+    std::size_t instances = 0;
+    for (const ComponentConfig& other : sc.components) instances += other.kind == kind_name;
+    if (kind->singleton && name != kind_name)
+      c.fail("kind", "a component of kind " + ticked(kind_name) + " must be named " +
+                         ticked(kind_name) + " (its topics carry that name), got " + ticked(name));
+    if (kind->singleton && instances > 0) c.fail("kind", "given twice");
+    if (kind->max_instances > 0 && instances >= kind->max_instances)
+      c.fail("kind", "more components of kind " + ticked(kind_name) + " than a run takes (at most " +
+                         std::to_string(kind->max_instances) + ")");
+    ComponentDecl decl =
+        read_component(name, *kind, c, c.child("parameters", kind->parameter_keys), top, sc,
+                       participants, readings);
+    decl.at = {path, key.line()};
+    const std::vector<std::string> period_keys = c.present(kPeriodKeys);
+    decl.period_at = period_keys.empty()
+                         ? SourceRef{path, key.line()}
+                         : SourceRef{c.path(period_keys[0]), c.get(period_keys[0]).line()};
+    sc.structure.components.push_back(std::move(decl));
+  }
+  std::vector<std::string> required;
+  for (const std::string& name : known_kinds())
+    if (kind_registry().find(name)->required) required.push_back(name);
+  for (const std::string& name : required) {
+    const ComponentKind& kind = *kind_registry().find(name);
+    const bool given = std::any_of(sc.components.begin(), sc.components.end(),
+                                   [&](const ComponentConfig& c) { return c.kind == name; });
+    if (!given)
+      all.fail((kind.singleton ? "missing the component " + ticked(name) + " (kind " +
+                                     ticked(name) + ")"
+                               : "missing a component of kind " + ticked(name)) +
+               ": every run has one of each of the kinds " + join(required));
+  }
+}
+
+/// The role form: the sections motor, vehicle and terrain as components of those kinds
+/// (each named as its section), their participants' inputs as the connections.
+void read_roles(const Section& top, Scenario& sc, std::vector<Participant>& participants,
+                std::vector<Reading>& readings) {
+  std::vector<ComponentDecl> decls;
+  for (const std::string& role : kRoleSections) {
+    const ComponentKind& kind = *kind_registry().find(role);
+    std::vector<std::string> keys = concat({kIdentityKeys, kPeriodKeys, kind.parameter_keys});
+    if (kind.replayable) keys.push_back("replay");
+    keys.push_back("exec");
+    const Section s = top.child(role, keys);
+    ComponentDecl decl = read_component(role, kind, s, s, top, sc, participants, readings);
+    decl.at = {role, top.has(role) ? top.get(role).line() : 0};
+    decls.push_back(std::move(decl));
+  }
+  // In the structure's order, the vehicle first.
+  auto order = [](const std::string& kind) {
+    return std::find(kRoleOrder.begin(), kRoleOrder.end(), kind) - kRoleOrder.begin();
   };
+  std::vector<std::size_t> index(decls.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  std::sort(index.begin(), index.end(),
+            [&](std::size_t a, std::size_t b) { return order(decls[a].kind) < order(decls[b].kind); });
+  std::vector<ComponentConfig> components;
+  std::vector<Reading> sorted;
+  const std::size_t first = readings.size() - decls.size();
+  for (std::size_t i : index) {
+    sc.structure.components.push_back(decls[i]);
+    components.push_back(sc.components[i]);
+    sorted.push_back(readings[first + i]);
+  }
+  sc.components = std::move(components);
+  readings.resize(first);
+  readings.insert(readings.end(), sorted.begin(), sorted.end());
+  for (const ComponentDecl& c : sc.structure.components) {
+    const ComponentKind& kind = *kind_registry().find(c.kind);
+    if (!kind.fixed_inputs) continue;
+    for (const FixedInput& wire : kind.fixed_inputs(sc.structure, c.name)) {
+      Connection k;
+      parse_port_ref(wire.from, k.from);
+      parse_port_ref(c.name + "." + wire.to, k.to);
+      k.from.at = k.to.at = {c.name, 0};
+      sc.structure.connections.push_back(std::move(k));
+    }
+  }
+}
+
+bool is_wire(const Connection& k, const std::string& component, const FixedInput& wire) {
+  return k.from.text() == wire.from && k.to.component == component && k.to.port == wire.to;
+}
+
+/// The inputs a kind's participant reads from fixed topics: every such connection is
+/// given, and no other reaches those inputs.
+void check_fixed_inputs(const SystemStructure& system, const std::string& file,
+                        const Value& components) {
+  struct Fixed {
+    const ComponentDecl* component;
+    std::vector<FixedInput> wires;
+  };
+  std::vector<Fixed> all;
+  for (const ComponentDecl& c : system.components) {
+    const ComponentKind* kind = kind_registry().find(c.kind);
+    if (kind != nullptr && kind->fixed_inputs)
+      all.push_back({&c, kind->fixed_inputs(system, c.name)});
+  }
+  const std::string why = " (a component of kind `";
   for (const Connection& k : system.connections) {
-    const ComponentDecl* to = system.find(k.to.component);
-    if (to == nullptr ||
-        std::find(kPaperKinds.begin(), kPaperKinds.end(), to->kind) == kPaperKinds.end() ||
-        is_open_input(system, k.to))
-      continue;
-    if (!wired(k)) {
-      std::string allowed;
-      for (const Wire& wire : wiring)
-        if (k.to.text() == wire.to) allowed = wire.from;
-      const std::string what = allowed.empty()
-                                   ? " cannot be connected (it keeps its default)"
-                                   : " is read only from " + ticked(allowed);
+    for (const Fixed& f : all) {
+      if (k.to.component != f.component->name) continue;
+      std::vector<std::string> sources;
+      bool wired = false;
+      for (const FixedInput& wire : f.wires) {
+        if (wire.to != k.to.port) continue;
+        sources.push_back(ticked(wire.from));
+        wired = wired || is_wire(k, f.component->name, wire);
+      }
+      if (sources.empty() || wired) continue;  // an input that takes any output, or the wire
       cosim::fail(file, k.to.at.key,
-                  ticked(k.to.text()) + what +
-                      " (the paper's vehicle, motor and terrain are wired as in the paper; "
-                      "inputs of the other kinds take any output)",
+                  ticked(k.to.text()) + " is read only from " + join(sources) + why +
+                      f.component->kind + "` reads it from a fixed topic)",
                   k.to.at.line);
     }
   }
-  for (const Wire& wire : wiring) {
-    const bool given = std::any_of(system.connections.begin(), system.connections.end(),
-                                   [&](const Connection& k) { return is_wire(k, wire); });
-    if (!given)
-      components.fail("missing the connection {from: " + std::string(wire.from) +
-                      ", to: " + wire.to +
-                      "} (the paper's vehicle, motor and terrain are "
-                      "wired as in the paper)");
+  for (const Fixed& f : all) {
+    for (const FixedInput& wire : f.wires) {
+      const bool given = std::any_of(
+          system.connections.begin(), system.connections.end(),
+          [&](const Connection& k) { return is_wire(k, f.component->name, wire); });
+      if (!given)
+        components.fail("missing the connection {from: " + wire.from + ", to: " +
+                        f.component->name + "." + wire.to + "}" + why + f.component->kind +
+                        "` reads it from a fixed topic)");
+    }
   }
 }
 
-/// The motor on a connected supply: with a connection from motor.supply_current_a its
-/// interface gets that output and its topic `motor_supply`. A replayed motor replays
-/// motor_state only.
-void read_motor_supply(Scenario& sc, const std::string& file) {
-  for (ComponentDecl& motor : sc.structure.components) {
-    if (motor.kind != "motor") continue;
-    const MotorConfig& config = *sc.motor_named(motor.name);
-    bool supply_read = false;
-    for (const Connection& k : sc.structure.connections) {
-      const bool reads_supply =
-          k.from.component == motor.name && k.from.port == "supply_current_a";
-      const bool feeds_open = k.to.component == motor.name && is_open_input(sc.structure, k.to);
-      supply_read = supply_read || reads_supply;
-      if (config.implementation == Implementation::replay && (reads_supply || feeds_open)) {
-        const PortRef& at = reads_supply ? k.from : k.to;
-        cosim::fail(file, at.at.key,
-                    "the motor " + ticked(motor.name) + " replays a recording of " +
-                        config.state_topic() + " only: " + ticked(at.text()) +
-                        " cannot be connected (play it as builtin, external or exec)",
-                    at.at.line);
-      }
-    }
-    if (supply_read) motor.interface = motor_interface(motor.name, config, true);
+/// Each kind sees the connections once they are read (kind.connected).
+void connect_components(Scenario& sc, const std::vector<Reading>& readings,
+                        const std::string& file) {
+  for (std::size_t i = 0; i < sc.components.size(); ++i) {
+    const Reading& r = readings[i];
+    if (!r.kind->connected) continue;
+    r.kind->connected(*r.setup, sc.structure, sc.components[i], file);
+    for (ComponentDecl& decl : sc.structure.components)
+      if (decl.name == sc.components[i].component) decl.interface = r.setup->interface;
   }
 }
 
@@ -1056,114 +967,12 @@ std::vector<Connection> read_connections(const Section& top) {
   return out;
 }
 
-/// `components:`: the paper's kinds into the role fields, the others into sc.components.
-void read_components(const Section& top, Scenario& sc, std::vector<Participant>& participants) {
-  const Value& all = top.get("components");
-  if (!all.node().IsMap() || all.node().size() == 0)
-    all.fail("expected a map of component names to {kind: KIND, ...}, got " +
-             (all.node().IsMap() ? std::string("an empty map") : kind_of(all.node())));
-  for (const auto& item : all.node()) {
-    const Value key(top.file(), item.first, all.path(), line_of(item.first));
-    const std::string name = key.identifier(31);
-    // Its name starts its topics' names, which are the recording's table names.
-    if (!is_column_name(name))
-      key.fail(
-          "a component's name must start with a letter or _ and hold only A-Z a-z 0-9 _, "
-          "got " +
-          ticked(name));
-    const std::string path = all.path() + "." + name;
-    const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
-    if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(known_kinds()) + ")");
-    const std::string kind = c.get("kind").text();
-    ComponentDecl decl;
-    decl.name = name;
-    decl.kind = kind;
-    decl.at = {path, key.line()};
-    if (std::find(kPaperKinds.begin(), kPaperKinds.end(), kind) != kPaperKinds.end()) {
-      // One vehicle and one floor, named as their kinds (their topics carry that name);
-      // any number of motors, each named freely (topic `<name>_state`).
-      if (kind != "motor" && name != kind)
-        c.fail("kind", "the paper's " + ticked(kind) + " must be the component named " +
-                           ticked(kind) + " (its topics carry that name), got " + ticked(name));
-      if (kind != "motor" && sc.structure.find(name) != nullptr) c.fail("kind", "given twice");
-      ParticipantConfig* role = nullptr;
-      if (kind == "motor") {
-        const bool first = motor_names(sc.structure).empty();
-        if (!first && sc.extra_motors.size() + 1 >= kVehicleMaxMotors)
-          c.fail("kind", "more motors than the vehicle takes (at most " +
-                             std::to_string(kVehicleMaxMotors) + ")");
-        const Section params = c.child("parameters", model_keys(kMotorKeys));
-        MotorConfig m =
-            read_motor(c, params, sc.drivetrain, sc.drive.supply_voltage_v, participants, name);
-        MotorConfig& slot = first ? sc.motor : sc.extra_motors.emplace_back();
-        slot = std::move(m);
-        decl.interface = motor_interface(name, slot);
-        decl.period_ns = slot.period_ns;
-        role = &slot;
-      } else if (kind == "vehicle") {
-        sc.vehicle = read_vehicle(c, c.child("parameters", model_keys(kVehicleKeys)), participants);
-        decl.interface = vehicle_interface(name);
-        decl.period_ns = sc.vehicle.period_ns;
-        role = &sc.vehicle;
-      } else {
-        sc.terrain = read_terrain(c, c.child("parameters", model_keys(kTerrainKeys)), participants);
-        decl.interface = terrain_interface(name);
-        decl.period_ns = sc.terrain.period_ns;
-        role = &sc.terrain;
-      }
-      role->name = name;
-      role->host = read_host(c, sc.hosts, role->implementation);
-      decl.participant = role->name;
-      decl.implementation = role->implementation;
-      decl.host = role->host;
-    } else {
-      const ComponentKind* registered = kind_registry().find(kind);
-      if (registered == nullptr) {
-        const std::vector<std::string> kinds = known_kinds();
-        c.fail("kind", "unknown kind " + ticked(kind) + " (kinds: " + join(kinds) + ")" +
-                           did_you_mean(kind, kinds));
-      }
-      ComponentConfig component;
-      component.name = name;
-      component.kind = kind;
-      Participant who = read_identity(c, component, {false, true});
-      component.period_ns = registered->default_period_ns;
-      read_period(c, component.period_ns, who);
-      if (component.period_ns == 0) c.fail("", "missing a period (period_ms, or period_ns/us/s)");
-      participants.push_back(who);
-      component.host = read_host(c, sc.hosts, component.implementation);
-      const Section params = c.child("parameters", registered->parameter_keys);
-      component.setup = std::make_shared<const ComponentSetup>(
-          registered->configure(Parameters(std::make_shared<const Parameters::Impl>(params))));
-      decl.participant = name;
-      decl.implementation = component.implementation;
-      decl.host = component.host;
-      decl.period_ns = component.period_ns;
-      decl.interface = component.setup->interface;
-      sc.components.push_back(std::move(component));
-    }
-    const std::vector<std::string> period_keys = c.present(kPeriodKeys);
-    decl.period_at = period_keys.empty()
-                         ? SourceRef{path, key.line()}
-                         : SourceRef{c.path(period_keys[0]), c.get(period_keys[0]).line()};
-    sc.structure.components.push_back(std::move(decl));
-  }
-  for (const char* kind : {"vehicle", "terrain"})
-    if (sc.structure.find(kind) == nullptr)
-      all.fail("missing the component " + ticked(kind) + " (kind " + ticked(kind) +
-               "): the run needs the paper's vehicle, a motor and the terrain");
-  if (motor_names(sc.structure).empty())
-    all.fail("missing a component of kind `motor`: the run needs the paper's vehicle, a motor "
-             "and the terrain");
-}
-
 Scenario read_scenario(const YAML::Node& root, const std::string& file) {
-  const Section top(Value(file, root, "", 0), kTopKeys);
+  const Section top(Value(file, root, "", 0), top_keys());
   Scenario sc;
   sc.name = read_name(top);
   sc.description = top.text("description", sc.description);
   if (top.has("vehicles")) sc.vehicle_ids = read_vehicle_ids(top, sc.vehicle_overrides);
-  sc.drivetrain = read_drivetrain(top.child("drivetrain", kDrivetrainKeys));
   sc.drive = read_drive(top.child("drive", kDriveKeys));
   const Section network = top.child("network", kNetworkKeys);
   sc.network = read_network(network);
@@ -1179,37 +988,26 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   sc.orchestrator_host =
       read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;
+  std::vector<Reading> readings;
   const bool components_form = top.has("components");
   if (components_form) {
-    forbid(top, {"motor", "vehicle", "terrain"},
-           "give the system either as `components:` and `connections:` or as the sections "
-           "motor, vehicle and terrain, not both");
-    read_components(top, sc, participants);
+    forbid(top, kRoleSections,
+           "give the system either as `components:` and `connections:` or as the sections " +
+               join(kRoleSections) + ", not both");
+    read_components(top, sc, participants, readings);
   } else {
     forbid(top, {"connections"}, "only used with `components:`");
-    const Section motor = top.child("motor", kMotorKeys);
-    sc.motor = read_motor(motor, motor, sc.drivetrain, sc.drive.supply_voltage_v, participants);
-    sc.motor.host = read_host(motor, sc.hosts, sc.motor.implementation);
-    const Section vehicle = top.child("vehicle", kVehicleKeys);
-    sc.vehicle = read_vehicle(vehicle, vehicle, participants);
-    sc.vehicle.host = read_host(vehicle, sc.hosts, sc.vehicle.implementation);
-    const Section terrain = top.child("terrain", kTerrainKeys);
-    sc.terrain = read_terrain(terrain, terrain, participants);
-    sc.terrain.host = read_host(terrain, sc.hosts, sc.terrain.implementation);
+    read_roles(top, sc, participants, readings);
   }
   const Section logger = top.child("logger", kLoggerKeys);
   sc.logger = read_logger(logger, participants);
   sc.logger.host = read_host(logger, sc.hosts, sc.logger.implementation);
   check_vehicle_drives(sc, top);
   check_names(file, participants);
-  if (components_form) {
-    sc.structure.connections = read_connections(top);
-    read_motor_supply(sc, file);
-  } else {
-    sc.structure = role_structure(sc, top, participants);
-  }
+  if (components_form) sc.structure.connections = read_connections(top);
+  connect_components(sc, readings, file);
   check_structure(sc.structure, file);
-  if (components_form) check_paper_wiring(sc.structure, file, top.get("components"));
+  if (components_form) check_fixed_inputs(sc.structure, file, top.get("components"));
   // Every stepped participant is a component: check_structure checked their periods
   // against the base tick.
   SimTimeNs largest_period_ns = 0;
@@ -1336,6 +1134,39 @@ Range range_of(const NumberRange& r) { return Range{r.lo, !r.lo_open, r.hi, !r.h
 Parameters::Parameters(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
 bool Parameters::has(const std::string& key) const { return impl_->section.has(key); }
+
+std::vector<std::string> Parameters::present(const std::vector<std::string>& keys) const {
+  return impl_->section.present(keys);
+}
+
+void Parameters::forbid(const std::vector<std::string>& keys, const std::string& why) const {
+  cosim::forbid(impl_->section, keys, why);
+}
+
+void Parameters::require_all(const std::vector<std::string>& group) const {
+  cosim::require_all(impl_->section, group);
+}
+
+bool Parameters::flag(const std::string& key, bool fallback) const {
+  return impl_->section.flag(key, fallback);
+}
+
+SimTimeNs Parameters::seconds(const std::string& key, SimTimeNs fallback, NumberRange range) const {
+  return impl_->section.seconds(key, fallback, range_of(range));
+}
+
+Parameters Parameters::child(const std::string& key, const std::vector<std::string>& keys) const {
+  return Parameters(std::make_shared<const Impl>(impl_->section.child(key, keys)));
+}
+
+std::vector<Parameters> Parameters::maps(const std::string& key,
+                                         const std::vector<std::string>& keys) const {
+  if (!has(key)) fail(key, "missing (required)");
+  std::vector<Parameters> out;
+  for (const Value& item : impl_->section.items(key))
+    out.emplace_back(std::make_shared<const Impl>(Section(item, keys)));
+  return out;
+}
 
 double Parameters::number(const std::string& key, double fallback, NumberRange range) const {
   return impl_->section.number(key, fallback, range_of(range));

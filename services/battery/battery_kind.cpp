@@ -51,7 +51,7 @@ ComponentKind battery_kind() {
   kind.parameter_keys = {
       "ocv_soc",           "ocv_voltage_v",    "capacity_ah", "series_resistance_ohm",
       "rc_resistance_ohm", "rc_capacitance_f", "initial_soc"};
-  kind.configure = [](const Parameters& p) {
+  kind.configure = [](const Parameters& p, const KindContext&) {
     BatteryConfig c;
     c.ocv_soc = p.numbers("ocv_soc", {});
     c.ocv_voltage_v = p.numbers("ocv_voltage_v", {});

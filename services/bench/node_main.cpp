@@ -70,7 +70,6 @@ Scenario federation_scenario(const NodeArgs& args) {
   s.name = "bench-federation";
   s.file = "(cosim-bench-node)";
   s.logger.enabled = false;
-  s.motor.period_ns = s.vehicle.period_ns = s.terrain.period_ns = args.period_ns;
   s.end.max_time_ns = (args.steps - 1) * args.period_ns;
   s.end.stop_when_at_rest = false;
   s.join_timeout_ns = 60 * kNanosPerSecond;

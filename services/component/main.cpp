@@ -7,10 +7,12 @@ namespace cosim {
 namespace {
 
 const ComponentConfig& component_of(const Scenario& s, const ServiceArgs& args) {
+  // Those played by a model; the paper's kinds have programs of their own.
   for (const ComponentConfig& c : s.components)
-    if (c.name == args.component) return c;
+    if (c.setup->make_model && c.name == args.component) return c;
   std::string names;
-  for (const ComponentConfig& c : s.components) names += (names.empty() ? "" : ", ") + c.name;
+  for (const ComponentConfig& c : s.components)
+    if (c.setup->make_model) names += (names.empty() ? "" : ", ") + c.name;
   throw ScenarioError(s.file, "components",
                       "no component `" + args.component + "` of a registered kind (components: " +
                           (names.empty() ? "none" : names) + ")");

@@ -13,8 +13,10 @@
 #include "cosim/lockstep.hpp"
 #include "cosim/recorder.hpp"
 #include "cosim/step_times.hpp"
+#include "motor/motor_kind.hpp"
 #include "motor/motor_participant.hpp"
 #include "terrain/terrain_participant.hpp"
+#include "vehicle/vehicle_kind.hpp"
 #include "vehicle/vehicle_participant.hpp"
 
 namespace cosim {
@@ -100,11 +102,11 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   LocalTopic<VehicleKinematics>& kinematics = bus.kinematics[TopicTraits<VehicleKinematics>::topic];
   LocalTopic<VehicleState>& vehicle_state = bus.vehicle_states[TopicTraits<VehicleState>::topic];
   LocalTopic<TerrainState>& terrain_state = bus.terrain_states[TopicTraits<TerrainState>::topic];
-  for (const MotorConfig* m : scenario.motors()) bus.motor_states[m->state_topic()];
+  for (const MotorConfig* m : motors(scenario)) bus.motor_states[m->state_topic()];
 
   VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
   std::vector<std::unique_ptr<SteppedParticipant>> motors;
-  for (const MotorConfig* m : scenario.motors()) {
+  for (const MotorConfig* m : cosim::motors(scenario)) {
     InputPort<VehicleKinematics>* motor_kinematics = nullptr;
     const std::string supply_topic = motor_supply_topic(scenario, *m);
     motors.push_back(make_motor_participant(scenario, *m, bus.motor_states[m->state_topic()],
@@ -120,13 +122,14 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   terrain_state.subscribe(vehicle.terrain);
 
   // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
-  StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, scenario.vehicle.period_ns));
+  StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, vehicle_of(scenario).period_ns));
   std::vector<SteppedParticipant*> participants{&timed.participant()};
   for (auto& m : motors) participants.push_back(m.get());
   participants.push_back(terrain.get());
   // The components of registered kinds.
   std::vector<std::unique_ptr<ComponentParticipant>> components;
   for (const ComponentConfig& c : scenario.components) {
+    if (!c.setup->make_model) continue;  // a kind with a participant of its own (above)
     std::vector<Sink<SignalSample>*> sinks;
     for (const TopicSpec& topic : scenario.structure.topics_of(*scenario.structure.find(c.name)))
       sinks.push_back(&bus.signals[topic.name]);

@@ -330,7 +330,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                        {"role", role},
                        {"scenario", scenario.file},
                        {"period_ns", std::to_string(period_ns)},
-                       {"vehicle_period_ns", std::to_string(scenario.vehicle.period_ns)},
+                       {"vehicle_period_ns", std::to_string(scenario.period_of("vehicle"))},
                        {"max_time_ns", std::to_string(scenario.end.max_time_ns)},
                        {"vehicles", vehicles},
                        {"security_dir", scenario.security.dir},
@@ -356,35 +356,28 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   };
   // Every exec: program that runs on this machine exists and may be run, before anything
   // starts (else the child's exit 127 would be all the user gets).
-  for (const ComponentDecl& c : scenario.structure.components) {
+  for (const ComponentConfig& c : scenario.components) {
     if (c.implementation != Implementation::exec || !c.host.empty()) continue;
-    const ParticipantConfig* config = scenario.motor_named(c.name);
-    std::string params = "{}";
-    if (c.kind == "vehicle") config = &scenario.vehicle;
-    if (c.kind == "terrain") config = &scenario.terrain;
-    for (const ComponentConfig& k : scenario.components) {
-      if (k.name != c.name) continue;
-      config = &k;
-      params = k.setup->parameters_json;
-    }
-    if (config == nullptr) continue;
-    const std::string program = exec_command(c.kind, *config, c.period_ns, params).front();
+    const std::string program =
+        exec_command(c.kind, c, c.period_ns, c.setup->parameters_json).front();
     const std::string problem = not_runnable(program);
     if (!problem.empty())
-      throw ScenarioError(scenario.file, c.at.key + ".exec",
+      throw ScenarioError(scenario.file, scenario.structure.find(c.component)->at.key + ".exec",
                           "cannot run `" + program + "`: " + problem);
   }
   try {
     start("orchestrator", "orchestrator", scenario.orchestrator_host);
     if (scenario.logger.enabled)
       start("logger", scenario.logger.name, scenario.logger.host, {"--db", db_path});
-    for (const MotorConfig* m : scenario.motors())
-      start_role("motor", *m, m->period_ns, "{}", {"--component", m->component});
-    start_role("terrain", scenario.terrain, scenario.terrain.period_ns);
-    start_role("vehicle", scenario.vehicle, scenario.vehicle.period_ns);
     for (const ComponentConfig& c : scenario.components) {
-      if (c.implementation != Implementation::builtin) {
-        start_role(c.kind, c, c.period_ns, c.setup->parameters_json);
+      // A kind with a program of its own (the paper's), or someone else's program.
+      const ComponentKind* kind = kind_registry().find(c.kind);
+      if (c.implementation != Implementation::builtin || !kind->service.empty()) {
+        const std::string role = kind->service.empty() ? c.kind : kind->service;
+        // A kind of one instance has one program; the others are told which to play.
+        std::vector<std::string> which;
+        if (!kind->service.empty() && !kind->singleton) which = {"--component", c.component};
+        start_role(role, c, c.period_ns, c.setup->parameters_json, which);
         continue;
       }
       const fs::path binary = service_binary("component");
@@ -401,7 +394,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   }
 
   // On a terminal, follow the vehicle's progress reports for the progress line.
-  ProgressDisplay progress(scenario.name, scenario.end.max_time_ns, scenario.vehicle.period_ns);
+  ProgressDisplay progress(scenario.name, scenario.end.max_time_ns,
+                           scenario.period_of("vehicle"));
   std::unique_ptr<DdsParticipant> watcher;
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
@@ -469,7 +463,8 @@ int run_scenarios(const RunOptions& options) {
     spdlog::info("running {} ({}) into {}", scenario.name, options.mode, out.string());
     const auto wall_start = Clock::now();
     if (options.mode == "in-process") {
-      ProgressDisplay progress(scenario.name, scenario.end.max_time_ns, scenario.vehicle.period_ns);
+      ProgressDisplay progress(scenario.name, scenario.end.max_time_ns,
+                           scenario.period_of("vehicle"));
       run_in_process(scenario, db_path, options.realtime_factor,
                      [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "cosim/recording.hpp"
+#include "terrain/terrain_kind.hpp"
 #include "cosim/scenario.hpp"
 
 namespace cosim {
@@ -109,11 +110,12 @@ std::string text(const CellValue& value) {
 
 FloorInfo floor_info(const Scenario& scenario) {
   FloorInfo floor;
-  if (scenario.terrain.segments.size() != 1) {
-    floor.description = std::to_string(scenario.terrain.segments.size()) + "-segment floor";
+  const std::vector<FloorSegment>& segments = terrain_of(scenario).segments;
+  if (segments.size() != 1) {
+    floor.description = std::to_string(segments.size()) + "-segment floor";
     return floor;
   }
-  const double slope_deg = scenario.terrain.segments.front().slope_rad * 180.0 / kPi;
+  const double slope_deg = segments.front().slope_rad * 180.0 / kPi;
   std::ostringstream out;
   out.imbue(std::locale::classic());
   out.precision(2);

@@ -1,5 +1,6 @@
 // cosim-motor: the PMDC motor as a lockstep DDS participant.
 #include "cosim/service_main.hpp"
+#include "motor/motor_kind.hpp"
 #include "motor/motor_participant.hpp"
 
 namespace cosim {
@@ -7,10 +8,11 @@ namespace {
 
 /// `--component NAME`'s motor, by default the first.
 const MotorConfig& motor_of(const Scenario& s, const ServiceArgs& args) {
-  if (args.component.empty()) return s.motor;
-  if (const MotorConfig* m = s.motor_named(args.component)) return *m;
+  const std::vector<const MotorConfig*> all = motors(s);
+  if (args.component.empty()) return *all.front();
+  if (const MotorConfig* m = motor_named(s, args.component)) return *m;
   std::string names;
-  for (const MotorConfig* m : s.motors()) names += (names.empty() ? "" : ", ") + m->component;
+  for (const MotorConfig* m : all) names += (names.empty() ? "" : ", ") + m->component;
   throw ScenarioError(s.file, "components",
                       "no motor `" + args.component + "` (motors: " + names + ")");
 }

@@ -8,7 +8,7 @@ namespace cosim {
 
 MotorParticipant::MotorParticipant(const Scenario& scenario, const MotorConfig& config,
                                    Sink<MotorState>& out, Sink<SignalSample>* supply)
-    : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
+    : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.period_of("vehicle"),
                  scenario.vehicle_ids, config.period_ns),
       config_(config),
       vehicle_ids_(scenario.vehicle_ids),
@@ -122,7 +122,7 @@ std::unique_ptr<SteppedParticipant> make_motor_participant(
     InputPort<VehicleKinematics>*& kinematics, Sink<SignalSample>* supply, InputHub* hub) {
   if (config.implementation == Implementation::replay) {
     auto replay = std::make_unique<ReplayParticipant<MotorState, VehicleKinematics>>(
-        "motor", config.name, config.replay_path, config.period_ns, scenario.vehicle.period_ns,
+        "motor", config.name, config.replay_path, config.period_ns, scenario.period_of("vehicle"),
         scenario.vehicle_ids, out, config.state_topic());
     kinematics = &replay->gate;
     return replay;

@@ -20,7 +20,7 @@ namespace cosim {
 
 class MotorParticipant final : public SteppedParticipant {
  public:
-  /// The motor `config` (one of scenario.motors()); `supply`: the sink of
+  /// The motor `config` (one of motors(scenario), motor/motor_kind.hpp); `supply`: the sink of
   /// `<motor>_supply`, when the structure has that topic.
   MotorParticipant(const Scenario& scenario, const MotorConfig& config, Sink<MotorState>& out,
                    Sink<SignalSample>* supply = nullptr);

@@ -47,7 +47,7 @@ ComponentKind position_sensor_kind() {
       "speed estimate";
   kind.parameter_keys = {"noise_std_m", "resolution_m", "speed_filter_time_constant_s",
                          "initial_speed_mps", "seed"};
-  kind.configure = [](const Parameters& p) {
+  kind.configure = [](const Parameters& p, const KindContext&) {
     PositionSensorConfig c;
     c.noise_std_m = p.number("noise_std_m", c.noise_std_m);
     c.resolution_m = p.number("resolution_m", c.resolution_m);

@@ -45,7 +45,7 @@ ComponentKind speed_controller_kind() {
   kind.parameter_keys = {"proportional_gain", "integral_gain",         "duty_min",
                          "duty_max",          "feedforward_duty",      "profile_time_s",
                          "profile_speed_mps", "profile_interpolation", "initial_integral"};
-  kind.configure = [](const Parameters& p) {
+  kind.configure = [](const Parameters& p, const KindContext&) {
     SpeedControllerConfig c;
     c.proportional_gain = p.number("proportional_gain", c.proportional_gain);
     c.integral_gain = p.number("integral_gain", c.integral_gain);

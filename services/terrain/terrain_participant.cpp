@@ -1,14 +1,15 @@
 #include "terrain/terrain_participant.hpp"
 
 #include "cosim/replay.hpp"
+#include "terrain/terrain_kind.hpp"
 
 namespace cosim {
 
 TerrainParticipant::TerrainParticipant(const Scenario& scenario, Sink<TerrainState>& out)
-    : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.vehicle.period_ns,
-                 scenario.vehicle_ids, scenario.terrain.period_ns),
-      config_(scenario.terrain),
-      floor_(scenario.terrain),
+    : kinematics(TopicTraits<VehicleKinematics>::topic, scenario.period_of("vehicle"),
+                 scenario.vehicle_ids, terrain_of(scenario).period_ns),
+      config_(terrain_of(scenario)),
+      floor_(terrain_of(scenario)),
       vehicle_ids_(scenario.vehicle_ids),
       out_(out) {}
 
@@ -33,8 +34,9 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
 
 std::unique_ptr<SteppedParticipant> make_terrain_participant(
     const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
-  return make_kinematics_driven<TerrainParticipant>(scenario, scenario.terrain, "terrain",
-                                                    scenario.terrain.period_ns, out, kinematics);
+  return make_kinematics_driven<TerrainParticipant>(scenario, terrain_of(scenario), "terrain",
+                                                    terrain_of(scenario).period_ns, out,
+                                                    kinematics);
 }
 
 }  // namespace cosim

@@ -1,10 +1,11 @@
 #pragma once
-// Configuration of the vehicle service (scenario key `vehicle:`).
+// Configuration of the vehicle service (scenario key `vehicle:`, or a component of kind `vehicle`).
 #include <string>
 #include <vector>
 
 #include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
+#include "motor/motor_config.hpp"
 
 namespace cosim {
 
@@ -22,6 +23,7 @@ struct VehicleConfig : ParticipantConfig {
   Integrator integrator = Integrator::euler;
   double initial_position_m = 0.0;
   double initial_velocity_mps = 0.0;
+  DrivetrainConfig drivetrain;  ///< `drivetrain:`, between the motors' shafts and the wheel
 };
 
 }  // namespace cosim

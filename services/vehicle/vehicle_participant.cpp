@@ -2,7 +2,10 @@
 
 #include <algorithm>
 
+#include "motor/motor_kind.hpp"
 #include "motor/motor_model.hpp"
+#include "terrain/terrain_kind.hpp"
+#include "vehicle/vehicle_kind.hpp"
 #include "vehicle/vehicle_ports.hpp"
 
 namespace cosim {
@@ -13,19 +16,19 @@ static_assert(kVehicleMaxMotors == VehicleInputs::kMaxMotorDrives,
 VehicleParticipant::VehicleParticipant(const Scenario& scenario,
                                        Sink<VehicleKinematics>& kinematics_out,
                                        Sink<VehicleState>& state_out)
-    : terrain(TopicTraits<TerrainState>::topic, scenario.terrain.period_ns, scenario.vehicle_ids,
-              scenario.vehicle.period_ns),
-      config_(scenario.vehicle),
-      drivetrain_(scenario.drivetrain),
+    : terrain(TopicTraits<TerrainState>::topic, terrain_of(scenario).period_ns, scenario.vehicle_ids,
+              vehicle_of(scenario).period_ns),
+      config_(vehicle_of(scenario)),
+      drivetrain_(vehicle_of(scenario).drivetrain),
       end_(scenario.end),
       vehicle_ids_(scenario.vehicle_ids),
       kinematics_out_(kinematics_out),
       state_out_(state_out) {
-  for (const MotorConfig* m : scenario.motors())
+  for (const MotorConfig* m : cosim::motors(scenario))
     motors.push_back(std::make_unique<InputPort<MotorState>>(
-        m->state_topic(), m->period_ns, scenario.vehicle_ids, scenario.vehicle.period_ns));
+        m->state_topic(), m->period_ns, scenario.vehicle_ids, vehicle_of(scenario).period_ns));
   for (std::size_t i = 0; i < vehicle_ids_.size(); ++i) {
-    vehicles_.emplace_back(scenario.vehicle_config(i), drivetrain_);
+    vehicles_.emplace_back(vehicle_config(scenario, i), drivetrain_);
     latest_cutoff_ns_ = std::max(latest_cutoff_ns_, scenario.drive_of(i).cutoff_ns);
   }
 }

@@ -29,6 +29,7 @@ get_filename_component(COSIM_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # Every object gets coverage instrumentation and ASan/UBSan. UBSan stays recoverable at
@@ -63,7 +64,7 @@ add_library(cosim_fuzz_scenario STATIC
   ${COSIM_KIND_MODEL_SOURCES})
 target_include_directories(cosim_fuzz_scenario PUBLIC ${COSIM_ROOT}/common/include
                                                       ${COSIM_ROOT}/services)
-target_link_libraries(cosim_fuzz_scenario PUBLIC yaml-cpp)
+target_link_libraries(cosim_fuzz_scenario PUBLIC yaml-cpp Eigen3::Eigen)
 target_compile_options(cosim_fuzz_scenario PRIVATE ${COSIM_FUZZ_WARNINGS})
 
 add_library(cosim_fuzz_lockstep STATIC ${COSIM_ROOT}/common/src/lockstep.cpp)

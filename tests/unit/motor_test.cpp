@@ -33,7 +33,7 @@ MotorConfig motor_from_text(const std::string& model, double efficiency = 1.0) {
           "  max_tractive_force_n: 2.8\n"
           "  wheel_torque_slope_nm_per_mps: 0.0284\n",
       "motor-test.yaml");
-  return sc.motor;
+  return first_motor(sc);
 }
 
 TEST(QuasiStaticMotor, TorqueFallsLinearlyWithShaftSpeed) {

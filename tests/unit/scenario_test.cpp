@@ -1,6 +1,9 @@
 // Scenario loader: the paper's configs, unit conversions, model derivations, and every
 // bad-input fixture in tests/fixtures/bad_scenarios/ (each names its expected key).
 #include "cosim/scenario.hpp"
+#include "motor/motor_kind.hpp"
+#include "terrain/terrain_kind.hpp"
+#include "vehicle/vehicle_kind.hpp"
 
 #include <gtest/gtest.h>
 
@@ -74,23 +77,23 @@ TEST_P(PaperConfig, LoadsTable1) {
   EXPECT_EQ(sc.name, GetParam().name);
   EXPECT_EQ(sc.vehicle_ids, std::vector<std::string>{"ev1"});
 
-  expect_relative(sc.motor.stall_torque_nm, 2.8 * 0.024 / 9.21);
-  expect_relative(sc.motor.torque_slope_nm_per_radps, 0.0284 * 0.024 / (9.21 * 9.21));
-  EXPECT_EQ(sc.motor.model, MotorModelKind::quasi_static);
-  EXPECT_EQ(sc.motor.rated_voltage_v, 6.0);
+  expect_relative(first_motor(sc).stall_torque_nm, 2.8 * 0.024 / 9.21);
+  expect_relative(first_motor(sc).torque_slope_nm_per_radps, 0.0284 * 0.024 / (9.21 * 9.21));
+  EXPECT_EQ(first_motor(sc).model, MotorModelKind::quasi_static);
+  EXPECT_EQ(first_motor(sc).rated_voltage_v, 6.0);
 
-  ASSERT_EQ(sc.terrain.segments.size(), 1u);
-  expect_relative(sc.terrain.segments[0].slope_rad, GetParam().slope_deg * kPi / 180.0);
-  EXPECT_EQ(sc.terrain.segments[0].start_m, 0.0);
-  EXPECT_EQ(sc.terrain.segments[0].rolling_coefficient, 0.136);
+  ASSERT_EQ(terrain_of(sc).segments.size(), 1u);
+  expect_relative(terrain_of(sc).segments[0].slope_rad, GetParam().slope_deg * kPi / 180.0);
+  EXPECT_EQ(terrain_of(sc).segments[0].start_m, 0.0);
+  EXPECT_EQ(terrain_of(sc).segments[0].rolling_coefficient, 0.136);
 
-  EXPECT_EQ(sc.motor.period_ns, 200'000'000);
-  EXPECT_EQ(sc.vehicle.period_ns, 200'000'000);
-  EXPECT_EQ(sc.terrain.period_ns, 200'000'000);
-  EXPECT_EQ(sc.vehicle.mass_kg, 1.2);
-  EXPECT_EQ(sc.vehicle.gravity_mps2, 9.81);
-  EXPECT_EQ(sc.vehicle.frontal_area_m2, 0.0);
-  EXPECT_EQ(sc.vehicle.integrator, Integrator::euler);
+  EXPECT_EQ(first_motor(sc).period_ns, 200'000'000);
+  EXPECT_EQ(vehicle_of(sc).period_ns, 200'000'000);
+  EXPECT_EQ(terrain_of(sc).period_ns, 200'000'000);
+  EXPECT_EQ(vehicle_of(sc).mass_kg, 1.2);
+  EXPECT_EQ(vehicle_of(sc).gravity_mps2, 9.81);
+  EXPECT_EQ(vehicle_of(sc).frontal_area_m2, 0.0);
+  EXPECT_EQ(vehicle_of(sc).integrator, Integrator::euler);
   EXPECT_EQ(sc.drive.power_on_ns, 0);
   EXPECT_EQ(sc.drive.cutoff_ns, 10 * kNanosPerSecond);
   EXPECT_EQ(sc.drive.supply_voltage_v, 6.0);
@@ -113,16 +116,16 @@ TEST(Scenario, DefaultsApplyToAbsentKeys) {
   EXPECT_EQ(sc.file, "mem.yaml");
   EXPECT_EQ(sc.text, minimal());
   EXPECT_EQ(sc.vehicle_ids, std::vector<std::string>{"ev1"});
-  EXPECT_EQ(sc.motor.name, "motor");
-  EXPECT_EQ(sc.vehicle.name, "vehicle");
-  EXPECT_EQ(sc.terrain.name, "terrain");
+  EXPECT_EQ(first_motor(sc).name, "motor");
+  EXPECT_EQ(vehicle_of(sc).name, "vehicle");
+  EXPECT_EQ(terrain_of(sc).name, "terrain");
   EXPECT_EQ(sc.logger.name, "logger");
   EXPECT_TRUE(sc.logger.enabled);
   EXPECT_EQ(sc.logger.commit_interval_ns, kNanosPerSecond);
-  EXPECT_EQ(sc.terrain.segments.size(), 1u);
+  EXPECT_EQ(terrain_of(sc).segments.size(), 1u);
   EXPECT_EQ(sc.step_timeout_ns, 10 * kNanosPerSecond);
   EXPECT_EQ(sc.join_timeout_ns, 10 * kNanosPerSecond);
-  EXPECT_EQ(sc.motor.armature_inductance_h, 0.0);  // quasi-static: no electrical part
+  EXPECT_EQ(first_motor(sc).armature_inductance_h, 0.0);  // quasi-static: no electrical part
   EXPECT_FALSE(sc.security.enabled());
 }
 
@@ -139,16 +142,16 @@ TEST(Scenario, SecurityFolderIsTakenRelativeToTheScenarioFile) {
 TEST(Scenario, WheelFormUsesEfficiency) {
   const Scenario sc = parse_scenario(
       minimal("drivetrain: {gear_ratio: 5, efficiency: 0.8, wheel_radius_m: 0.03}\n"), "m.yaml");
-  expect_relative(sc.motor.stall_torque_nm, 2.8 * 0.03 / (0.8 * 5.0));
-  expect_relative(sc.motor.torque_slope_nm_per_radps, 0.0284 * 0.03 / (0.8 * 5.0 * 5.0));
+  expect_relative(first_motor(sc).stall_torque_nm, 2.8 * 0.03 / (0.8 * 5.0));
+  expect_relative(first_motor(sc).torque_slope_nm_per_radps, 0.0284 * 0.03 / (0.8 * 5.0 * 5.0));
 }
 
 TEST(Scenario, ShaftFormIsTakenAsIs) {
   const Scenario sc = parse_scenario(
       "scenario: s\nmotor: {stall_torque_nm: 0.007, torque_slope_nm_per_radps: 0.0001}\n",
       "m.yaml");
-  EXPECT_EQ(sc.motor.stall_torque_nm, 0.007);
-  EXPECT_EQ(sc.motor.torque_slope_nm_per_radps, 0.0001);
+  EXPECT_EQ(first_motor(sc).stall_torque_nm, 0.007);
+  EXPECT_EQ(first_motor(sc).torque_slope_nm_per_radps, 0.0001);
 }
 
 /// All three participant periods given with the same key and value.
@@ -158,21 +161,21 @@ Scenario with_periods(const std::string& key, const std::string& value) {
 }
 
 TEST(Scenario, PeriodUnitsConvertToNanoseconds) {
-  EXPECT_EQ(with_periods("period_ms", "200").motor.period_ns, 200'000'000);
-  EXPECT_EQ(with_periods("period_ms", "0.5").motor.period_ns, 500'000);
-  EXPECT_EQ(with_periods("period_us", "250").vehicle.period_ns, 250'000);
-  EXPECT_EQ(with_periods("period_ns", "1000").terrain.period_ns, 1000);
-  EXPECT_EQ(with_periods("period_s", "0.2").motor.period_ns, 200'000'000);
-  EXPECT_EQ(with_periods("period_s", "1e-3").motor.period_ns, 1'000'000);
+  EXPECT_EQ(first_motor(with_periods("period_ms", "200")).period_ns, 200'000'000);
+  EXPECT_EQ(first_motor(with_periods("period_ms", "0.5")).period_ns, 500'000);
+  EXPECT_EQ(vehicle_of(with_periods("period_us", "250")).period_ns, 250'000);
+  EXPECT_EQ(terrain_of(with_periods("period_ns", "1000")).period_ns, 1000);
+  EXPECT_EQ(first_motor(with_periods("period_s", "0.2")).period_ns, 200'000'000);
+  EXPECT_EQ(first_motor(with_periods("period_s", "1e-3")).period_ns, 1'000'000);
 }
 
 TEST(Scenario, PeriodsThatAreMultiplesOfTheBaseTickAreAccepted) {
   const Scenario sc = parse_scenario(
       minimal("vehicle: {period_ms: 50}\nterrain: {period_s: 0.2}\n", "  period_us: 100000\n"),
       "p.yaml");
-  EXPECT_EQ(sc.motor.period_ns, 100'000'000);
-  EXPECT_EQ(sc.vehicle.period_ns, 50'000'000);
-  EXPECT_EQ(sc.terrain.period_ns, 200'000'000);
+  EXPECT_EQ(first_motor(sc).period_ns, 100'000'000);
+  EXPECT_EQ(vehicle_of(sc).period_ns, 50'000'000);
+  EXPECT_EQ(terrain_of(sc).period_ns, 200'000'000);
 }
 
 TEST(Scenario, DurationsInSecondsConvertToNanoseconds) {
@@ -184,7 +187,7 @@ TEST(Scenario, DurationsInSecondsConvertToNanoseconds) {
                      "d.yaml");
   EXPECT_EQ(sc.drive.power_on_ns, 500'000'000);
   EXPECT_EQ(sc.drive.cutoff_ns, 2'250'000'000);
-  EXPECT_EQ(sc.motor.rated_voltage_v, 4.5);
+  EXPECT_EQ(first_motor(sc).rated_voltage_v, 4.5);
   EXPECT_EQ(sc.drive.voltage_at(400'000'000), 0.0);
   EXPECT_EQ(sc.drive.voltage_at(500'000'000), 4.5);
   EXPECT_EQ(sc.drive.voltage_at(2'250'000'000), 0.0);
@@ -207,17 +210,17 @@ TEST(Scenario, SegmentsVehiclesAndVehicleKeys) {
               "    - {start_m: 3, slope_deg: -10}\n"),
       "s.yaml");
   EXPECT_EQ(sc.vehicle_ids, (std::vector<std::string>{"ev1", "ev-2", "EV_3"}));
-  EXPECT_EQ(sc.vehicle.integrator, Integrator::rk4);
-  EXPECT_EQ(sc.vehicle.mass_kg, 2.0);
-  EXPECT_EQ(sc.vehicle.initial_position_m, -1.5);
-  EXPECT_EQ(sc.vehicle.initial_velocity_mps, 0.25);
-  ASSERT_EQ(sc.terrain.segments.size(), 3u);
-  EXPECT_EQ(sc.terrain.segments[0].slope_rad, 0.0);
-  EXPECT_EQ(sc.terrain.segments[0].rolling_coefficient, 0.136);
-  EXPECT_EQ(sc.terrain.segments[1].start_m, 1.5);
-  EXPECT_EQ(sc.terrain.segments[1].slope_rad, 0.1);
-  EXPECT_EQ(sc.terrain.segments[1].rolling_coefficient, 0.05);
-  expect_relative(sc.terrain.segments[2].slope_rad, -10.0 * kPi / 180.0);
+  EXPECT_EQ(vehicle_of(sc).integrator, Integrator::rk4);
+  EXPECT_EQ(vehicle_of(sc).mass_kg, 2.0);
+  EXPECT_EQ(vehicle_of(sc).initial_position_m, -1.5);
+  EXPECT_EQ(vehicle_of(sc).initial_velocity_mps, 0.25);
+  ASSERT_EQ(terrain_of(sc).segments.size(), 3u);
+  EXPECT_EQ(terrain_of(sc).segments[0].slope_rad, 0.0);
+  EXPECT_EQ(terrain_of(sc).segments[0].rolling_coefficient, 0.136);
+  EXPECT_EQ(terrain_of(sc).segments[1].start_m, 1.5);
+  EXPECT_EQ(terrain_of(sc).segments[1].slope_rad, 0.1);
+  EXPECT_EQ(terrain_of(sc).segments[1].rolling_coefficient, 0.05);
+  expect_relative(terrain_of(sc).segments[2].slope_rad, -10.0 * kPi / 180.0);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -226,7 +229,7 @@ TEST(Scenario, SegmentsVehiclesAndVehicleKeys) {
 TEST(Scenario, DynamicDerivedFromTheLineHasTheSameSteadyState) {
   const Scenario sc =
       parse_scenario(minimal("drive: {supply_voltage_v: 6}\n", "  model: dynamic\n"), "d.yaml");
-  const MotorConfig& m = sc.motor;
+  const MotorConfig& m = first_motor(sc);
   ASSERT_EQ(m.model, MotorModelKind::dynamic);
   const double v = 6.0;
   expect_relative(m.stall_torque_nm, 2.8 * 0.024 / 9.21);
@@ -245,7 +248,7 @@ TEST(Scenario, DynamicFromElectricalParametersDerivesTheLine) {
       "motor: {model: dynamic, armature_resistance_ohm: 2, torque_constant_nm_per_a: 0.02,\n"
       "        back_emf_constant_v_per_radps: 0.03, armature_inductance_h: 0.001}\n",
       "e.yaml");
-  const MotorConfig& m = sc.motor;
+  const MotorConfig& m = first_motor(sc);
   expect_relative(m.stall_torque_nm, 0.02 * 12.0 / 2.0);
   expect_relative(m.torque_slope_nm_per_radps, 0.02 * 0.03 / 2.0);
   EXPECT_EQ(m.armature_inductance_h, 0.001);
@@ -260,7 +263,7 @@ TEST(Scenario, NetworkAndHostsDefaultToOneMachineAndFastDdsDefaults) {
   EXPECT_TRUE(sc.network.is_default());
   EXPECT_TRUE(sc.hosts.empty());
   EXPECT_EQ(sc.orchestrator_host, "");
-  EXPECT_EQ(sc.motor.host, "");
+  EXPECT_EQ(first_motor(sc).host, "");
   EXPECT_EQ(sc.logger.host, "");
 }
 
@@ -304,9 +307,9 @@ TEST(Scenario, RolesRunOnTheNamedHosts) {
   EXPECT_EQ(sc.hosts.at("here").launch, "");
   EXPECT_EQ(sc.orchestrator_host, "h1");
   EXPECT_EQ(sc.logger.host, "here");
-  EXPECT_EQ(sc.motor.host, "h1");
-  EXPECT_EQ(sc.vehicle.host, "h2");
-  EXPECT_EQ(sc.terrain.host, "h2");
+  EXPECT_EQ(first_motor(sc).host, "h1");
+  EXPECT_EQ(vehicle_of(sc).host, "h2");
+  EXPECT_EQ(terrain_of(sc).host, "h2");
 }
 
 TEST(ScenarioErrors, MessageIsFileKeyProblemOnOneLine) {

@@ -14,6 +14,9 @@
 #include "cosim/lockstep.hpp"
 #include "cosim/recorder.hpp"
 #include "cosim/scenario.hpp"
+#include "motor/motor_kind.hpp"
+#include "terrain/terrain_kind.hpp"
+#include "vehicle/vehicle_kind.hpp"
 #include "cosim/topics.hpp"
 #include "motor/motor_participant.hpp"
 #include "terrain/terrain_participant.hpp"
@@ -144,7 +147,7 @@ class CoSimulation {
 
   explicit CoSimulation(const Scenario& scenario, Recorder* recorder = nullptr)
       : vehicle(scenario, kinematics, vehicle_state),
-        motor(scenario, scenario.motor, motor_state),
+        motor(scenario, first_motor(scenario), motor_state),
         terrain(scenario, terrain_state) {
     kinematics.recorder = recorder;
     motor_state.recorder = recorder;

@@ -301,19 +301,19 @@ enum class Drives { single_fields, set_drives_one, two_half_motors };
 std::vector<VehicleStepOutputs> flat_floor_run(Drives drives, Integrator integrator,
                                                VehicleModel::State* final_state) {
   const Scenario sc = paper_scenario("flat");
-  EXPECT_EQ(sc.terrain.segments.size(), 1u);
-  const FloorSegment floor = sc.terrain.segments.front();
-  VehicleConfig vehicle_config = sc.vehicle;
+  EXPECT_EQ(terrain_of(sc).segments.size(), 1u);
+  const FloorSegment floor = terrain_of(sc).segments.front();
+  VehicleConfig vehicle_config = vehicle_of(sc);
   vehicle_config.integrator = integrator;
-  VehicleModel vehicle(vehicle_config, sc.drivetrain);
-  const QuasiStaticMotor whole(sc.motor);
-  MotorConfig half_config = sc.motor;  // each of two motors gives half the torque
+  VehicleModel vehicle(vehicle_config, vehicle_of(sc).drivetrain);
+  const QuasiStaticMotor whole(first_motor(sc));
+  MotorConfig half_config = first_motor(sc);  // each of two motors gives half the torque
   half_config.stall_torque_nm *= 0.5;
   half_config.torque_slope_nm_per_radps *= 0.5;
   const QuasiStaticMotor half_left(half_config), half_right(half_config);
   std::vector<VehicleStepOutputs> run;
-  for (SimTimeNs t = 0; t <= sc.end.max_time_ns; t += sc.vehicle.period_ns) {
-    const MotorInputs motor_in{shaft_speed_radps(sc.drivetrain, vehicle.velocity_mps()),
+  for (SimTimeNs t = 0; t <= sc.end.max_time_ns; t += vehicle_of(sc).period_ns) {
+    const MotorInputs motor_in{shaft_speed_radps(vehicle_of(sc).drivetrain, vehicle.velocity_mps()),
                                sc.drive.voltage_at(t)};
     VehicleInputs in;
     in.slope_rad = floor.slope_rad;
@@ -334,7 +334,7 @@ std::vector<VehicleStepOutputs> flat_floor_run(Drives drives, Integrator integra
                            floor.rolling_coefficient};
       }
     }
-    const VehicleStepOutputs out = vehicle.step(in, to_seconds(sc.vehicle.period_ns));
+    const VehicleStepOutputs out = vehicle.step(in, to_seconds(vehicle_of(sc).period_ns));
     run.push_back(out);
     if (t >= sc.drive.cutoff_ns && out.velocity_mps == 0.0 && out.forces.acceleration_mps2 == 0.0)
       break;  // held at rest after cut-off: the run's end (end.stop_when_at_rest)

@@ -3,9 +3,12 @@
 // on its parameters), reads its own `parameters:`, and makes one model per vehicle. A kind
 // lives in its own folder (services/<kind>/) and is registered once, in services/kinds.cpp.
 //
-// These are the kinds whose samples travel as cosim::SignalSample (values in the order of
-// their topic's outputs). The paper's vehicle, motor and terrain keep their IDL types and
-// their own participants.
+// Most kinds' samples travel as cosim::SignalSample (values in the order of their topic's
+// outputs), played by cosim-component through a ComponentModel. The paper's vehicle,
+// motor and terrain are kinds too, registered the same way, but keep their IDL types and
+// their own participant programs (ComponentKind::service); their participants read the
+// kind's typed configuration (ComponentSetup::config).
+#include <any>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "cosim/parameters.hpp"
+#include "cosim/participant_config.hpp"
 #include "cosim/sim_time.hpp"
 #include "cosim/system.hpp"
 
@@ -48,10 +52,56 @@ class ComponentModel {
 /// A configured component: its ports and how to make its model for vehicle number i.
 struct ComponentSetup {
   ComponentInterface interface;
+  /// Empty for a kind with a participant program of its own (ComponentKind::service).
   std::function<std::unique_ptr<ComponentModel>(std::size_t vehicle_index)> make_model;
   /// Every parameter as the model uses it, defaults included, as a JSON object: what an
   /// external program playing the component is given (`exec:` placeholder {params_json}).
-  std::string parameters_json;
+  std::string parameters_json = "{}";
+  /// The kind's own typed configuration, for its participant program (read through the
+  /// accessors in the kind's folder, e.g. motor/motor_kind.hpp); empty for the others.
+  std::any config;
+};
+
+/// Supply voltage against time: on from power_on to cutoff, off otherwise (`drive:`, and
+/// each fleet vehicle's own `drive:`).
+struct DriveSchedule {
+  SimTimeNs power_on_ns = 0;
+  SimTimeNs cutoff_ns = 10 * kNanosPerSecond;
+  double supply_voltage_v = 6.0;
+  /// Voltage applied at `time_ns`.
+  double voltage_at(SimTimeNs time_ns) const {
+    return (time_ns >= power_on_ns && time_ns < cutoff_ns) ? supply_voltage_v : 0.0;
+  }
+};
+
+/// A component of the scenario: who plays it, its period, its ports and its configuration.
+struct ComponentConfig : ParticipantConfig {
+  ComponentConfig() : ParticipantConfig("") {}
+  /// Its name in the structure; `name` is its participant's (the same, unless the role
+  /// form's `name:` renames the participant).
+  std::string component;
+  std::string kind;
+  SimTimeNs period_ns = 0;
+  std::shared_ptr<const ComponentSetup> setup;
+};
+
+/// What a kind's configure() may read beyond its own parameters.
+struct KindContext {
+  /// The component: its name, who plays it, its period (its `parameters:` not yet read).
+  const ComponentConfig& component;
+  /// The scenario's shared `drive:` schedule.
+  const DriveSchedule& drive;
+  /// A top-level section the kind declared in ComponentKind::scenario_sections, as a map
+  /// of the given keys (absent: empty).
+  std::function<Parameters(const std::string& section, const std::vector<std::string>& keys)>
+      scenario_section;
+};
+
+/// A connection a kind's participant reads from a fixed topic: `from` as COMPONENT.PORT,
+/// into its input `to` (a port name).
+struct FixedInput {
+  std::string from;
+  std::string to;
 };
 
 struct ComponentKind {
@@ -59,8 +109,29 @@ struct ComponentKind {
   std::string description;
   std::vector<std::string> parameter_keys;  ///< what `parameters:` may hold
   SimTimeNs default_period_ns = 0;          ///< 0: the component must give one
+  /// Top-level scenario sections it reads too (the motor's and vehicle's `drivetrain:`).
+  std::vector<std::string> scenario_sections;
   /// Reads `parameters:` (a bad value throws ScenarioError naming its key).
-  std::function<ComponentSetup(const Parameters&)> configure;
+  std::function<ComponentSetup(const Parameters&, const KindContext&)> configure;
+
+  // What only kinds with a participant program of their own set.
+  /// The program that plays a builtin instance (`cosim-<service>`); "": cosim-component.
+  std::string service;
+  bool replayable = false;  ///< may be played from a recording (`replay:`)
+  /// One instance at most, named as the kind (its topics carry that name).
+  bool singleton = false;
+  bool required = false;         ///< every run has one
+  std::size_t max_instances = 0;  ///< 0: no limit
+  /// The inputs its participant reads from fixed topics, given the system's components:
+  /// those connections must be given, and no other may reach those inputs. Its inputs
+  /// that are not listed take any connection (or their default).
+  std::function<std::vector<FixedInput>(const SystemStructure&, const std::string& self)>
+      fixed_inputs;
+  /// Called once the connections are read: may extend the component's setup (ports read
+  /// by a connection that have a topic of their own), or refuse the wiring.
+  std::function<void(ComponentSetup&, const SystemStructure&, const ComponentConfig&,
+                     const std::string& file)>
+      connected;
 };
 
 class KindRegistry {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cosim/scenario_error.hpp"
+#include "cosim/sim_time.hpp"
 
 namespace cosim {
 
@@ -21,6 +22,9 @@ struct NumberRange {
   static NumberRange positive() { return {0.0, true}; }
   static NumberRange non_negative() { return {0.0, false}; }
   static NumberRange closed(double lo, double hi) { return {lo, false, hi, false}; }
+  static NumberRange open(double lo, double hi) { return {lo, true, hi, true}; }
+  /// (lo, hi]
+  static NumberRange left_open(double lo, double hi) { return {lo, true, hi, false}; }
 };
 
 class Parameters {
@@ -29,6 +33,12 @@ class Parameters {
   explicit Parameters(std::shared_ptr<const Impl> impl);
 
   bool has(const std::string& key) const;
+  /// Those of `keys` that are given, in file order.
+  std::vector<std::string> present(const std::vector<std::string>& keys) const;
+  /// Refuses the first of `keys` that is given, saying `why`.
+  void forbid(const std::vector<std::string>& keys, const std::string& why) const;
+  /// Keys that go together: if one is given, all must be.
+  void require_all(const std::vector<std::string>& group) const;
   /// A finite number in `range`; `fallback` when absent.
   double number(const std::string& key, double fallback, NumberRange range = {}) const;
   /// A number that must be given.
@@ -39,6 +49,14 @@ class Parameters {
   /// A non-negative whole number; `fallback` when absent.
   unsigned long long whole_number(const std::string& key, unsigned long long fallback) const;
   std::string text(const std::string& key, const std::string& fallback) const;
+  /// true or false (YAML 1.2 spellings); `fallback` when absent.
+  bool flag(const std::string& key, bool fallback) const;
+  /// A duration given in seconds, as whole nanoseconds; `fallback` when absent.
+  SimTimeNs seconds(const std::string& key, SimTimeNs fallback, NumberRange range = {}) const;
+  /// A nested map holding only `keys`; absent, an empty one.
+  Parameters child(const std::string& key, const std::vector<std::string>& keys) const;
+  /// The entries of a non-empty list of maps, each holding only `keys`.
+  std::vector<Parameters> maps(const std::string& key, const std::vector<std::string>& keys) const;
   /// One of `options`; `fallback` when absent.
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& options) const;

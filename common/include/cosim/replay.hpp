@@ -140,7 +140,7 @@ std::unique_ptr<SteppedParticipant> make_kinematics_driven(
     SimTimeNs period_ns, Sink<Output>& out, InputPort<VehicleKinematics>*& kinematics) {
   if (config.implementation == Implementation::replay) {
     auto replay = std::make_unique<ReplayParticipant<Output, VehicleKinematics>>(
-        role, config.name, config.replay_path, period_ns, scenario.vehicle.period_ns,
+        role, config.name, config.replay_path, period_ns, scenario.period_of("vehicle"),
         scenario.vehicle_ids, out);
     kinematics = &replay->gate;
     return replay;

@@ -1,6 +1,7 @@
 #pragma once
 // The scenario file (YAML) as plain structs, with defaults, and its loader.
-// Every key of the file maps to one field here; docs/scenario.md lists them with units.
+// Every key of the file maps to one field here, or to a component kind's configuration
+// (its own folder parses its section); docs/scenario.md lists them with units.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -9,29 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "cosim/components.hpp"
+#include "cosim/logger_config.hpp"
+#include "cosim/network.hpp"
 #include "cosim/scenario_error.hpp"
 #include "cosim/security.hpp"
-#include "cosim/components.hpp"
-#include "cosim/network.hpp"
 #include "cosim/sim_time.hpp"
 #include "cosim/system.hpp"
-#include "logger/logger_config.hpp"
-#include "motor/motor_config.hpp"
-#include "terrain/terrain_config.hpp"
-#include "vehicle/vehicle_config.hpp"
 
 namespace cosim {
-
-/// Supply voltage against time: on from power_on to cutoff, off otherwise.
-struct DriveSchedule {
-  SimTimeNs power_on_ns = 0;
-  SimTimeNs cutoff_ns = 10 * kNanosPerSecond;
-  double supply_voltage_v = 6.0;
-  /// Voltage applied at `time_ns`.
-  double voltage_at(SimTimeNs time_ns) const {
-    return (time_ns >= power_on_ns && time_ns < cutoff_ns) ? supply_voltage_v : 0.0;
-  }
-};
 
 struct EndCondition {
   SimTimeNs max_time_ns = 60 * kNanosPerSecond;  ///< the run never goes past this
@@ -51,17 +38,9 @@ struct AnalysisConfig {
   double cruise_speed_fraction = 0.99;
 };
 
-/// A component of a registered kind (cosim/components.hpp): who plays it, its period, its
-/// ports and how to make its models.
-struct ComponentConfig : ParticipantConfig {
-  ComponentConfig() : ParticipantConfig("") {}
-  std::string kind;
-  SimTimeNs period_ns = 0;
-  std::shared_ptr<const ComponentSetup> setup;
-};
-
 /// What one vehicle of a fleet sets for itself (a `vehicles:` entry written as a map);
-/// what it leaves unset is the shared `vehicle:` and `drive:` value.
+/// what it leaves unset is the shared value: the vehicle component's (vehicle_config() in
+/// vehicle/vehicle_kind.hpp) and `drive:`.
 struct VehicleOverride {
   std::optional<double> mass_kg;
   std::optional<double> initial_position_m;
@@ -82,16 +61,10 @@ struct Scenario {
   /// The components and their connections (for the role form: vehicle, motor and terrain
   /// wired as the paper's system), checked before anything starts.
   SystemStructure structure;
-  /// The components of registered kinds (`components:`), in file order; the paper's
-  /// vehicle, motor and terrain are the fields below.
+  /// Every component in the structure's order, each configured by its kind (its typed
+  /// configuration through the accessors in the kind's folder, e.g. motors() in
+  /// motor/motor_kind.hpp).
   std::vector<ComponentConfig> components;
-  DrivetrainConfig drivetrain;
-  /// The first (or only) motor; `extra_motors` the others of the components form, in file
-  /// order (several motors drive one vehicle, their forces summed).
-  MotorConfig motor;
-  std::vector<MotorConfig> extra_motors;
-  VehicleConfig vehicle;
-  TerrainConfig terrain;
   LoggerConfig logger;
   DriveSchedule drive;
   EndCondition end;
@@ -108,28 +81,16 @@ struct Scenario {
   std::map<std::string, HostConfig> hosts;           ///< `hosts:` by name
   std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
 
-  /// Every motor, the first one first.
-  std::vector<const MotorConfig*> motors() const {
-    std::vector<const MotorConfig*> all{&motor};
-    for (const MotorConfig& m : extra_motors) all.push_back(&m);
-    return all;
-  }
-  /// The motor named `component` in the structure, or nullptr.
-  const MotorConfig* motor_named(const std::string& component) const {
-    for (const MotorConfig* m : motors())
-      if (m->component == component) return m;
+  /// The component named `name` in the structure, or nullptr.
+  const ComponentConfig* component(const std::string& name) const {
+    for (const ComponentConfig& c : components)
+      if (c.component == name) return &c;
     return nullptr;
   }
-
-  /// Vehicle number `i` of the fleet: `vehicle` with its overrides.
-  VehicleConfig vehicle_config(std::size_t i) const {
-    VehicleConfig v = vehicle;
-    if (i >= vehicle_overrides.size()) return v;
-    const VehicleOverride& o = vehicle_overrides[i];
-    if (o.mass_kg) v.mass_kg = *o.mass_kg;
-    if (o.initial_position_m) v.initial_position_m = *o.initial_position_m;
-    if (o.initial_velocity_mps) v.initial_velocity_mps = *o.initial_velocity_mps;
-    return v;
+  /// The period of the component named `name` (0: no such component).
+  SimTimeNs period_of(const std::string& name) const {
+    const ComponentConfig* c = component(name);
+    return c == nullptr ? 0 : c->period_ns;
   }
   /// Vehicle number `i`'s drive schedule: `drive` with its overrides.
   DriveSchedule drive_of(std::size_t i) const {

@@ -1,5 +1,5 @@
 #pragma once
-// Configuration of the logger service (scenario key `logger:`).
+// Configuration of the logger service (scenario key `logger:`), the recorder of every topic.
 #include <string>
 #include <vector>
 
