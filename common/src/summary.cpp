@@ -133,10 +133,10 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
   const auto [slope_rad, rolling_coefficient] = floor_at_cutoff;
   // g as the vehicle component resolved it (its parameters, as an exec: program gets them).
   const ComponentConfig* vehicle_component = scenario.component("vehicle");
-  const double gravity_mps2 =
-      vehicle_component == nullptr ? 9.81
-                         : nlohmann::json::parse(vehicle_component->setup->parameters_json)
-                               .value("gravity_mps2", 9.81);
+  const double gravity_mps2 = vehicle_component == nullptr
+                                  ? 9.81
+                                  : nlohmann::json::parse(vehicle_component->setup->parameters_json)
+                                        .value("gravity_mps2", 9.81);
   const double rolling_deceleration = rolling_coefficient * gravity_mps2 * std::cos(slope_rad);
   out.deceleration_time_paper_convention_s =
       rows.back().time_ns < cutoff ? std::numeric_limits<double>::quiet_NaN()

@@ -70,7 +70,8 @@ ComponentKind battery_kind() {
                                   {"initial_soc", c.initial_soc}};
     return ComponentSetup{battery_ports(),
                           [c](std::size_t) { return std::make_unique<BatteryComponent>(c); },
-                          resolved.dump()};
+                          resolved.dump(),
+                          {}};
   };
   return kind;
 }

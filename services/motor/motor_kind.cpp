@@ -3,8 +3,8 @@
 #include "motor/motor_kind.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "motor/motor_ports.hpp"
 #include "vehicle/vehicle_ports.hpp"
@@ -102,7 +102,8 @@ std::string resolved_json(const MotorConfig& m) {
 }
 
 ComponentSetup configure_motor(const Parameters& p, const KindContext& context) {
-  const DrivetrainConfig d = read_drivetrain(context.scenario_section("drivetrain", kDrivetrainKeys));
+  const DrivetrainConfig d =
+      read_drivetrain(context.scenario_section("drivetrain", kDrivetrainKeys));
   MotorConfig m;
   static_cast<ParticipantConfig&>(m) = context.component;
   m.component = context.component.component;

@@ -64,7 +64,8 @@ ComponentKind position_sensor_kind() {
     return ComponentSetup{
         position_sensor_ports(),
         [c](std::size_t vehicle) { return std::make_unique<PositionSensorComponent>(c, vehicle); },
-        resolved.dump()};
+        resolved.dump(),
+        {}};
   };
   return kind;
 }

@@ -74,7 +74,8 @@ ComponentKind speed_controller_kind() {
     return ComponentSetup{
         speed_controller_ports(),
         [c](std::size_t) { return std::make_unique<SpeedControllerComponent>(c); },
-        resolved.dump()};
+        resolved.dump(),
+        {}};
   };
   return kind;
 }

@@ -6,7 +6,8 @@
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "terrain", [](const Scenario& s, const ServiceArgs&) { return terrain_of(s).name; },
+      argc, argv, "terrain",
+      [](const Scenario& s, const ServiceArgs&) { return terrain_of(s).name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "terrain", terrain_of(s).name);
         InputPort<VehicleKinematics>* kinematics = nullptr;

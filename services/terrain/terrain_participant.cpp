@@ -34,9 +34,8 @@ StepResult TerrainParticipant::step(Step n, SimTimeNs time_ns) {
 
 std::unique_ptr<SteppedParticipant> make_terrain_participant(
     const Scenario& scenario, Sink<TerrainState>& out, InputPort<VehicleKinematics>*& kinematics) {
-  return make_kinematics_driven<TerrainParticipant>(scenario, terrain_of(scenario), "terrain",
-                                                    terrain_of(scenario).period_ns, out,
-                                                    kinematics);
+  return make_kinematics_driven<TerrainParticipant>(
+      scenario, terrain_of(scenario), "terrain", terrain_of(scenario).period_ns, out, kinematics);
 }
 
 }  // namespace cosim

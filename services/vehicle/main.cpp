@@ -7,7 +7,8 @@
 int main(int argc, char** argv) {
   using namespace cosim;
   return run_service(
-      argc, argv, "vehicle", [](const Scenario& s, const ServiceArgs&) { return vehicle_of(s).name; },
+      argc, argv, "vehicle",
+      [](const Scenario& s, const ServiceArgs&) { return vehicle_of(s).name; },
       [](const Scenario& s, const ServiceArgs& args) {
         ParticipantHost host(s, args.host, "vehicle", vehicle_of(s).name);
         Sink<VehicleKinematics>& kinematics = host.output<VehicleKinematics>();

@@ -53,9 +53,9 @@ ComponentKind vehicle_kind() {
   ComponentKind kind;
   kind.name = "vehicle";
   kind.description = "longitudinal vehicle dynamics: tractive force, rolling, grade and drag";
-  kind.parameter_keys = {"mass_kg",          "gravity_mps2", "air_density_kgpm3",
-                         "frontal_area_m2",  "drag_coefficient", "integrator",
-                         "initial_position_m", "initial_velocity_mps"};
+  kind.parameter_keys = {
+      "mass_kg",          "gravity_mps2", "air_density_kgpm3",  "frontal_area_m2",
+      "drag_coefficient", "integrator",   "initial_position_m", "initial_velocity_mps"};
   kind.default_period_ns = VehicleConfig().period_ns;
   kind.scenario_sections = {"drivetrain"};
   kind.configure = configure_vehicle;
@@ -68,7 +68,8 @@ ComponentKind vehicle_kind() {
     for (const ComponentDecl& c : system.components) {
       if (c.kind != "motor") continue;
       in.push_back({c.name + ".shaft_torque_nm", "shaft_torque_nm"});
-      in.push_back({c.name + ".torque_speed_slope_nm_per_radps", "torque_speed_slope_nm_per_radps"});
+      in.push_back(
+          {c.name + ".torque_speed_slope_nm_per_radps", "torque_speed_slope_nm_per_radps"});
     }
     in.push_back({"terrain.slope_rad", "slope_rad"});
     in.push_back({"terrain.rolling_coefficient", "rolling_coefficient"});

@@ -1,9 +1,6 @@
 // Scenario loader: the paper's configs, unit conversions, model derivations, and every
 // bad-input fixture in tests/fixtures/bad_scenarios/ (each names its expected key).
 #include "cosim/scenario.hpp"
-#include "motor/motor_kind.hpp"
-#include "terrain/terrain_kind.hpp"
-#include "vehicle/vehicle_kind.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +12,10 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "motor/motor_kind.hpp"
+#include "terrain/terrain_kind.hpp"
+#include "vehicle/vehicle_kind.hpp"
 
 namespace cosim {
 namespace {

@@ -14,12 +14,12 @@
 #include "cosim/lockstep.hpp"
 #include "cosim/recorder.hpp"
 #include "cosim/scenario.hpp"
-#include "motor/motor_kind.hpp"
-#include "terrain/terrain_kind.hpp"
-#include "vehicle/vehicle_kind.hpp"
 #include "cosim/topics.hpp"
+#include "motor/motor_kind.hpp"
 #include "motor/motor_participant.hpp"
+#include "terrain/terrain_kind.hpp"
 #include "terrain/terrain_participant.hpp"
+#include "vehicle/vehicle_kind.hpp"
 #include "vehicle/vehicle_participant.hpp"
 
 namespace cosim::test {

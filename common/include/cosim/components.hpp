@@ -120,7 +120,7 @@ struct ComponentKind {
   bool replayable = false;  ///< may be played from a recording (`replay:`)
   /// One instance at most, named as the kind (its topics carry that name).
   bool singleton = false;
-  bool required = false;         ///< every run has one
+  bool required = false;          ///< every run has one
   std::size_t max_instances = 0;  ///< 0: no limit
   /// The inputs its participant reads from fixed topics, given the system's components:
   /// those connections must be given, and no other may reach those inputs. Its inputs

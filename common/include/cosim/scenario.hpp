@@ -82,14 +82,14 @@ struct Scenario {
   std::string orchestrator_host;                     ///< `orchestrator.host` ("": local)
 
   /// The component named `name` in the structure, or nullptr.
-  const ComponentConfig* component(const std::string& name) const {
+  const ComponentConfig* component(const std::string& component_name) const {
     for (const ComponentConfig& c : components)
-      if (c.component == name) return &c;
+      if (c.component == component_name) return &c;
     return nullptr;
   }
   /// The period of the component named `name` (0: no such component).
-  SimTimeNs period_of(const std::string& name) const {
-    const ComponentConfig* c = component(name);
+  SimTimeNs period_of(const std::string& component_name) const {
+    const ComponentConfig* c = component(component_name);
     return c == nullptr ? 0 : c->period_ns;
   }
   /// Vehicle number `i`'s drive schedule: `drive` with its overrides.
