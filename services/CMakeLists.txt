@@ -47,9 +47,17 @@ cosim_service(orchestrator orchestrator/main.cpp)
 target_link_libraries(cosim-orchestrator PRIVATE cosim_orchestration)
 cosim_service(component component/main.cpp)
 
+# `cosim fit`'s Levenberg–Marquardt and statistics (on Eigen) and its parameter paths in a
+# scenario file, apart from the runs, so that unit tests reach them.
+add_library(cosim_fit_solver STATIC cosim/fit_solver.cpp cosim/fit_paths.cpp)
+target_include_directories(cosim_fit_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cosim_fit_solver PUBLIC Eigen3::Eigen cosim_core)
+target_compile_options(cosim_fit_solver PRIVATE ${COSIM_WARNINGS})
+
 add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosim/results.cpp
-  cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp cosim/live.cpp)
+  cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp cosim/live.cpp
+  cosim/fit.cpp)
 target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cosim PRIVATE cosim_participants cosim_dds)
+target_link_libraries(cosim PRIVATE cosim_participants cosim_dds cosim_fit_solver)
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
 add_subdirectory(bench)

@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB COSIM_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(cosim_unit_tests ${COSIM_UNIT_TEST_SOURCES})
 target_link_libraries(cosim_unit_tests PRIVATE cosim_core cosim_participants cosim_orchestration
-  cosim_logger_ledger GTest::gtest_main)
+  cosim_logger_ledger cosim_fit_solver GTest::gtest_main)
 target_compile_options(cosim_unit_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_unit_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

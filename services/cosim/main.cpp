@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cosim/fit.hpp"
 #include "cosim/host.hpp"
 #include "cosim/inspect.hpp"
 #include "cosim/launcher.hpp"
@@ -128,6 +129,28 @@ int main(int argc, char** argv) {
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
       ->check(CLI::NonNegativeNumber);
 
+  FitOptions fit_options;
+  CLI::App* fit_cmd = app.add_subcommand(
+      "fit", "fit scenario parameters to a measured trace (Levenberg-Marquardt)");
+  fit_cmd->add_option("scenario", fit_options.scenario_path, "scenario file (YAML)")->required();
+  fit_cmd
+      ->add_option("--data", fit_options.data_path,
+                   "measured trace: CSV with time_s and TABLE.COLUMN columns")
+      ->required();
+  fit_cmd
+      ->add_option("--fit", fit_options.parameters,
+                   "parameters to fit: PATH[=START][[LO:HI]], comma-separated or repeated "
+                   "(e.g. vehicle.mass_kg=1.0[0.5:2])")
+      ->required();
+  fit_cmd->add_option("--out", fit_options.out_dir, "folder for fit.json, fitted.yaml, fit.png")
+      ->required();
+  fit_cmd->add_option("--jobs", fit_options.jobs, "runs at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  fit_cmd->add_option("--max-iterations", fit_options.max_iterations, "iteration limit (100)")
+      ->check(CLI::Range(1, 100000));
+  fit_cmd->add_option("--vehicle", fit_options.vehicle,
+                      "the vehicle the trace measured (default: the first)");
+
   std::string permissions_scenario;
   CLI::App* permissions_cmd = app.add_subcommand(
       "permissions",
@@ -195,6 +218,11 @@ int main(int argc, char** argv) {
       return static_cast<int>(kExitOk);
     }
     if (*export_cmd) return export_topic(export_options);
+    if (*fit_cmd) {
+      // One line per run would drown the result: the runs log warnings only.
+      if (run.log_level == "info") spdlog::set_level(spdlog::level::warn);
+      return fit_scenario(fit_options);
+    }
     // Checked first, so a bad identity is one line (exit 2) before any participant exists.
     const auto secure = [](const SecurityConfig& security, const std::string& identity,
                            int domain) {

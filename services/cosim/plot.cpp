@@ -712,6 +712,12 @@ PlotOutput draw_figures(const std::vector<std::string>& db_paths, const std::str
   return output;
 }
 
+void run_gnuplot_script(const std::string& dir, const std::string& script) {
+  run_gnuplot(gnuplot_program(), fs::path(dir), script);
+}
+
+std::string gnuplot_number(double value) { return num(value); }
+
 int plot_recordings(const std::vector<std::string>& db_paths, const std::string& out_dir) {
   try {
     const PlotOutput output = draw_figures(db_paths, out_dir);

@@ -39,6 +39,12 @@ struct PlotOutput {
 /// Throws RecordingError for a recording that cannot be read, PlotError otherwise.
 PlotOutput draw_figures(const std::vector<std::string>& db_paths, const std::string& out_dir);
 
+/// Runs gnuplot on `script` (a file in `dir`) in `dir`. Throws PlotError when gnuplot is
+/// missing or fails (naming the script and its log).
+void run_gnuplot_script(const std::string& dir, const std::string& script);
+/// A number as gnuplot and data files read it, whatever the locale.
+std::string gnuplot_number(double value);
+
 /// `cosim plot RUN.db... --out DIR`: draw_figures, printing every file written, one a line.
 /// Returns 0; 2 when a recording cannot be read (one line on stderr naming the file); 1 for
 /// any other failure, such as gnuplot missing (one line on stderr).

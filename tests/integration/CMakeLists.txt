@@ -19,6 +19,7 @@ add_executable(cosim_integration_tests
   live_test.cpp
   soak_test.cpp
   security_test.cpp
+  fit_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)
