@@ -441,6 +441,25 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   return kExitOk;
 }
 
+/// What an earlier run (and `cosim report` / `cosim plot` into its folder) left in `out`:
+/// removed, so that nothing stale stays beside the new run. Says what it removed.
+static void clear_earlier_run(const fs::path& out) {
+  std::string removed;
+  for (const char* name : {"run.db", "run.db-wal", "run.db-shm", "run.db-journal", "summary.json",
+                           "report.md", "figures"}) {
+    std::error_code error;
+    const fs::path path = out / name;
+    if (!fs::exists(path, error)) continue;
+    fs::remove_all(path, error);
+    if (error)
+      throw std::invalid_argument("--out " + out.string() + ": cannot remove the earlier run's " +
+                                  name + " (" + error.message() + ")");
+    removed += std::string(removed.empty() ? "" : ", ") + name;
+  }
+  if (!removed.empty())
+    spdlog::info("{} held an earlier run: removed its {}", out.string(), removed);
+}
+
 int run_scenarios(const RunOptions& options) {
   std::vector<Scenario> scenarios;
   for (const auto& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
@@ -453,12 +472,33 @@ int run_scenarios(const RunOptions& options) {
       scenarios[i].security.dir = fs::absolute(scenarios[i].security.dir).string();
     if (options.mode != "in-process") check_security_identities(scenarios[i], domain_of(i));
   }
+  // Several scenarios go to DIR/<scenario>: their names must differ.
+  for (std::size_t j = 0; j < scenarios.size(); ++j)
+    for (std::size_t i = 0; i < j && scenarios.size() > 1; ++i)
+      if (scenarios[i].name == scenarios[j].name)
+        throw ScenarioError(scenarios[j].file, "scenario",
+                            "the name `" + scenarios[j].name + "` is also that of " +
+                                scenarios[i].file + ": both runs would write " +
+                                (fs::path(options.out_dir) / scenarios[j].name).string() +
+                                " (give each its own `scenario:` name)");
+  const auto out_of = [&](std::size_t i) {
+    return scenarios.size() == 1 ? fs::path(options.out_dir)
+                                 : fs::path(options.out_dir) / scenarios[i].name;
+  };
+  // Every output folder exists, and holds nothing of an earlier run, before the first
+  // process starts.
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    std::error_code error;
+    fs::create_directories(out_of(i), error);
+    if (error || !fs::is_directory(out_of(i)))
+      throw std::invalid_argument("--out " + out_of(i).string() + ": cannot create the folder (" +
+                                  (error ? error.message() : "a file is in the way") + ")");
+    clear_earlier_run(out_of(i));
+  }
   int exit_code = kExitOk;
   for (std::size_t i = 0; i < scenarios.size() && exit_code == kExitOk; ++i) {
     const Scenario& scenario = scenarios[i];
-    const fs::path out = scenarios.size() == 1 ? fs::path(options.out_dir)
-                                               : fs::path(options.out_dir) / scenario.name;
-    fs::create_directories(out);
+    const fs::path out = out_of(i);
     const std::string db_path = (out / "run.db").string();
     spdlog::info("running {} ({}) into {}", scenario.name, options.mode, out.string());
     const auto wall_start = Clock::now();
@@ -481,8 +521,12 @@ int run_scenarios(const RunOptions& options) {
       }
     }
     if (exit_code != kExitOk) {
-      spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",
-                    scenario.name, exit_code, db_path);
+      if (fs::exists(db_path))
+        spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",
+                      scenario.name, exit_code, db_path);
+      else
+        spdlog::error("{}: run failed ({}) before anything was recorded (no {})", scenario.name,
+                      exit_code, db_path);
       break;
     }
     const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();

@@ -3,6 +3,7 @@
 // run in parallel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -223,6 +224,52 @@ TEST(CommandLine, MissingScenarioFileIsAUsageError) {
       run_cosim({"run", "/nonexistent/scenario.yaml", "--out", fresh_dir("missing")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/scenario.yaml"), std::string::npos) << r.err;
+}
+
+TEST(CommandLine, TwoScenariosOfOneNameAreRefusedBeforeEitherRuns) {
+  const std::string dir = fresh_dir("same-name");
+  const std::string copy = dir + "/flat-copy.yaml";
+  fs::copy_file(source_path("configs/paper/flat.yaml"), copy);
+  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), copy,
+                                     "--out", dir + "/out", "--mode", "in-process"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind(copy + ": scenario: the name `paper-flat` is also that of ", 0), 0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out/paper-flat/run.db"));
+}
+
+TEST(CommandLine, AnOutFolderThatCannotBeMadeIsAUsageError) {
+  const std::string dir = fresh_dir("out-blocked");
+  std::ofstream(dir + "/file") << "in the way\n";
+  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
+                                     dir + "/file/out", "--mode", "in-process"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + dir + "/file/out: cannot create the folder"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(CommandLine, ARunIntoTheFolderOfAnEarlierOneRemovesWhatThatLeft) {
+  const std::string dir = fresh_dir("rerun");
+  const std::vector<std::string> run{"run", source_path("configs/paper/flat.yaml"), "--out", dir,
+                                     "--mode", "in-process"};
+  ASSERT_EQ(run_cosim(run).exit_code, 0);
+  const ProcessResult report = run_cosim({"report", dir, "--out", dir + "/report.md"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  fs::create_directories(dir + "/figures");
+  std::ofstream(dir + "/figures/stale.png") << "old\n";
+  ASSERT_TRUE(fs::exists(dir + "/report.md"));
+  const ProcessResult again = run_cosim(run);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find(dir + " held an earlier run: removed its run.db, summary.json, "
+                                 "report.md, figures"),
+            std::string::npos)
+      << again.err;
+  EXPECT_FALSE(fs::exists(dir + "/report.md"));
+  EXPECT_FALSE(fs::exists(dir + "/figures"));
+  EXPECT_TRUE(fs::exists(dir + "/run.db"));
+  EXPECT_TRUE(fs::exists(dir + "/summary.json"));
 }
 
 }  // namespace
