@@ -98,8 +98,11 @@ int print_recording_info(const std::string& db_path) {
     std::cout << "  sim time      " << seconds_text(std::max(first_ns, 0LL)) << " to "
               << seconds_text(std::max(last_ns, 0LL)) << "\n";
     const TableStats vehicle = recording.stats("vehicle_state");
-    std::cout << "  steps         " << vehicle.rows << " vehicle_state samples, steps "
-              << vehicle.first_step << " to " << vehicle.last_step << "\n";
+    // One vehicle_state sample per vehicle and step.
+    const long long steps = vehicle.rows > 0 ? vehicle.last_step - vehicle.first_step + 1 : 0;
+    std::cout << "  steps         " << steps << " (" << vehicle.first_step << " to "
+              << vehicle.last_step << "): " << vehicle.rows << " vehicle_state samples of "
+              << (steps > 0 ? vehicle.rows / steps : 0) << " vehicle(s)\n";
     std::cout << "  participants  " << recording.metadata("participants") << "\n\n";
     std::cout << "  " << std::left << std::setw(20) << "topic" << std::setw(26) << "type"
               << std::right << std::setw(9) << "samples" << std::setw(8) << "first" << std::setw(8)

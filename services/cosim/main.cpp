@@ -198,7 +198,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   return run_reporting_errors([&] {
-    setup_logging("cosim", "launcher", run.log_level);
+    // Each command logs under its own name ([cosim/replay] ...); `run` is the launcher.
+    std::string command = "launcher";
+    for (const CLI::App* sub : app.get_subcommands())
+      if (sub->get_name() != "run") command = sub->get_name();
+    setup_logging("cosim", command, run.log_level);
     install_interrupt_handlers();
     const NetworkConfig network =
         network_scenario.empty() ? NetworkConfig{} : load_scenario(network_scenario).network;

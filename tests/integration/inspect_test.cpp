@@ -91,8 +91,29 @@ TEST(Info, NamesScenarioTopicsCountsAndWriters) {
   EXPECT_NE(r.out.find("paper-upslope"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cosim::VehicleState"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("10.4 s"), std::string::npos) << r.out;  // the run's end
-  EXPECT_NE(r.out.find("53 vehicle_state samples, steps 0 to 52"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("53 (0 to 52): 53 vehicle_state samples of 1 vehicle(s)"),
+            std::string::npos)
+      << r.out;
   for (const std::string& table : kTables) EXPECT_NE(r.out.find(table), std::string::npos);
+}
+
+TEST(Info, CountsStepsAndVehiclesApartForAFleet) {
+  const std::string dir = fresh_dir("info-fleet");
+  ASSERT_EQ(run_cosim({"run", source_path("configs/examples/fleet_masses.yaml"), "--out", dir,
+                       "--mode", "in-process"})
+                .exit_code,
+            0);
+  const long long rows = recorded_rows(dir + "/run.db");
+  const long long steps = query_integer(dir + "/run.db",
+                                        "SELECT MAX(step) - MIN(step) + 1 FROM vehicle_state", -1);
+  ASSERT_GT(steps, 10);
+  ASSERT_EQ(rows, 3 * steps);  // three vehicles, each every step
+  const ProcessResult r = run_cosim({"info", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(std::to_string(steps) + " (0 to " + std::to_string(steps - 1) + "): " +
+                       std::to_string(rows) + " vehicle_state samples of 3 vehicle(s)"),
+            std::string::npos)
+      << r.out;
 }
 
 /// Recordings that cannot be read, and what the one-line error must name.
@@ -175,6 +196,17 @@ TEST(ReplayCommand, PublishesEveryRecordedSampleIntoALiveDomain) {
   const auto rows = table_bits(recording(), "motor_state");
   ASSERT_EQ(steps.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(steps[i], rows[i][0]);
+}
+
+TEST(ReplayCommand, LogsAsItself) {
+  // Nobody reads in this domain: it warns, under its own name.
+  const ProcessResult r =
+      run_cosim({"replay", recording(), "--topics", "motor_state", "--domain", "109"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("[cosim/replay] no reader of motor_state in domain 109"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("[cosim/launcher]"), std::string::npos) << r.err;
 }
 
 TEST(ReplayCommand, PublishesBatchesWhenTheScenarioOfItsNetworkIsBatched) {
