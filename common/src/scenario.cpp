@@ -336,7 +336,7 @@ const std::vector<std::string> kLoggerKeys =
 const std::vector<std::string> kDriveKeys{"power_on_s", "cutoff_s", "supply_voltage_v"};
 const std::vector<std::string> kVehicleEntryKeys{"id", "mass_kg", "initial_position_m",
                                                  "initial_velocity_mps", "drive"};
-const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest"};
+const std::vector<std::string> kEndKeys{"max_time_s", "stop_when_at_rest", "max_steps"};
 const std::vector<std::string> kAnalysisKeys{"cruise_speed_fraction"};
 const std::vector<std::string> kTimeoutKeys{"step_s", "join_s", "liveliness_s"};
 
@@ -684,14 +684,31 @@ void check_names(const std::string& file, const std::vector<Participant>& partic
   }
 }
 
-EndCondition read_end(const Section& s, SimTimeNs largest_period_ns) {
+/// `end:`. A run of more base-tick steps than `max_steps` (10^6 unless given) is refused:
+/// most often a period or a time in the wrong unit.
+EndCondition read_end(const Section& s, SimTimeNs largest_period_ns, SimTimeNs base_tick_ns) {
   EndCondition e;
   e.max_time_ns = s.seconds("max_time_s", e.max_time_ns, kPositive);
   e.stop_when_at_rest = s.flag("stop_when_at_rest", e.stop_when_at_rest);
+  if (s.has("max_steps")) {
+    const double steps = s.get("max_steps").number(Range{1.0, true, 1e15, true});
+    if (steps != std::floor(steps))
+      s.fail("max_steps", "must be a whole number, got " + show(steps));
+    e.max_steps = static_cast<long long>(steps);
+  }
   if (e.max_time_ns < largest_period_ns)
     s.fail("max_time_s", "must be at least the largest period (" +
                              std::to_string(largest_period_ns) + " ns), got " +
                              std::to_string(e.max_time_ns) + " ns");
+  const long long steps = base_tick_ns > 0 ? e.max_time_ns / base_tick_ns + 1 : 0;
+  if (steps > e.max_steps) {
+    const std::string given = s.has("max_time_s") ? "" : " (the default)";
+    s.fail("max_time_s", "gives " + std::to_string(steps) + " steps of " +
+                             show(to_seconds(base_tick_ns) * 1e3) + " ms (the smallest period)" +
+                             given + ", more than end.max_steps (" + std::to_string(e.max_steps) +
+                             "): a period or a time in the wrong unit? Raise end.max_steps if "
+                             "so many are meant");
+  }
   return e;
 }
 
@@ -1013,7 +1030,8 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   SimTimeNs largest_period_ns = 0;
   for (const ComponentDecl& c : sc.structure.components)
     largest_period_ns = std::max(largest_period_ns, c.period_ns);
-  sc.end = read_end(top.child("end", kEndKeys), largest_period_ns);
+  sc.end = read_end(top.child("end", kEndKeys), largest_period_ns,
+                    sc.structure.components.empty() ? 0 : sc.structure.base_tick_ns());
   const Section analysis = top.child("analysis", kAnalysisKeys);
   sc.analysis.cruise_speed_fraction = analysis.number(
       "cruise_speed_fraction", sc.analysis.cruise_speed_fraction, Range{0.0, false, 1.0, false});

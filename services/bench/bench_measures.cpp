@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -233,6 +234,9 @@ std::string write_flat_scenario(const BenchContext& context, const FlatScenario&
   std::snprintf(max_time_s, sizeof max_time_s, "%.15g", flat.max_time_s);
   s["end"]["max_time_s"] = YAML::Load(max_time_s);
   s["end"]["stop_when_at_rest"] = false;
+  // Long measurements are meant: as many steps as the run takes.
+  s["end"]["max_steps"] =
+      static_cast<long long>(std::llround(flat.max_time_s / flat.period_ms * 1e3)) + 2;
   s["timeouts"]["join_s"] = 60;
   s.remove("reference");  // the paper's figures are for its 200 ms run to rest, not these
   const std::string path = stem + ".yaml";

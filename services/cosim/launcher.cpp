@@ -540,6 +540,15 @@ int run_scenarios(const RunOptions& options) {
     summary.mode = options.mode;
     summary.wall_time_s = wall_s;
     std::ofstream((out / "summary.json").string()) << to_json(summary).dump(2) << "\n";
+    // A vehicle that never moves is most often a unit slip (mass_kg: 1000 for 1.0 kg).
+    for (const auto& [id, v] : summary.vehicles)
+      if (v.top_speed_mps == 0.0 && v.distance_m.total == 0.0)
+        spdlog::warn(
+            "{}: vehicle {} never moved: its tractive force ({} N) never overcame rolling ({} N) "
+            "and grade ({} N) resistance; check mass_kg, the motor's torque line and the slope "
+            "for a unit slip",
+            scenario.name, id, v.steady_state_forces_n.tractive, v.steady_state_forces_n.rolling,
+            v.steady_state_forces_n.grade);
     std::cout << results_table(scenario, summary) << std::flush;
   }
   return exit_code;

@@ -272,5 +272,23 @@ TEST(CommandLine, ARunIntoTheFolderOfAnEarlierOneRemovesWhatThatLeft) {
   EXPECT_TRUE(fs::exists(dir + "/summary.json"));
 }
 
+TEST(UnitSlips, AVehicleThatNeverMovesIsWarnedOf) {
+  const std::string dir = fresh_dir("never-moves");
+  const std::string scenario = dir + "/heavy.yaml";
+  // 1000 kg where 1.0 was meant: 2.8 N at stall against 1334 N of rolling resistance.
+  std::ofstream(scenario) << "scenario: heavy\n"
+                             "motor: { max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: "
+                             "0.0284 }\n"
+                             "vehicle: { mass_kg: 1000 }\n";
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--mode", "in-process"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("heavy: vehicle ev1 never moved"), std::string::npos) << r.err;
+  // The paper's vehicle moves: no such warning.
+  const ProcessResult flat = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
+                                        dir + "/flat", "--mode", "in-process"});
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  EXPECT_EQ(flat.err.find("never moved"), std::string::npos) << flat.err;
+}
+
 }  // namespace
 }  // namespace cosim::testing

@@ -412,7 +412,7 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, BadScenario, ::testing::ValuesIn(fixture_path
                            return name;
                          });
 
-TEST(BadScenarioFixtures, AtLeast24) { EXPECT_GE(fixture_paths().size(), 24u); }
+TEST(BadScenarioFixtures, AreAllFound) { EXPECT_GE(fixture_paths().size(), 115u); }
 
 }  // namespace
 }  // namespace cosim

@@ -23,6 +23,8 @@ namespace cosim {
 struct EndCondition {
   SimTimeNs max_time_ns = 60 * kNanosPerSecond;  ///< the run never goes past this
   bool stop_when_at_rest = true;  ///< end once every vehicle is at rest after cut-off
+  /// The most base-tick steps max_time_ns may give; more is refused (a unit slip).
+  long long max_steps = 1'000'000;
 };
 
 /// What a participant does with a sample it rejects (a NaN, a wrong stamp, a step in the
