@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -41,10 +42,16 @@ TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
   BackgroundProcess run =
       start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain",
                                    std::to_string(victim.domain), "--realtime-factor", "2"});
-  // A random step between 20 and 120 (printed, so a failure can be replayed).
-  std::random_device seed;
-  const long long at_step = 20 + static_cast<long long>(seed() % 100);
-  SCOPED_TRACE("killed after step " + std::to_string(at_step));
+  // A random step between 20 and 120, from a seed that is printed and may be set
+  // (COSIM_TEST_SEED=N), so a failure can be replayed.
+  const char* given = std::getenv("COSIM_TEST_SEED");
+  const unsigned seed = given != nullptr ? static_cast<unsigned>(std::strtoul(given, nullptr, 10))
+                                         : std::random_device{}();
+  std::mt19937 draw(seed);
+  const long long at_step = 20 + static_cast<long long>(draw() % 100);
+  std::cout << "crash test: seed " << seed << " (COSIM_TEST_SEED=" << seed
+            << " replays it): killed after step " << at_step << std::endl;
+  SCOPED_TRACE("seed " + std::to_string(seed) + ", killed after step " + std::to_string(at_step));
   const int pid =
       wait_until_under_way(run, scenario, "cosim-" + victim.role, dir + "/run.db", at_step);
   ASSERT_GT(pid, 0);

@@ -33,6 +33,12 @@ TEST(Hang, AParticipantThatStopsAnsweringIsNamedWithTheStepItIsStuckOn) {
   // The recording is complete up to the last finished step, without gaps.
   const long long rows = recorded_rows(dir + "/run.db");
   EXPECT_GE(rows, 20);
+  // Steps 0 .. rows - 1, each once: no gap.
+  EXPECT_EQ(query_integer(dir + "/run.db",
+                          "SELECT COUNT(DISTINCT step) FROM vehicle_state WHERE step < " +
+                              std::to_string(rows),
+                          -1),
+            rows);
 }
 
 }  // namespace

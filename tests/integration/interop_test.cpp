@@ -61,10 +61,9 @@ TEST_P(CycloneTerrain, GivesTheSameVehicleStateAsTheBuiltInTerrain) {
   const ProcessResult r =
       run_cosim({"run", path, "--out", dir, "--domain", std::to_string(floor.domain)});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* table : {"vehicle_state", "terrain_state", "motor_state"}) {
-    EXPECT_EQ(table_bits(dir + "/run.db", table), table_bits(reference + "/run.db", table))
-        << table;
-  }
+  // Each table holds the run (more than 40 rows of 200 ms) before it is compared.
+  expect_tables_identical(dir + "/run.db", reference + "/run.db", 40,
+                          {"vehicle_state", "terrain_state", "motor_state"});
 }
 
 INSTANTIATE_TEST_SUITE_P(

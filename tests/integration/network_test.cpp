@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,16 @@
 
 #include "netns.hpp"
 #include "process.hpp"
+
+/// Without network namespaces (not root, no `ip`) these tests skip, unless
+/// COSIM_REQUIRE_NETNS is set (.ci/run sets it: CI runs as root, so a skip there would hide
+/// a lost capability).
+#define SKIP_OR_FAIL_WITHOUT_NETNS()                                                 \
+  if (const std::string why = netns_unavailable(); !why.empty()) {                   \
+    if (std::getenv("COSIM_REQUIRE_NETNS") != nullptr)                               \
+      FAIL() << why << " (COSIM_REQUIRE_NETNS is set: these tests must run here)"; \
+    GTEST_SKIP() << why;                                                             \
+  }
 
 namespace cosim::testing {
 namespace {
@@ -122,7 +133,7 @@ std::string one_host_reference(const std::string& dir, int domain) {
 // Issue 5: packet loss.
 
 TEST(PacketLoss, TenPercentUdpLossOnBothHostsChangesNoBitAndCostsMillisecondsPerStep) {
-  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  SKIP_OR_FAIL_WITHOUT_NETNS();
   const std::string dir = fresh_dir("packet-loss");
   const std::string reference_db = one_host_reference(dir, 165);
   TestHosts hosts(2);
@@ -185,7 +196,7 @@ void PrintTo(const MultiHostCase& c, std::ostream* out) { *out << c.name; }
 class MultiHost : public ::testing::TestWithParam<MultiHostCase> {};
 
 TEST_P(MultiHost, ThreeHostsOnABridgeGiveTheTablesOfOneHost) {
-  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  SKIP_OR_FAIL_WITHOUT_NETNS();
   const MultiHostCase& c = GetParam();
   const std::string dir = fresh_dir("multi-host-" + c.name);
   const std::string reference_db = one_host_reference(dir, c.reference_domain);
@@ -222,7 +233,7 @@ INSTANTIATE_TEST_SUITE_P(Discovery, MultiHost,
                          [](const auto& test) { return test.param.name; });
 
 TEST(MultiHostFailure, AParticipantOnAHostThatIsCutOffIsNamedAfterTheJoinTimeout) {
-  if (const std::string why = netns_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  SKIP_OR_FAIL_WITHOUT_NETNS();
   const std::string dir = fresh_dir("multi-host-cut-off");
   TestHosts hosts(3);
   hosts.cut_off(2);

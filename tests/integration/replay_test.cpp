@@ -45,10 +45,8 @@ TEST(Replay, RecordedMotorGivesABitIdenticalVehicleState) {
   const std::string scenario = write_replay_scenario(replayed, original + "/run.db");
   const ProcessResult r = run_cosim({"run", scenario, "--out", replayed, "--domain", "121"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* table : {"vehicle_state", "motor_state", "terrain_state"}) {
-    EXPECT_EQ(table_bits(original + "/run.db", table), table_bits(replayed + "/run.db", table))
-        << table;
-  }
+  expect_tables_identical(replayed + "/run.db", original + "/run.db", 40,
+                          {"vehicle_state", "motor_state", "terrain_state"});
 }
 
 TEST(Replay, AMissingRecordedStepFailsTheRunNamingTopicAndStep) {
@@ -68,6 +66,7 @@ TEST(Replay, AMissingRecordedStepFailsTheRunNamingTopicAndStep) {
   // many of the last steps reached the logger before it was stopped depends on timing).
   const auto rows = table_bits(replayed + "/run.db", "vehicle_state");
   EXPECT_LE(rows.size(), 17u);
+  EXPECT_GT(rows.size(), 0u);  // something was kept to check for gaps
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i][0], std::to_string(i));
 }
 
@@ -89,8 +88,7 @@ TEST(Replay, InProcessReplayMatchesTheOriginalToo) {
   std::ofstream(path) << scenario;
   const ProcessResult r = run_cosim({"run", path, "--out", replayed, "--mode", "in-process"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(table_bits(original + "/run.db", "vehicle_state"),
-            table_bits(replayed + "/run.db", "vehicle_state"));
+  expect_tables_identical(replayed + "/run.db", original + "/run.db", 40, {"vehicle_state"});
 }
 
 }  // namespace

@@ -145,8 +145,11 @@ TEST(DistributedRun, RealtimeFactorPacesTheRunWithoutChangingIt) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(run("configs/paper/flat.yaml", reference, {"--mode", "in-process"}).exit_code, 0);
   expect_tables_identical(paced + "/run.db", reference + "/run.db");
-  // 10.8 s of simulated time at 20x real time cannot take less than 0.54 s.
+  // 10.8 s of simulated time at 20x real time cannot take less than 0.54 s, and at 20x it
+  // is not paced as at 1x (10.8 s): the upper bound leaves seconds for start-up on a busy
+  // machine.
   EXPECT_GE(wall_s, 10.8 / 20.0 * 0.95);
+  EXPECT_LT(wall_s, 8.0);
 }
 
 TEST(DistributedRun, ARunEndingAtItsMaximumTimeMatchesInProcess) {

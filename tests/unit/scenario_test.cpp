@@ -158,7 +158,10 @@ TEST(Scenario, ShaftFormIsTakenAsIs) {
 /// All three participant periods given with the same key and value.
 Scenario with_periods(const std::string& key, const std::string& value) {
   const std::string line = "  " + key + ": " + value + "\n";
-  return parse_scenario(minimal("vehicle:\n" + line + "terrain:\n" + line, line), "p.yaml");
+  // Down to 1 us steps: more than the default end.max_steps in 60 s.
+  return parse_scenario(
+      minimal("vehicle:\n" + line + "terrain:\n" + line + "end: {max_steps: 1000000000}\n", line),
+      "p.yaml");
 }
 
 TEST(Scenario, PeriodUnitsConvertToNanoseconds) {
