@@ -1,11 +1,15 @@
 #include "cosim/dds.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <mutex>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -183,8 +187,37 @@ struct DdsParticipant::TopicEntry {
   fdds::Topic* topic;
 };
 
+namespace {
+
+/// Fast DDS's own log (its errors and warnings, e.g. a DDS-Security handshake that fails)
+/// in the process's log format, instead of Fast DDS's stdout/stderr lines.
+class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    using Log = eprosima::fastdds::dds::Log;
+    const spdlog::level::level_enum level = entry.kind == Log::Kind::Error     ? spdlog::level::err
+                                            : entry.kind == Log::Kind::Warning ? spdlog::level::warn
+                                                                               : spdlog::level::debug;
+    const char* category = entry.context.category != nullptr ? entry.context.category : "";
+    spdlog::default_logger_raw()->log(level, "Fast DDS [{}] {}", category, entry.message);
+  }
+};
+
+void route_fast_dds_log() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using Log = eprosima::fastdds::dds::Log;
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    Log::SetVerbosity(Log::Kind::Error);  // its warnings (SHM buffer reuse) are routine
+  });
+}
+
+}  // namespace
+
 DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network)
     : network_(network) {
+  route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);

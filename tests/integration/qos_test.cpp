@@ -5,6 +5,11 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <sstream>
 
 #include "cosim/dds.hpp"
 #include "cosim/network.hpp"
@@ -12,6 +17,24 @@
 
 namespace cosim::testing {
 namespace {
+
+TEST(DdsLog, FastDdsErrorsGoThroughTheProcesssLogFormat) {
+  std::ostringstream captured;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(captured);
+  auto logger = std::make_shared<spdlog::logger>("dds-log-test", sink);
+  logger->set_pattern("[%l] %v");
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(logger);
+  {
+    DdsParticipant dds(112, "dds-log-test");  // routes Fast DDS's log on first use
+    EPROSIMA_LOG_ERROR(SECURITY, "a handshake that failed");
+    eprosima::fastdds::dds::Log::Flush();
+  }
+  spdlog::set_default_logger(previous);
+  EXPECT_NE(captured.str().find("[error] Fast DDS [SECURITY] a handshake that failed"),
+            std::string::npos)
+      << captured.str();
+}
 
 TEST(DdsQos, XmlProfileMatchesTheBuiltInQos) {
   // The profile is for participants that may be anywhere: it has the heartbeat of a run
