@@ -156,8 +156,22 @@ Step ParticipantHost::step_limit() const {
 }
 
 void ParticipantHost::step_now() {
+  // A model that throws fails this participant with its message; the exception must not
+  // leave here: on a DDS receive thread nothing would catch it (std::terminate).
+  try {
+    step_inputs();
+  } catch (const std::exception& e) {
+    if (failure_.empty()) failure_ = std::string("the model failed: ") + e.what();
+    waitset_.wake();
+  } catch (...) {
+    if (failure_.empty()) failure_ = "the model failed with an unknown exception";
+    waitset_.wake();
+  }
+}
+
+void ParticipantHost::step_inputs() {
   // Before START nothing is taken: only START says whose samples belong to the run.
-  if (runner_ == nullptr || !bad_sample_.empty()) return;
+  if (runner_ == nullptr || !bad_sample_.empty() || !failure_.empty()) return;
   drain_inputs();
   // One step at a time, so that a participant whose inputs are far ahead stops as soon as a
   // sample finds no room: what waits for the main thread stays a step's worth. While one
@@ -303,10 +317,11 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     // callback into another, what arrived is still taken within a slice.
     for (auto& in : inputs_) in->ready.store(true);
     stepper_.run_locked();
-    if (!bad_sample_.empty()) {
-      spdlog::error("{} (faults.bad_sample: abort)", bad_sample_);
+    if (!bad_sample_.empty() || !failure_.empty()) {
+      const std::string why = !bad_sample_.empty() ? bad_sample_ : failure_;
+      spdlog::error("{}{}", why, !bad_sample_.empty() ? " (faults.bad_sample: abort)" : "");
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
-                       runner.time_of(runner.last_completed_step()), bad_sample_);
+                       runner.time_of(runner.last_completed_step()), why);
       flush_writers(std::chrono::milliseconds(300));
       return kExitFailed;
     }

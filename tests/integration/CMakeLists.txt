@@ -22,7 +22,8 @@ add_executable(cosim_integration_tests
   fit_test.cpp
   process.cpp
 )
-target_link_libraries(cosim_integration_tests PRIVATE cosim_dds SQLite::SQLite3 GTest::gtest_main)
+target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3
+  GTest::gtest_main)
 target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

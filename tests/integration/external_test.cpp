@@ -6,7 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "cosim/host.hpp"
+#include "cosim/scenario.hpp"
 #include "process.hpp"
+#include "terrain/terrain_participant.hpp"
 
 namespace cosim::testing {
 namespace {
@@ -64,6 +67,55 @@ TEST(ExecParticipant, ACommandThatCannotStartFailsTheRunNamingIt) {
   EXPECT_NE(r.err.find("terrain.exec: cannot run `"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no-such-program`: no such file"), std::string::npos) << r.err;
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
+/// The terrain, whose model throws at `at_step`.
+class ThrowingTerrain final : public SteppedParticipant {
+ public:
+  ThrowingTerrain(SteppedParticipant& inner, Step at_step) : inner_(inner), at_step_(at_step) {}
+  const std::string& role() const override { return inner_.role(); }
+  const std::string& name() const override { return inner_.name(); }
+  SimTimeNs period_ns() const override { return inner_.period_ns(); }
+  std::string missing_inputs(SimTimeNs time_ns) const override {
+    return inner_.missing_inputs(time_ns);
+  }
+  StepResult step(Step n, SimTimeNs time_ns) override {
+    if (n == at_step_) throw std::domain_error("floor lookup out of range at step 7");
+    return inner_.step(n, time_ns);
+  }
+
+ private:
+  SteppedParticipant& inner_;
+  Step at_step_;
+};
+
+TEST(ExternalParticipant, WhoseModelThrowsFailsTheRunWithTheModelsMessage) {
+  const std::string dir = fresh_dir("external-throws");
+  const std::string scenario = flat_with_terrain(dir, "  implementation: external\n");
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir, "--domain", "105", "--run-id",
+                                   "throws"});
+  // This test plays the terrain in its own process, through the host the services use; its
+  // model throws on the DDS receive thread that takes step 7.
+  const Scenario sc = load_scenario(scenario);
+  int exit_code = -1;
+  {
+    ParticipantHost host(sc, HostOptions{105, "throws", 0.0}, "terrain", "terrain");
+    InputPort<VehicleKinematics>* kinematics = nullptr;
+    auto terrain = make_terrain_participant(sc, host.output<TerrainState>(), kinematics);
+    host.input(*kinematics);
+    ThrowingTerrain throwing(*terrain, 7);
+    exit_code = host.run(throwing);
+  }
+  EXPECT_EQ(exit_code, kExitFailed);
+  const ProcessResult r = run.wait();
+  EXPECT_NE(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the model failed: floor lookup out of range at step 7"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  // The steps before it are recorded.
+  EXPECT_GE(recorded_rows(dir + "/run.db", "terrain_state"), 7);
 }
 
 TEST(ExternalParticipant, ThatNeverJoinsFailsTheRunAfterTheTimeoutNamingTheRole) {

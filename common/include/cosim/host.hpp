@@ -217,8 +217,10 @@ class ParticipantHost {
     if (!why.empty()) reject(topic, origin, why);
   }
   void drain_inputs();
-  /// Takes the inputs and advances as far as they allow; run by stepper_.
+  /// Takes the inputs and advances as far as they allow; run by stepper_. An exception of
+  /// the participant's model becomes failure_.
   void step_now();
+  void step_inputs();
   bool writes_pending() const;
   /// Writes what found no room, waiting for it (back-pressure from a slow reader).
   void write_pending();
@@ -242,15 +244,18 @@ class ParticipantHost {
   std::vector<std::unique_ptr<DeferringBase>> writers_;
   std::vector<DeferringBase*> prompt_;  ///< writers_ read by participants: sealed per advance
   std::vector<DeferringBase*> held_;    ///< writers_ read by the logger only (HeldWriter)
-  std::vector<std::unique_ptr<ReaderBase>> readers_;
   struct Input {
     std::function<void()> drain;    ///< takes what the reader holds into the port
     std::atomic<bool> ready{true};  ///< the reader may hold samples not taken yet
   };
+  /// Declared before readers_, so destroyed after them: a reader's data callback, which
+  /// may run until its reader is deleted, writes into its Input.
   std::vector<std::unique_ptr<Input>> inputs_;
+  std::vector<std::unique_ptr<ReaderBase>> readers_;
   std::vector<Expectation> expected_;
   ControlChannel control_;
   std::string bad_sample_;  ///< the first rejected sample, when the scenario aborts on one
+  std::string failure_;     ///< what the participant's model threw (under stepper_.mutex())
 };
 
 template <class T>
