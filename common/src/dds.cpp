@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <mutex>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -18,6 +17,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
 #include <sstream>
 #include <type_traits>
 
@@ -195,9 +195,10 @@ class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
  public:
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
     using Log = eprosima::fastdds::dds::Log;
-    const spdlog::level::level_enum level = entry.kind == Log::Kind::Error     ? spdlog::level::err
-                                            : entry.kind == Log::Kind::Warning ? spdlog::level::warn
-                                                                               : spdlog::level::debug;
+    const spdlog::level::level_enum level = entry.kind == Log::Kind::Error ? spdlog::level::err
+                                            : entry.kind == Log::Kind::Warning
+                                                ? spdlog::level::warn
+                                                : spdlog::level::debug;
     const char* category = entry.context.category != nullptr ? entry.context.category : "";
     spdlog::default_logger_raw()->log(level, "Fast DDS [{}] {}", category, entry.message);
   }

@@ -150,11 +150,18 @@ TableStats Recording::stats(const std::string& table) const {
 
 void Recording::for_each_row(const std::string& table,
                              const std::function<void(const std::vector<CellValue>&)>& row,
-                             const std::string& where) const {
-  topic(table);
+                             const RowFilter& filter) const {
+  topic(table);  // a recorded table: its name is one of the recording's own
+  std::string where;
+  if (!filter.vehicle_id.empty()) where = "vehicle_id = ?1";
+  if (filter.until_time_ns)
+    where += std::string(where.empty() ? "" : " AND ") + "sim_time_ns <= ?2";
   Statement s = prepare(db_, path_,
                         "SELECT * FROM " + table + (where.empty() ? "" : " WHERE " + where) +
                             " ORDER BY step, vehicle_id");
+  if (!filter.vehicle_id.empty())
+    sqlite3_bind_text(s.get(), 1, filter.vehicle_id.c_str(), -1, SQLITE_TRANSIENT);
+  if (filter.until_time_ns) sqlite3_bind_int64(s.get(), 2, *filter.until_time_ns);
   const int n = sqlite3_column_count(s.get());
   std::vector<CellValue> values(static_cast<std::size_t>(n));
   int rc;

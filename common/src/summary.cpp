@@ -19,7 +19,7 @@ struct Row {
 
 /// Reads the named columns of `table` for one vehicle, in step order.
 std::vector<std::vector<double>> numeric_columns(const Recording& recording,
-                                                 const std::string& table, const std::string& where,
+                                                 const std::string& table, const RowFilter& filter,
                                                  const std::vector<std::string>& wanted) {
   const std::vector<std::string> columns = recording.columns(table);
   std::vector<std::size_t> index;
@@ -41,14 +41,14 @@ std::vector<std::vector<double>> numeric_columns(const Recording& recording,
         }
         rows.push_back(std::move(row));
       },
-      where);
+      filter);
   return rows;
 }
 
 std::vector<Row> vehicle_rows(const Recording& recording, const std::string& vehicle_id) {
   std::vector<Row> rows;
   for (const auto& r :
-       numeric_columns(recording, "vehicle_state", "vehicle_id = '" + vehicle_id + "'",
+       numeric_columns(recording, "vehicle_state", RowFilter{vehicle_id, std::nullopt},
                        {"sim_time_ns", "position_m", "velocity_mps", "acceleration_mps2",
                         "tractive_force_n", "rolling_resistance_n", "grade_resistance_n"})) {
     rows.push_back({static_cast<SimTimeNs>(r[0]), r[1], r[2], r[3], r[4], r[5], r[6]});
@@ -59,10 +59,8 @@ std::vector<Row> vehicle_rows(const Recording& recording, const std::string& veh
 /// (slope_rad, rolling_coefficient) of the terrain sample holding at `time_ns`.
 std::pair<double, double> floor_at(const Recording& recording, const std::string& vehicle_id,
                                    SimTimeNs time_ns) {
-  const auto rows = numeric_columns(
-      recording, "terrain_state",
-      "vehicle_id = '" + vehicle_id + "' AND sim_time_ns <= " + std::to_string(time_ns),
-      {"slope_rad", "rolling_coefficient"});
+  const auto rows = numeric_columns(recording, "terrain_state", RowFilter{vehicle_id, time_ns},
+                                    {"slope_rad", "rolling_coefficient"});
   if (rows.empty()) return {0.0, 0.0};
   return {rows.back()[0], rows.back()[1]};
 }

@@ -302,6 +302,13 @@ void write_plot(const fs::path& dir, const Trace& trace,
   gp << "unset multiplot\n";
 }
 
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary);
+  file << text;
+  file.close();
+  if (!file) throw std::runtime_error("cannot write " + path.string());
+}
+
 std::string describe(double value) {
   std::ostringstream out;
   out << std::setprecision(6) << value;
@@ -432,8 +439,8 @@ int fit_scenario(const FitOptions& options) {
       {"condition_number", result.condition},
       {"jobs", run_options.jobs},
       {"wall_time_s", wall_s}};
-  std::ofstream(dir / "fit.json") << report.dump(2) << "\n";
-  std::ofstream(dir / "fitted.yaml", std::ios::binary) << evaluator.scenario_text(result.x);
+  write_file(dir / "fit.json", report.dump(2) + "\n");
+  write_file(dir / "fitted.yaml", evaluator.scenario_text(result.x));
   write_plot(dir, trace, at_start, at_fit);
   run_gnuplot_script(dir.string(), "fit.gp");
 

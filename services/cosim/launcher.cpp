@@ -443,6 +443,14 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 
 /// What an earlier run (and `cosim report` / `cosim plot` into its folder) left in `out`:
 /// removed, so that nothing stale stays beside the new run. Says what it removed.
+/// Writes `text` to `path`; a file that cannot be written is an error naming it.
+static void write_text_file(const fs::path& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary);
+  file << text;
+  file.close();
+  if (!file) throw std::runtime_error("cannot write " + path.string());
+}
+
 static void clear_earlier_run(const fs::path& out) {
   std::string removed;
   for (const char* name : {"run.db", "run.db-wal", "run.db-shm", "run.db-journal", "summary.json",
@@ -539,7 +547,7 @@ int run_scenarios(const RunOptions& options) {
     RunSummary summary = summarize_recording(db_path, scenario);
     summary.mode = options.mode;
     summary.wall_time_s = wall_s;
-    std::ofstream((out / "summary.json").string()) << to_json(summary).dump(2) << "\n";
+    write_text_file(out / "summary.json", to_json(summary).dump(2) + "\n");
     // A vehicle that never moves is most often a unit slip (mass_kg: 1000 for 1.0 kg).
     for (const auto& [id, v] : summary.vehicles)
       if (v.top_speed_mps == 0.0 && v.distance_m.total == 0.0)

@@ -1,6 +1,7 @@
 #include "cosim/plot.hpp"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -137,7 +138,11 @@ std::optional<Scenario> recorded_scenario(const Recording& recording) {
   if (scenario_text.empty()) return std::nullopt;
   try {
     return parse_scenario(scenario_text, recording.path() + " (scenario_text)");
-  } catch (const std::exception&) {
+  } catch (const ScenarioError& e) {
+    // E.g. a replay: file that has moved since. Said, not hidden; other errors propagate.
+    spdlog::warn("{}: the recorded scenario no longer loads, so the figures lack the cut-off "
+                 "marker and the paper's figure numbers: {}",
+                 recording.path(), e.what());
     return std::nullopt;
   }
 }

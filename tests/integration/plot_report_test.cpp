@@ -186,6 +186,28 @@ TEST(Plot, OneRecordingGetsItsFiguresAndFig8ButNoComparison) {
   EXPECT_NE(read_text(out + "/paper-upslope_forces.gp").find("Fig. 5"), std::string::npos);
 }
 
+TEST(Plot, ARecordingWhoseScenarioNoLongerLoadsIsDrawnAndSaysSo) {
+  // A run whose terrain replayed a recording that is gone since.
+  const std::string original = run_in_process({"configs/paper/flat.yaml"}, "plot-gone-original");
+  const std::string dir = fresh_dir("plot-gone");
+  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  scenario.replace(scenario.find("terrain:\n"), 9, "terrain:\n  replay: " + original + "/run.db\n");
+  std::ofstream(dir + "/replayed.yaml") << scenario;
+  ASSERT_EQ(run_cosim({"run", dir + "/replayed.yaml", "--out", dir + "/run", "--mode",
+                       "in-process"})
+                .exit_code,
+            0);
+  fs::remove_all(original);
+  const ProcessResult r = run_cosim({"plot", dir + "/run/run.db", "--out", dir + "/figures"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_png(dir + "/figures/paper-flat_motion.png");
+  EXPECT_NE(r.err.find("the recorded scenario no longer loads"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such recording"), std::string::npos) << r.err;
+}
+
 TEST(Plot, EachComponentTableGetsAFigureOfItsOutputsWithTheirUnits) {
   const std::string run =
       run_in_process({"configs/examples/observed_flat.yaml"}, "plot-components");

@@ -3,6 +3,7 @@
 // and the summary. The writer is recorder.hpp; the schema is docs/recording.md.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -30,6 +31,12 @@ struct TableStats {
   long long last_time_ns = -1;
 };
 
+/// Which rows for_each_row gives: of one vehicle ("": every vehicle), up to an instant.
+struct RowFilter {
+  std::string vehicle_id;
+  std::optional<std::int64_t> until_time_ns;  ///< sim_time_ns <= this
+};
+
 class Recording {
  public:
   /// Opens `path` read-only: a run.db, or a run folder holding one. Throws RecordingError
@@ -50,11 +57,11 @@ class Recording {
   const TopicInfo& topic(const std::string& name) const;
   std::vector<std::string> columns(const std::string& table) const;
   TableStats stats(const std::string& table) const;
-  /// Calls `row` for every row of `table` ordered by (step, vehicle_id); `where` is an
-  /// optional SQL condition on the table's columns.
+  /// Calls `row` for every row of `table` that `filter` keeps, ordered by (step,
+  /// vehicle_id). The filter's values are bound as SQL parameters, never pasted in.
   void for_each_row(const std::string& table,
                     const std::function<void(const std::vector<CellValue>&)>& row,
-                    const std::string& where = "") const;
+                    const RowFilter& filter = {}) const;
 
  private:
   std::string path_;
