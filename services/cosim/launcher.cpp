@@ -9,6 +9,7 @@
 #include <wordexp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,10 @@
 #include "cosim/progress.hpp"
 #include "cosim/recording.hpp"
 #include "cosim/results.hpp"
+#include "motor/motor_kind.hpp"
+#include "motor/motor_model.hpp"
+#include "terrain/terrain_kind.hpp"
+#include "vehicle/vehicle_kind.hpp"
 
 namespace cosim {
 namespace {
@@ -443,6 +448,34 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 
 /// What an earlier run (and `cosim report` / `cosim plot` into its folder) left in `out`:
 /// removed, so that nothing stale stays beside the new run. Says what it removed.
+/// An uphill segment whose grade and rolling resistance exceed what the motors give at
+/// stall (at the wheel, at full supply) cannot be climbed: the vehicle rolls back. Said
+/// before the run, for each vehicle of the fleet (their masses may differ), when every
+/// motor is the project's own (others answer for their own torque).
+static void warn_of_slopes_too_steep(const Scenario& scenario) {
+  double stall_force_n = 0.0;
+  for (const MotorConfig* m : motors(scenario)) {
+    if (m->implementation != Implementation::builtin) return;
+    stall_force_n += tractive_force_n(vehicle_of(scenario).drivetrain, m->stall_torque_nm);
+  }
+  if (terrain_of(scenario).implementation != Implementation::builtin) return;
+  const std::vector<FloorSegment>& segments = terrain_of(scenario).segments;
+  for (std::size_t v = 0; v < scenario.vehicle_ids.size(); ++v) {
+    const VehicleConfig vehicle = vehicle_config(scenario, v);
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const FloorSegment& s = segments[i];
+      if (s.slope_rad <= 0.0) continue;
+      const double weight_n = vehicle.mass_kg * vehicle.gravity_mps2;
+      const double needed_n = weight_n * (std::sin(s.slope_rad) + s.rolling_coefficient * std::cos(s.slope_rad));
+      if (needed_n <= stall_force_n) continue;
+      spdlog::warn("{}: terrain.segments[{}] ({:.3g}° uphill) needs {:.4g} N to climb for vehicle {}, "
+                   "more than the motors' {:.4g} N at stall: it stops and rolls back there",
+                   scenario.name, i, s.slope_rad * 180.0 / 3.14159265358979323846, needed_n,
+                   scenario.vehicle_ids[v], stall_force_n);
+    }
+  }
+}
+
 /// Writes `text` to `path`; a file that cannot be written is an error naming it.
 static void write_text_file(const fs::path& path, const std::string& text) {
   std::ofstream file(path, std::ios::binary);
@@ -503,6 +536,7 @@ int run_scenarios(const RunOptions& options) {
                                   (error ? error.message() : "a file is in the way") + ")");
     clear_earlier_run(out_of(i));
   }
+  for (const Scenario& scenario : scenarios) warn_of_slopes_too_steep(scenario);
   int exit_code = kExitOk;
   for (std::size_t i = 0; i < scenarios.size() && exit_code == kExitOk; ++i) {
     const Scenario& scenario = scenarios[i];

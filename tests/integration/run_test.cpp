@@ -233,8 +233,8 @@ TEST(CommandLine, TwoScenariosOfOneNameAreRefusedBeforeEitherRuns) {
   const std::string dir = fresh_dir("same-name");
   const std::string copy = dir + "/flat-copy.yaml";
   fs::copy_file(source_path("configs/paper/flat.yaml"), copy);
-  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), copy,
-                                     "--out", dir + "/out", "--mode", "in-process"});
+  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), copy, "--out",
+                                     dir + "/out", "--mode", "in-process"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(r.err.rfind(copy + ": scenario: the name `paper-flat` is also that of ", 0), 0u)
       << r.err;
@@ -255,8 +255,8 @@ TEST(CommandLine, AnOutFolderThatCannotBeMadeIsAUsageError) {
 
 TEST(CommandLine, ARunIntoTheFolderOfAnEarlierOneRemovesWhatThatLeft) {
   const std::string dir = fresh_dir("rerun");
-  const std::vector<std::string> run{"run", source_path("configs/paper/flat.yaml"), "--out", dir,
-                                     "--mode", "in-process"};
+  const std::vector<std::string> run{
+      "run", source_path("configs/paper/flat.yaml"), "--out", dir, "--mode", "in-process"};
   ASSERT_EQ(run_cosim(run).exit_code, 0);
   const ProcessResult report = run_cosim({"report", dir, "--out", dir + "/report.md"});
   ASSERT_EQ(report.exit_code, 0) << report.err;
@@ -283,7 +283,8 @@ TEST(UnitSlips, AVehicleThatNeverMovesIsWarnedOf) {
                              "motor: { max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: "
                              "0.0284 }\n"
                              "vehicle: { mass_kg: 1000 }\n";
-  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--mode", "in-process"});
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir + "/out", "--mode", "in-process"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("heavy: vehicle ev1 never moved"), std::string::npos) << r.err;
   // The paper's vehicle moves: no such warning.
@@ -291,6 +292,30 @@ TEST(UnitSlips, AVehicleThatNeverMovesIsWarnedOf) {
                                         dir + "/flat", "--mode", "in-process"});
   ASSERT_EQ(flat.exit_code, 0) << flat.err;
   EXPECT_EQ(flat.err.find("never moved"), std::string::npos) << flat.err;
+}
+
+TEST(UnitSlips, ASlopeTheMotorCannotClimbIsWarnedOfBeforeTheRun) {
+  const std::string dir = fresh_dir("too-steep");
+  const std::string scenario = dir + "/steep.yaml";
+  // 60 degrees (the paper's vehicle holds about 13): it stops and rolls back.
+  std::ofstream(scenario) << "scenario: steep\n"
+                             "motor: { max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: "
+                             "0.0284 }\n"
+                             "terrain: { segments: [ { start_m: 0, slope_deg: 0 },\n"
+                             "                       { start_m: 1, slope_deg: 60 } ] }\n";
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir + "/out", "--mode", "in-process"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("steep: terrain.segments[1] (60° uphill) needs 11 N to climb for "
+                       "vehicle ev1, more than the motors' 2.8 N at stall"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("terrain.segments[0]"), std::string::npos) << r.err;
+  // The paper's 3 degree upslope is climbed: no warning.
+  const ProcessResult up = run_cosim({"run", source_path("configs/paper/upslope.yaml"), "--out",
+                                      dir + "/up", "--mode", "in-process"});
+  ASSERT_EQ(up.exit_code, 0) << up.err;
+  EXPECT_EQ(up.err.find("needs"), std::string::npos) << up.err;
 }
 
 }  // namespace
