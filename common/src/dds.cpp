@@ -281,7 +281,10 @@ WriterBase::WriterBase(DdsParticipant& owner, const std::string& topic, TypeFact
 }
 
 WriterBase::~WriterBase() {
-  if (writer_ != nullptr) owner_.publisher_->delete_datawriter(writer_);
+  if (writer_ == nullptr) return;
+  const ReturnCode_t rc = owner_.publisher_->delete_datawriter(writer_);
+  if (rc != ReturnCode_t::RETCODE_OK)
+    spdlog::warn("deleting the writer of {} failed (Fast DDS return code {})", topic_, rc());
 }
 
 bool WriterBase::try_write_raw(const void* sample) {
@@ -368,7 +371,10 @@ ReaderBase::ReaderBase(DdsParticipant& owner, const std::string& topic, TypeFact
 }
 
 ReaderBase::~ReaderBase() {
-  if (reader_ != nullptr) owner_.subscriber_->delete_datareader(reader_);
+  if (reader_ == nullptr) return;
+  const ReturnCode_t rc = owner_.subscriber_->delete_datareader(reader_);
+  if (rc != ReturnCode_t::RETCODE_OK)
+    spdlog::warn("deleting the reader of {} failed (Fast DDS return code {})", topic_, rc());
 }
 
 namespace {

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <thread>
 
 namespace cosim {
@@ -25,8 +27,10 @@ void install_interrupt_handlers() {
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (const int signal : {SIGINT, SIGTERM})
+    if (sigaction(signal, &action, nullptr) != 0)
+      throw std::runtime_error(std::string("cannot handle ") + strsignal(signal) + ": " +
+                               std::strerror(errno));
 }
 
 ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::string role,

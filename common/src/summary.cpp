@@ -191,6 +191,7 @@ nlohmann::json to_json(const RunSummary& s) {
           {"steps", s.steps},
           {"sim_time_s", s.sim_time_s},
           {"wall_time_s", s.wall_time_s},
+          {"attempts", s.attempts},
           {"vehicles", vehicles}};
 }
 

@@ -544,6 +544,7 @@ int run_scenarios(const RunOptions& options) {
     const std::string db_path = (out / "run.db").string();
     spdlog::info("running {} ({}) into {}", scenario.name, options.mode, out.string());
     const auto wall_start = Clock::now();
+    int attempts = 1;
     if (options.mode == "in-process") {
       ProgressDisplay progress(scenario.name, scenario.end.max_time_ns,
                            scenario.period_of("vehicle"));
@@ -552,6 +553,7 @@ int run_scenarios(const RunOptions& options) {
       if (interrupt_requested()) exit_code = kExitInterrupted;
     } else {
       for (int attempt = 1;; ++attempt) {
+        attempts = attempt;
         exit_code = run_distributed(scenario, db_path, options, domain_of(i));
         if (exit_code != kExitTimeout || !scenario.security.enabled() ||
             attempt == kSecureRunAttempts || recorded_a_step(db_path))
@@ -581,6 +583,7 @@ int run_scenarios(const RunOptions& options) {
     RunSummary summary = summarize_recording(db_path, scenario);
     summary.mode = options.mode;
     summary.wall_time_s = wall_s;
+    summary.attempts = attempts;
     write_text_file(out / "summary.json", to_json(summary).dump(2) + "\n");
     // A vehicle that never moves is most often a unit slip (mass_kg: 1000 for 1.0 kg).
     for (const auto& [id, v] : summary.vehicles)
@@ -592,6 +595,10 @@ int run_scenarios(const RunOptions& options) {
             scenario.name, id, v.steady_state_forces_n.tractive, v.steady_state_forces_n.rolling,
             v.steady_state_forces_n.grade);
     std::cout << results_table(scenario, summary) << std::flush;
+    if (attempts > 1)
+      std::cout << scenario.name << ": started " << attempts
+                << " times: the DDS-Security handshake stalled before (summary.json "
+                   "\"attempts\")\n";
   }
   return exit_code;
 }

@@ -85,7 +85,8 @@ class LoggerService {
     spdlog::info("committed every step up to t = {} s ({} rejected samples)",
                  to_seconds(control_.final_time_ns()), rejected_);
     control_.publish(ParticipantState::committed, -1, control_.final_time_ns());
-    control_.flush();
+    if (!control_.flush())
+      spdlog::warn("the orchestrator did not acknowledge the committed state within 5 s");
     return kExitOk;
   }
 

@@ -177,9 +177,11 @@ TEST(DistributedRun, SummaryHasTheContractFields) {
   const std::string out = fresh_dir("contract");
   ASSERT_EQ(run("configs/paper/flat.yaml", out, {"--domain", "117"}).exit_code, 0);
   const json s = read_summary(out);
-  for (const char* key : {"scenario", "mode", "steps", "sim_time_s", "wall_time_s", "vehicles"}) {
+  for (const char* key :
+       {"scenario", "mode", "steps", "sim_time_s", "wall_time_s", "attempts", "vehicles"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
+  EXPECT_EQ(s["attempts"], 1);  // not secured: started once
   const json& v = s["vehicles"]["ev1"];
   for (const char* key : {"top_speed_mps", "distance_m", "power_off_time_s", "deceleration_time_s",
                           "deceleration_time_paper_convention_s", "steady_state_forces_n"}) {

@@ -198,7 +198,8 @@ TEST(RunSummary, JsonHasTheContractKeys) {
   run_and_summarize("flat", dir.file("run.db"), &summary);
   const nlohmann::json j = to_json(summary);
   EXPECT_EQ(keys_of(j), (std::set<std::string>{"scenario", "mode", "steps", "sim_time_s",
-                                               "wall_time_s", "vehicles"}));
+                                               "wall_time_s", "attempts", "vehicles"}));
+  EXPECT_EQ(j["attempts"], 1);
   EXPECT_EQ(j["scenario"], "paper-flat");
   EXPECT_EQ(j["steps"], summary.steps);
   EXPECT_GT(summary.steps, 50);

@@ -38,6 +38,9 @@ struct RunSummary {
   long long steps = 0;      ///< vehicle steps recorded
   double sim_time_s = 0.0;  ///< the run's final instant
   double wall_time_s = 0.0;
+  /// How often the run was started: more than 1 when a secured run's DDS-Security
+  /// handshake stalled and the launcher started it again.
+  int attempts = 1;
   std::map<std::string, VehicleSummary> vehicles;
 };
 
