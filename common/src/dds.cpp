@@ -216,13 +216,15 @@ void route_fast_dds_log() {
 
 }  // namespace
 
-DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network)
+DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network,
+                               const JoinSecurity& security)
     : network_(network) {
   route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   apply_network(network_, qos);
+  add_security_properties(qos, security);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));

@@ -146,11 +146,13 @@ namespace {
 /// A participant without endpoints, with the project's default participant QoS.
 fdds::DomainParticipant* create_bare_participant(int domain, const std::string& name,
                                                  const NetworkConfig& network,
+                                                 const JoinSecurity& security,
                                                  fdds::DomainParticipantListener* listener) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   apply_network(network, qos);
+  add_security_properties(qos, security);
   fdds::DomainParticipant* participant = factory->create_participant(
       static_cast<fdds::DomainId_t>(domain), qos, listener,
       listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none());
@@ -173,9 +175,10 @@ struct DiscoveryNudge::Impl {
   ~Impl() { delete_bare_participant(participant); }
 };
 
-DiscoveryNudge::DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network)
+DiscoveryNudge::DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network,
+                               const JoinSecurity& security)
     : impl_(std::make_unique<Impl>()) {
-  impl_->participant = create_bare_participant(domain, name, network, nullptr);
+  impl_->participant = create_bare_participant(domain, name, network, security, nullptr);
 }
 
 DiscoveryNudge::~DiscoveryNudge() = default;
@@ -197,11 +200,12 @@ struct DomainObserver::Impl {
   }
 };
 
-DomainObserver::DomainObserver(int domain, const std::string& name, const NetworkConfig& network)
+DomainObserver::DomainObserver(int domain, const std::string& name, const NetworkConfig& network,
+                               const JoinSecurity& security)
     : impl_(std::make_unique<Impl>()) {
-  impl_->participant = create_bare_participant(domain, name, network, &impl_->listener);
+  impl_->participant = create_bare_participant(domain, name, network, security, &impl_->listener);
   impl_->own_prefix = prefix_text(impl_->participant->guid().guidPrefix);
-  impl_->nudge = std::make_unique<DiscoveryNudge>(domain, name + "/nudge", network);
+  impl_->nudge = std::make_unique<DiscoveryNudge>(domain, name + "/nudge", network, security);
   impl_->nudge_prefix = impl_->nudge->guid_prefix();
 }
 

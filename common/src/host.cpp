@@ -111,7 +111,7 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, 
       options_(std::move(options)),
       role_(std::move(role)),
       name_(std::move(name)),
-      dds_(options_.domain_id, name_, scenario_.network),
+      dds_(options_.domain_id, name_, scenario_.network, JoinSecurity{options_.security, name_}),
       control_(dds_, options_.run_id, role_, name_) {
   control_.attach(waitset_);
 }

@@ -514,16 +514,8 @@ void add_security_properties(fdds::DomainParticipantQos& qos, const SecurityConf
   for (const auto& [name, value] : entries) properties.emplace_back(name, value);
 }
 
-void use_security_for_process(const SecurityConfig& config, const std::string& identity) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  auto& properties = qos.properties().properties();
-  properties.erase(std::remove_if(properties.begin(), properties.end(),
-                                  [](const auto& p) { return p.name().rfind("dds.sec.", 0) == 0; }),
-                   properties.end());
-  if (config.enabled()) add_security_properties(qos, config, identity);
-  if (factory->set_default_participant_qos(qos) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("cannot set the default participant QoS for DDS-Security");
+void add_security_properties(fdds::DomainParticipantQos& qos, const JoinSecurity& security) {
+  if (security.config.enabled()) add_security_properties(qos, security.config, security.identity);
 }
 
 }  // namespace cosim

@@ -48,10 +48,11 @@ int run_service(int argc, char** argv, const std::string& role,
       } else {
         validate_identity(security, name, role, args.host.domain_id, scenario.network.samples);
       }
-      use_security_for_process(security, name);
     }
     install_interrupt_handlers();
-    return body(scenario, args);
+    ServiceArgs joined = args;
+    joined.host.security = security;  // each participant of this service joins with it
+    return body(scenario, joined);
   });
 }
 

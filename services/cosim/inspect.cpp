@@ -271,7 +271,7 @@ int replay_to_domain(const ReplayOptions& options) {
     if (topics.empty()) {
       for (const TopicInfo& t : recording.topics()) topics.push_back(t.topic);
     }
-    DdsParticipant dds(options.domain_id, "cosim-replay", options.network);
+    DdsParticipant dds(options.domain_id, "cosim-replay", options.network, options.security);
     std::vector<std::unique_ptr<TopicPlayer>> players;
     for (const std::string& topic : topics)
       players.push_back(make_player(topic, recording, dds, options.network.batched()));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cosim/network.hpp"
+#include "cosim/security.hpp"
 
 namespace cosim {
 
@@ -31,6 +32,7 @@ struct ReplayOptions {
   double realtime_factor = 0.0;     ///< 0: as fast as the readers take them
   double wait_for_readers_s = 5.0;  ///< how long to wait for a reader of each topic
   NetworkConfig network;            ///< transports and discovery (a scenario's `network:`)
+  JoinSecurity security;            ///< the DDS-Security identity it joins as (default: none)
 };
 
 /// Publishes recorded samples into a live DDS domain, in sim-time order.

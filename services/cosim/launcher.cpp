@@ -404,8 +404,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   std::unique_ptr<DdsParticipant> watcher;
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
-    use_security_for_process(scenario.security, "cosim-launcher");
-    watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher", scenario.network);
+    watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher", scenario.network,
+                                               JoinSecurity{scenario.security, "cosim-launcher"});
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
   while (any_running(children)) {

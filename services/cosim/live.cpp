@@ -338,10 +338,11 @@ const std::vector<std::string>& echo_topics() {
   return topics;
 }
 
-int list_topics(int domain, double seconds, const NetworkConfig& network) {
+int list_topics(int domain, double seconds, const NetworkConfig& network,
+                const JoinSecurity& security) {
   return guarded([&] {
     check_seconds("topics", seconds);
-    const DomainObserver observer(domain, "cosim-topics", network);
+    const DomainObserver observer(domain, "cosim-topics", network, security);
     const Deadline deadline(seconds);
     while (!deadline.over()) observer.wait_for_change(deadline.slice());
     print_topics(std::cout, domain, observer.participants(), observer.endpoints());
@@ -350,10 +351,10 @@ int list_topics(int domain, double seconds, const NetworkConfig& network) {
 }
 
 int list_participants(int domain, double seconds, const std::string& run_id,
-                      const NetworkConfig& network) {
+                      const NetworkConfig& network, const JoinSecurity& security) {
   return guarded([&] {
     check_seconds("participants", seconds);
-    DdsParticipant dds(domain, "cosim-participants", network);
+    DdsParticipant dds(domain, "cosim-participants", network, security);
     const DiscoveryNudge nudge(domain, "cosim-participants/nudge", network);  // see discovery.hpp
     auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     WaitSet waitset;
@@ -373,7 +374,8 @@ int list_participants(int domain, double seconds, const std::string& run_id,
 }
 
 int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network, const Scenario* scenario) {
+               const NetworkConfig& network, const Scenario* scenario,
+               const JoinSecurity& security) {
   return guarded([&] {
     // A component of a registered kind: its topic and its outputs' names from the scenario.
     std::vector<std::string> signal_names;
@@ -403,7 +405,7 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     check_seconds("echo", seconds);
-    DdsParticipant dds(domain, "cosim-echo", network);
+    DdsParticipant dds(domain, "cosim-echo", network, security);
     const DiscoveryNudge nudge(domain, "cosim-echo/nudge", network);  // see discovery.hpp
     if (is_signal) {
       return echo_samples<SignalSample>(

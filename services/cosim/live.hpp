@@ -9,6 +9,7 @@
 
 #include "cosim/network.hpp"
 #include "cosim/scenario.hpp"
+#include "cosim/security.hpp"
 
 namespace cosim {
 
@@ -17,15 +18,17 @@ const std::vector<std::string>& echo_topics();
 
 /// Watches discovery in `domain` for `seconds`, then prints a table: topic, type, writers
 /// and readers (count and participant names), sorted by topic. Every command here joins
-/// with the transports and discovery of `network` (a scenario's `network:` section).
-int list_topics(int domain, double seconds, const NetworkConfig& network = {});
+/// with the transports and discovery of `network` (a scenario's `network:` section), and
+/// under DDS-Security as `security` when it is enabled.
+int list_topics(int domain, double seconds, const NetworkConfig& network = {},
+                const JoinSecurity& security = {});
 
 /// Reads participant_status in `domain` for `seconds` (its last state per participant
 /// arrives on joining), then prints one line per participant, sorted by run and name:
 /// run id, name, role, state, period, last step and sim time completed, what it waits for.
 /// With a non-empty `run_id`, only that run's participants.
 int list_participants(int domain, double seconds, const std::string& run_id,
-                      const NetworkConfig& network = {});
+                      const NetworkConfig& network = {}, const JoinSecurity& security = {});
 
 /// Prints each sample of `topic` in `domain` as one JSON line as it arrives (step topics:
 /// the recording's columns in IDL order), until `count` samples (0: no limit) or `seconds`
@@ -33,6 +36,7 @@ int list_participants(int domain, double seconds, const std::string& run_id,
 /// each value under its output's name. An unknown topic is one line naming the known ones
 /// and exit code 2.
 int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network = {}, const Scenario* scenario = nullptr);
+               const NetworkConfig& network = {}, const Scenario* scenario = nullptr,
+               const JoinSecurity& security = {});
 
 }  // namespace cosim

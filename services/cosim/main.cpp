@@ -228,25 +228,26 @@ int main(int argc, char** argv) {
       return fit_scenario(fit_options);
     }
     // Checked first, so a bad identity is one line (exit 2) before any participant exists.
+    // The identity each live command joins with (explicitly, by its participants).
     const auto secure = [](const SecurityConfig& security, const std::string& identity,
                            int domain) {
-      if (!security.enabled()) return;
-      validate_identity(security, identity, "", domain);
-      use_security_for_process(security, identity);
+      if (security.enabled()) validate_identity(security, identity, "", domain);
+      return JoinSecurity{security, identity};
     };
-    if (*replay_cmd) secure(replay_security, replay_identity, replay_options.domain_id);
-    if (*topics_cmd || *participants_cmd || *echo_cmd)
-      secure(live_security, live_identity, live_domain);
-    if (*replay_cmd) return replay_to_domain(replay_options);
+    if (*replay_cmd) {
+      replay_options.security = secure(replay_security, replay_identity, replay_options.domain_id);
+      return replay_to_domain(replay_options);
+    }
     if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
     if (*report_cmd) return write_report(report_dirs, report_out_file);
-    if (*topics_cmd) return list_topics(live_domain, live_seconds, network);
+    const JoinSecurity live_join = secure(live_security, live_identity, live_domain);
+    if (*topics_cmd) return list_topics(live_domain, live_seconds, network, live_join);
     if (*participants_cmd)
-      return list_participants(live_domain, live_seconds, live_run_id, network);
+      return list_participants(live_domain, live_seconds, live_run_id, network, live_join);
     if (*echo_cmd) {
       const Scenario scenario = echo_scenario.empty() ? Scenario{} : load_scenario(echo_scenario);
       return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds, network,
-                        echo_scenario.empty() ? nullptr : &scenario);
+                        echo_scenario.empty() ? nullptr : &scenario, live_join);
     }
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });

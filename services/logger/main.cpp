@@ -27,7 +27,8 @@ class LoggerService {
   LoggerService(const Scenario& scenario, const ServiceArgs& args)
       : scenario_(scenario),
         args_(args),
-        dds_(args.host.domain_id, scenario.logger.name, scenario.network),
+        dds_(args.host.domain_id, scenario.logger.name, scenario.network,
+             JoinSecurity{args.host.security, scenario.logger.name}),
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed"),
         ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids) {

@@ -28,7 +28,8 @@ class Orchestrator {
   Orchestrator(const Scenario& scenario, const ServiceArgs& args)
       : scenario_(scenario),
         args_(args),
-        dds_(args.host.domain_id, "orchestrator", scenario.network) {
+        dds_(args.host.domain_id, "orchestrator", scenario.network,
+             JoinSecurity{args.host.security, "orchestrator"}) {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);

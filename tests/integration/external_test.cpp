@@ -100,7 +100,7 @@ TEST(ExternalParticipant, WhoseModelThrowsFailsTheRunWithTheModelsMessage) {
   const Scenario sc = load_scenario(scenario);
   int exit_code = -1;
   {
-    ParticipantHost host(sc, HostOptions{105, "throws", 0.0}, "terrain", "terrain");
+    ParticipantHost host(sc, HostOptions{105, "throws", 0.0, {}}, "terrain", "terrain");
     InputPort<VehicleKinematics>* kinematics = nullptr;
     auto terrain = make_terrain_participant(sc, host.output<TerrainState>(), kinematics);
     host.input(*kinematics);

@@ -93,9 +93,8 @@ TEST(SecureRun, AParticipantWithoutACertificateSeesNoTopicsAndItsSamplesNeverArr
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", out + "/run.db", 1), 0);
 
   // The control: an authenticated participant (cosim-cli) does see the run's endpoints.
-  use_security_for_process({dir + "/pki"}, "cosim-cli");
-  const DomainObserver secure_observer(182, "cosim-cli");
-  use_security_for_process({}, "");
+  const DomainObserver secure_observer(182, "cosim-cli", {},
+                                       JoinSecurity{{dir + "/pki"}, "cosim-cli"});
 
   std::size_t plain_endpoints = 0;
   std::size_t own_endpoints = 0;  // the plain observer does work: it sees the intruder's
@@ -168,8 +167,7 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
   const std::string dir = fresh_dir("secure-forbidden-writer");
   // `motor` with the terrain's permissions: it may publish terrain_state, not motor_state.
   make_pki(dir + "/pki", {"motor:terrain"});
-  use_security_for_process({dir + "/pki"}, "motor");
-  DdsParticipant motor(184, "motor");
+  DdsParticipant motor(184, "motor", {}, JoinSecurity{{dir + "/pki"}, "motor"});
   try {
     motor.writer<MotorState>(QosKind::step_data);
     ADD_FAILURE() << "a writer on motor_state was created";
@@ -211,8 +209,7 @@ TEST(SecureRun, AComponentMayPublishOnlyItsOwnOutputs) {
   const std::string dir = fresh_dir("secure-component-writer");
   const std::string scenario = secure_camera_scenario(dir, dir + "/pki");
   make_pki(dir + "/pki", {"--scenario", scenario, "--cosim", COSIM_BINARY});
-  use_security_for_process({dir + "/pki"}, "camera");
-  DdsParticipant camera(187, "camera");
+  DdsParticipant camera(187, "camera", {}, JoinSecurity{{dir + "/pki"}, "camera"});
   try {
     camera.writer<TerrainState>(QosKind::step_data);
     ADD_FAILURE() << "the camera could write the terrain's topic";
@@ -220,7 +217,12 @@ TEST(SecureRun, AComponentMayPublishOnlyItsOwnOutputs) {
     EXPECT_NE(std::string(e.what()).find("terrain_state"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(camera.writer<SignalSample>(QosKind::step_data, "camera_state"));
-  use_security_for_process({}, "");
+  // The identity was the camera's participant's alone: the process's default QoS, which
+  // every other participant starts from, has no security properties.
+  const auto defaults = eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
+                            ->get_default_participant_qos();
+  for (const auto& property : defaults.properties().properties())
+    EXPECT_NE(property.name().rfind("dds.sec.", 0), 0u) << property.name();
   // The launcher checks every identity against the structure before anything starts: the
   // camera given the terrain's permissions is refused in one line.
   make_pki(dir + "/pki", {"camera:terrain"});

@@ -17,6 +17,7 @@
 
 #include "cosim/lockstep.hpp"
 #include "cosim/network.hpp"
+#include "cosim/security.hpp"
 #include "cosim/topics.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -319,8 +320,10 @@ class WaitSet {
 /// A domain participant and the topics it uses. Deleting it deletes every entity.
 class DdsParticipant {
  public:
-  /// `network`: transports and discovery (the scenario's `network:`; default: Fast DDS's own).
-  DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network = {});
+  /// `network`: transports and discovery (the scenario's `network:`; default: Fast DDS's own);
+  /// `security`: the DDS-Security identity it joins as (default: none).
+  DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network = {},
+                 const JoinSecurity& security = {});
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;

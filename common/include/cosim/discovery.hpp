@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cosim/network.hpp"
+#include "cosim/security.hpp"
 
 namespace cosim {
 
@@ -42,7 +43,8 @@ struct EndpointSeen {
 class DiscoveryNudge {
  public:
   /// Throws DdsError if the participant cannot be created.
-  DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network = {});
+  DiscoveryNudge(int domain, const std::string& name, const NetworkConfig& network = {},
+                 const JoinSecurity& security = {});
   ~DiscoveryNudge();
   DiscoveryNudge(const DiscoveryNudge&) = delete;
   DiscoveryNudge& operator=(const DiscoveryNudge&) = delete;
@@ -63,7 +65,7 @@ class DomainObserver {
  public:
   /// Throws DdsError if the participant cannot be created.
   explicit DomainObserver(int domain, const std::string& name = "cosim-observer",
-                          const NetworkConfig& network = {});
+                          const NetworkConfig& network = {}, const JoinSecurity& security = {});
   ~DomainObserver();
   DomainObserver(const DomainObserver&) = delete;
   DomainObserver& operator=(const DomainObserver&) = delete;

@@ -28,6 +28,8 @@ struct HostOptions {
   int domain_id = 0;
   std::string run_id;
   double realtime_factor = 0.0;  ///< 0: as fast as possible; 1: one sim second per second
+  /// The DDS-Security folder it joins with, under its participant name (disabled: none).
+  SecurityConfig security;
 };
 
 /// Exit codes shared by the services and the launcher.

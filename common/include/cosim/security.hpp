@@ -23,6 +23,14 @@ struct SecurityConfig {
   bool enabled() const { return !dir.empty(); }
 };
 
+/// Who one DDS participant joins as: an identity (participant name) of the security folder
+/// `config`, or without security when `config` is disabled. Given to each participant
+/// explicitly; nothing changes the process's default QoS.
+struct JoinSecurity {
+  SecurityConfig config;
+  std::string identity;
+};
+
 /// The files of one identity (a participant name) in the security folder.
 struct SecurityFiles {
   std::string ca;           ///< DIR/ca.pem: identity CA and permissions CA
@@ -89,9 +97,8 @@ void validate_identity(const SecurityConfig& config, const std::string& identity
 void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,
                              const SecurityConfig& config, const std::string& identity);
 
-/// Puts those properties into the factory's default participant QoS, which every
-/// participant of this process is created from (DdsParticipant, the discovery observer):
-/// from now on they all join as `identity`, or without security if `config` is disabled.
-void use_security_for_process(const SecurityConfig& config, const std::string& identity);
+/// Adds them when `security` is enabled (nothing otherwise).
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,
+                             const JoinSecurity& security);
 
 }  // namespace cosim
