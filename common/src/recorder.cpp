@@ -218,10 +218,24 @@ Recorder::Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenari
     for (std::size_t t = 0; t < topics_.size(); ++t)
       if (topics_[t].topic == typed[i]) typed_[i] = t;
   }
+  // Who plays each component: its kind, participant name, component, how it is played
+  // (builtin, external, exec with its command line, replay with its recording) and where.
+  static const char* const kImplementations[] = {"builtin", "replay", "external", "exec"};
   nlohmann::json participants = nlohmann::json::array();
-  for (const ComponentConfig& c : scenario.components)
-    participants.push_back({{"role", c.kind}, {"name", c.name}});
-  participants.push_back({{"role", "logger"}, {"name", scenario.logger.name}});
+  for (const ComponentConfig& c : scenario.components) {
+    nlohmann::json p{{"role", c.kind},
+                     {"name", c.name},
+                     {"component", c.component},
+                     {"implementation", kImplementations[static_cast<int>(c.implementation)]},
+                     {"host", c.host}};
+    if (c.implementation == Implementation::exec) p["exec"] = c.exec_command;
+    if (c.implementation == Implementation::replay) p["replay"] = c.replay_path;
+    participants.push_back(p);
+  }
+  participants.push_back({{"role", "logger"},
+                          {"name", scenario.logger.name},
+                          {"implementation", "builtin"},
+                          {"host", scenario.logger.host}});
   set_metadata("schema_version", std::to_string(kRecordingSchemaVersion));
   set_metadata("tool_version", kVersion);
   set_metadata("scenario", scenario.name);

@@ -100,7 +100,15 @@ TEST(RecorderStorage, TablesComeFromTheStructuresPortsWithTheirUnits) {
   EXPECT_EQ(memory.metadata.at("schema_version"), std::to_string(kRecordingSchemaVersion));
   EXPECT_EQ(memory.metadata.at("scenario"), "camera-cruise");
   EXPECT_EQ(memory.metadata.at("outcome"), "running");
-  EXPECT_EQ(nlohmann::json::parse(memory.metadata.at("participants")).size(), 7u);
+  const nlohmann::json participants = nlohmann::json::parse(memory.metadata.at("participants"));
+  ASSERT_EQ(participants.size(), 7u);
+  // Who plays each: here every one is the project's own, on the launcher's machine.
+  for (const auto& p : participants) {
+    EXPECT_EQ(p["implementation"], "builtin") << p.dump();
+    EXPECT_EQ(p["host"], "") << p.dump();
+  }
+  EXPECT_EQ(participants[0]["component"], "vehicle");
+  EXPECT_EQ(participants.back()["role"], "logger");
   EXPECT_EQ(memory.commits, 1);  // the tables and metadata, before any sample
 }
 
