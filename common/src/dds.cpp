@@ -499,15 +499,25 @@ WaitSet::WaitSet()
 }
 WaitSet::~WaitSet() { waitset_->detach_condition(*wakeup_); }
 
-void WaitSet::wake() { wakeup_->set_trigger_value(true); }
+void WaitSet::wake() {
+  pending_.store(true);
+  wakeup_->set_trigger_value(true);
+}
 
 void WaitSet::attach(ReaderBase& reader) {
   waitset_->attach_condition(reader.reader_->get_statuscondition());
 }
 
 bool WaitSet::wait(std::chrono::microseconds timeout) {
+  // The trigger is cleared only after the pending flag is consumed: a wake between the two
+  // leaves the flag set, so the next wait() returns at once instead of dropping it.
+  if (pending_.exchange(false)) {
+    wakeup_->set_trigger_value(false);
+    return true;
+  }
   fdds::ConditionSeq active;
-  const bool woken = waitset_->wait(active, to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+  bool woken = waitset_->wait(active, to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
+  woken = pending_.exchange(false) || woken;
   wakeup_->set_trigger_value(false);
   return woken;
 }

@@ -2,14 +2,16 @@
 // do: endpoint QoS (configs/qos/cosim.xml) and a scenario's `network:` (configs/qos/network.xml).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <gtest/gtest.h>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/log/Log.hpp>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "cosim/dds.hpp"
 #include "cosim/network.hpp"
@@ -17,6 +19,44 @@
 
 namespace cosim::testing {
 namespace {
+
+TEST(Coalescer, ARequestThatFindsTheWorkBusyWakesTheHolder) {
+  int runs = 0;
+  int wakes = 0;
+  Coalescer stepper([&] { ++runs; }, [&] { ++wakes; });
+  {
+    std::unique_lock<std::mutex> held(stepper.mutex());  // the main thread, about to wait
+    std::thread receive([&] { stepper.request(); });
+    receive.join();
+    EXPECT_EQ(runs, 0);   // not run under someone else's lock
+    EXPECT_EQ(wakes, 1);  // but the holder is woken instead of sitting out its wait
+    EXPECT_TRUE(stepper.requested());
+    stepper.run_locked();  // what the woken holder does
+  }
+  EXPECT_EQ(runs, 1);
+  stepper.request();  // free: runs at once, no wake
+  EXPECT_EQ(runs, 2);
+  EXPECT_EQ(wakes, 1);
+}
+
+TEST(WaitSet, AWakeIsNeverLost) {
+  WaitSet waitset;
+  const auto start = std::chrono::steady_clock::now();
+  waitset.wake();  // before the wait: it ends at once
+  EXPECT_TRUE(waitset.wait(std::chrono::seconds(30)));
+  // Consumed: the next wait times out (a short one).
+  EXPECT_FALSE(waitset.wait(std::chrono::milliseconds(20)));
+  // Two wakes before one wait end one wait, not two.
+  waitset.wake();
+  waitset.wake();
+  EXPECT_TRUE(waitset.wait(std::chrono::seconds(30)));
+  EXPECT_FALSE(waitset.wait(std::chrono::milliseconds(20)));
+  // A wake from another thread during a long wait ends it.
+  std::thread waker([&] { waitset.wake(); });
+  EXPECT_TRUE(waitset.wait(std::chrono::seconds(30)));
+  waker.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+}
 
 TEST(DdsLog, FastDdsErrorsGoThroughTheProcesssLogFormat) {
   std::ostringstream captured;

@@ -274,13 +274,22 @@ class HeldWriter final : public DeferringBase, public Sink<T> {
 /// a thread that may wait for acknowledgements, since those arrive on the receive threads.
 class Coalescer {
  public:
-  explicit Coalescer(std::function<void()> work) : work_(std::move(work)) {}
+  /// `on_busy`: called when a request finds the work's lock held, to wake a holder that may
+  /// be about to wait (e.g. WaitSet::wake), so that the request does not sit until its
+  /// wait times out.
+  explicit Coalescer(std::function<void()> work, std::function<void()> on_busy = {})
+      : work_(std::move(work)), on_busy_(std::move(on_busy)) {}
   /// Runs the work now, or has the thread running it run it again.
   void request() {
     requested_.store(true);
     while (requested_.load()) {
       std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-      if (!lock.owns_lock()) return;  // the holder sees requested_ when it lets go
+      if (!lock.owns_lock()) {
+        // The holder sees requested_ when it lets go, or, if it has looked already and is
+        // about to wait, is woken.
+        if (on_busy_) on_busy_();
+        return;
+      }
       requested_.store(false);
       work_();
     }
@@ -297,6 +306,7 @@ class Coalescer {
 
  private:
   std::function<void()> work_;
+  std::function<void()> on_busy_;
   std::mutex mutex_;
   std::atomic<bool> requested_{false};
 };
@@ -309,12 +319,14 @@ class WaitSet {
   void attach(ReaderBase& reader);
   /// True if some reader has data or wake() was called; false on timeout.
   bool wait(std::chrono::microseconds timeout);
-  /// Ends the current (or the next) wait() early; callable from any thread.
+  /// Ends the current (or the next) wait() early; callable from any thread. A wake is
+  /// never lost: one that comes while a wait() is returning ends the next wait() at once.
   void wake();
 
  private:
   std::unique_ptr<fdds::WaitSet> waitset_;
   std::unique_ptr<fdds::GuardCondition> wakeup_;
+  std::atomic<bool> pending_{false};  ///< a wake not yet consumed by a wait()
 };
 
 /// A domain participant and the topics it uses. Deleting it deletes every entity.

@@ -241,7 +241,7 @@ class ParticipantHost {
   DdsParticipant dds_;
   WaitSet waitset_;
   // Stepping, shared by the main thread and the receive threads (under stepper_.mutex()).
-  Coalescer stepper_{[this] { step_now(); }};
+  Coalescer stepper_{[this] { step_now(); }, [this] { waitset_.wake(); }};
   LockstepRunner* runner_ = nullptr;  ///< set while the run steps
   std::chrono::steady_clock::time_point wall_start_, last_progress_;
   long waits_for_room_ = 0;  ///< how often stepping held for a slow reader
