@@ -24,6 +24,7 @@
 #include "cosim/in_process.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/recording.hpp"
+#include "cosim/report.hpp"
 #include "cosim/scenario.hpp"
 
 namespace cosim {
@@ -267,7 +268,7 @@ void write_plot(const fs::path& dir, const Trace& trace,
                 const std::vector<std::vector<double>>& start,
                 const std::vector<std::vector<double>>& fitted) {
   {
-    std::ofstream dat(dir / "fit.dat");
+    std::ostringstream dat;
     dat << "# time_s measured start fitted residual(measured-fitted); one block per signal\n";
     for (std::size_t s = 0; s < trace.signals.size(); ++s) {
       dat << "# " << trace.signals[s].name << "\n";
@@ -277,8 +278,9 @@ void write_plot(const fs::path& dir, const Trace& trace,
             << gnuplot_number(trace.signals[s].values[i] - fitted[s][i]) << "\n";
       dat << "\n\n";
     }
+    write_text(dir / "fit.dat", dat.str());
   }
-  std::ofstream gp(dir / "fit.gp");
+  std::ostringstream gp;
   const std::size_t panels = 2 * trace.signals.size();
   gp << "# Written by cosim fit. Redraw with: cd <this folder> && gnuplot fit.gp\n"
      << "set terminal pngcairo noenhanced size 1000," << 300 * panels << " font ',10'\n"
@@ -300,13 +302,7 @@ void write_plot(const fs::path& dir, const Trace& trace,
        << " using 1:5 with impulses lc rgb '#7570b3' title 'residual'\n";
   }
   gp << "unset multiplot\n";
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary);
-  file << text;
-  file.close();
-  if (!file) throw std::runtime_error("cannot write " + path.string());
+  write_text(dir / "fit.gp", gp.str());
 }
 
 std::string describe(double value) {
@@ -439,8 +435,8 @@ int fit_scenario(const FitOptions& options) {
       {"condition_number", result.condition},
       {"jobs", run_options.jobs},
       {"wall_time_s", wall_s}};
-  write_file(dir / "fit.json", report.dump(2) + "\n");
-  write_file(dir / "fitted.yaml", evaluator.scenario_text(result.x));
+  write_text(dir / "fit.json", report.dump(2) + "\n");
+  write_text(dir / "fitted.yaml", evaluator.scenario_text(result.x));
   write_plot(dir, trace, at_start, at_fit);
   run_gnuplot_script(dir.string(), "fit.gp");
 

@@ -24,6 +24,7 @@
 #include "cosim/in_process.hpp"
 #include "cosim/progress.hpp"
 #include "cosim/recording.hpp"
+#include "cosim/report.hpp"
 #include "cosim/results.hpp"
 #include "motor/motor_kind.hpp"
 #include "motor/motor_model.hpp"
@@ -476,14 +477,6 @@ static void warn_of_slopes_too_steep(const Scenario& scenario) {
   }
 }
 
-/// Writes `text` to `path`; a file that cannot be written is an error naming it.
-static void write_text_file(const fs::path& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary);
-  file << text;
-  file.close();
-  if (!file) throw std::runtime_error("cannot write " + path.string());
-}
-
 static void clear_earlier_run(const fs::path& out) {
   std::string removed;
   for (const char* name : {"run.db", "run.db-wal", "run.db-shm", "run.db-journal", "summary.json",
@@ -584,7 +577,7 @@ int run_scenarios(const RunOptions& options) {
     summary.mode = options.mode;
     summary.wall_time_s = wall_s;
     summary.attempts = attempts;
-    write_text_file(out / "summary.json", to_json(summary).dump(2) + "\n");
+    write_text(out / "summary.json", to_json(summary).dump(2) + "\n");
     // A vehicle that never moves is most often a unit slip (mass_kg: 1000 for 1.0 kg).
     for (const auto& [id, v] : summary.vehicles)
       if (v.top_speed_mps == 0.0 && v.distance_m.total == 0.0)

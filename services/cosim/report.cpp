@@ -320,14 +320,6 @@ std::string report_markdown(const std::vector<ReportRun>& runs, const PlotOutput
   return text;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
-}
-
 /// An absolute, normalised folder path without a trailing separator.
 fs::path folder(const std::string& dir) {
   fs::path path = fs::absolute(dir).lexically_normal();
@@ -344,6 +336,14 @@ fs::path common_prefix(const fs::path& a, const fs::path& b) {
 }
 
 }  // namespace
+
+void write_text(const fs::path& path, const std::string& text) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+}
 
 std::string default_report_path(const std::vector<std::string>& run_dirs) {
   fs::path common;

@@ -3,10 +3,15 @@
 // summary.json, as `cosim run` writes them): the results against the paper's, the paper's
 // figures redrawn from the recordings, and how each run was made. No date, no wall time:
 // the same runs give the same page.
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace cosim {
+
+/// Writes `text` to `path` (making its folder); a file that cannot be written is an error
+/// naming it (std::runtime_error). For every file the cosim commands write.
+void write_text(const std::filesystem::path& path, const std::string& text);
 
 /// Where `cosim report` writes by default: report.md in the folder common to every run
 /// folder (for one folder, that folder itself).

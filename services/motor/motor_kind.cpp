@@ -128,13 +128,18 @@ ComponentSetup configure_motor(const Parameters& p, const KindContext& context) 
   return setup;
 }
 
+/// Each motor reads the vehicle's shaft speed (topic vehicle_kinematics).
+std::vector<FixedInput> motor_fixed_inputs(const SystemStructure&, const std::string&) {
+  return {{"vehicle.shaft_speed_radps", "shaft_speed_radps"}};
+}
+
 /// With a connection from `<motor>.supply_current_a` the motor's interface gets that
 /// output and its topic `<motor>_supply`. A replayed motor replays `<motor>_state` only.
 void connect_motor(ComponentSetup& setup, const SystemStructure& system,
                    const ComponentConfig& component, const std::string& file) {
   const MotorConfig& config = std::any_cast<const MotorConfig&>(setup.config);
   const std::string& name = config.component;
-  const std::vector<FixedInput> fixed = motor_kind().fixed_inputs(system, name);
+  const std::vector<FixedInput> fixed = motor_fixed_inputs(system, name);
   bool supply_read = false;
   for (const Connection& k : system.connections) {
     const bool reads_supply = k.from.component == name && k.from.port == "supply_current_a";
@@ -179,10 +184,7 @@ ComponentKind motor_kind() {
   kind.replayable = true;
   kind.required = true;
   kind.max_instances = kVehicleMaxMotors;
-  // Each motor reads the vehicle's shaft speed (topic vehicle_kinematics).
-  kind.fixed_inputs = [](const SystemStructure&, const std::string&) {
-    return std::vector<FixedInput>{{"vehicle.shaft_speed_radps", "shaft_speed_radps"}};
-  };
+  kind.fixed_inputs = motor_fixed_inputs;
   kind.connected = connect_motor;
   return kind;
 }
