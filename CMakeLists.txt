@@ -26,6 +26,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(COSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 include(cmake/idl.cmake)
+include(cmake/fmu.cmake)
 add_subdirectory(common)
 add_subdirectory(services)
 

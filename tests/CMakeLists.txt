@@ -11,7 +11,9 @@ target_compile_definitions(cosim_unit_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 
-# interop first: the integration tests include the Cyclone DDS test when it is built.
+# The test FMUs (FMI 2.0 and 3.0), before the tests that load them; interop before the
+# integration tests, which include the Cyclone DDS test when it is built.
+add_subdirectory(fmus)
 add_subdirectory(interop)
 add_subdirectory(integration)
 add_subdirectory(bench)

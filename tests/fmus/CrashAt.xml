@@ -1,0 +1,47 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- CrashAt (crash_at.c): outputs the time; doStep crashes the process (SIGSEGV) at step crash_step. -->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="CrashAt"
+  guid="{3f1c9a62-5b7e-4d28-9a41-0c6e2b8d7f04}"
+  description="Outputs the time; doStep crashes the process (SIGSEGV) at step crash_step"
+  generationTool="cosim tests"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <CoSimulation modelIdentifier="CrashAt" canHandleVariableCommunicationStepSize="true"/>
+
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Refused calls and failed steps"/>
+  </LogCategories>
+
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="crash_step" valueReference="0"
+                    description="Step at which doStep crashes the process, the one starting at time crash_step*h"
+                    causality="parameter" variability="fixed" initial="exact">
+      <Integer start="5" min="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="t" valueReference="1" description="The current time"
+                    causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="2" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="2" dependencies=""/>
+    </InitialUnknowns>
+  </ModelStructure>
+
+</fmiModelDescription>
