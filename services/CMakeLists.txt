@@ -4,7 +4,7 @@ include(kinds.cmake)
 add_library(cosim_models STATIC ${COSIM_KIND_MODEL_SOURCES})
 target_include_directories(cosim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/common/include)
-target_link_libraries(cosim_models PUBLIC Eigen3::Eigen)
+target_link_libraries(cosim_models PUBLIC Eigen3::Eigen ${COSIM_KIND_LIBRARIES})
 target_compile_options(cosim_models PRIVATE ${COSIM_WARNINGS})
 
 # The component kinds of the registry (cosim/components.hpp): each in its own folder
@@ -61,3 +61,4 @@ target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim PRIVATE cosim_participants cosim_dds cosim_fit_solver)
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
 add_subdirectory(bench)
+add_subdirectory(fmu)

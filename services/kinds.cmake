@@ -11,3 +11,13 @@ foreach(kind ${COSIM_KIND_SOURCES})
     list(APPEND COSIM_KIND_MODEL_SOURCES ${model})
   endif()
 endforeach()
+
+# A kind that needs more than its two files (libraries, helper sources, a program of its
+# own) says so in services/<kind>/kind.cmake, which may append to COSIM_KIND_SOURCES,
+# COSIM_KIND_MODEL_SOURCES and COSIM_KIND_LIBRARIES (linked by the models' library).
+set(COSIM_KIND_LIBRARIES)
+file(GLOB COSIM_KIND_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*/kind.cmake)
+list(SORT COSIM_KIND_FRAGMENTS)
+foreach(fragment ${COSIM_KIND_FRAGMENTS})
+  include(${fragment})
+endforeach()

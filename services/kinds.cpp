@@ -2,6 +2,7 @@
 // own folder (services/<kind>/: model, ports, parameters) and adds one line here.
 #include "battery/battery_kind.hpp"
 #include "cosim/components.hpp"
+#include "fmu/fmu_kind.hpp"
 #include "motor/motor_kind.hpp"
 #include "position_sensor/position_sensor_kind.hpp"
 #include "speed_controller/speed_controller_kind.hpp"
@@ -18,6 +19,7 @@ void register_builtin_kinds(KindRegistry& registry) {
   registry.add(battery_kind());
   registry.add(position_sensor_kind());
   registry.add(speed_controller_kind());
+  registry.add(fmu_kind());
 }
 
 }  // namespace cosim

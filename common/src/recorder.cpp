@@ -243,6 +243,8 @@ Recorder::Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenari
   set_metadata("scenario_text", scenario.text);
   set_metadata("mode", mode);
   set_metadata("participants", participants.dump());
+  for (const ComponentConfig& c : scenario.components)
+    for (const auto& [key, value] : c.setup->metadata) set_metadata(c.component + "." + key, value);
   set_metadata("outcome", "running");
   storage_->commit();
 }

@@ -186,6 +186,9 @@ class Value {
 
 /// One YAML map with its allowed keys. Unknown and duplicate keys are rejected when it is
 /// built; values are then read by key, with a default for absent keys.
+/// The known keys of a map that takes any key (its reader checks them).
+const std::vector<std::string> kAnyKey{"*"};
+
 class Section {
  public:
   /// `map` must be a map; an empty value (`motor:` with nothing after it) counts as empty.
@@ -201,6 +204,13 @@ class Section {
   int line() const { return line_; }
   const std::string& file() const { return *file_; }
   bool has(const std::string& key) const { return find(key) != nullptr; }
+
+  /// Every key given, in file order.
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (const auto& entry : entries_) out.push_back(entry.first);
+    return out;
+  }
 
   /// Those of `keys` that are present, in file order.
   std::vector<std::string> present(const std::vector<std::string>& keys) const {
@@ -271,7 +281,7 @@ class Section {
     if (!key.IsScalar())
       cosim::fail(*file_, path_.empty() ? "-" : path_, "keys must be plain strings", key_line);
     const std::string& name = key.Scalar();
-    if (std::find(known_.begin(), known_.end(), name) == known_.end())
+    if (known_ != kAnyKey && std::find(known_.begin(), known_.end(), name) == known_.end())
       cosim::fail(*file_, path(name), "unknown key" + unknown_hint(name), key_line);
     if (const Value* first = find(name))
       cosim::fail(*file_, path(name),
@@ -759,7 +769,7 @@ ComponentDecl read_component(const std::string& name, const ComponentKind& kind,
   if (component.period_ns == 0) id.fail("", "missing a period (period_ms, or period_ns/us/s)");
   participants.push_back(who);
   component.host = read_host(id, sc.hosts, component.implementation);
-  const KindContext context{
+  KindContext context{
       component, sc.drive,
       [&top, &kind](const std::string& section, const std::vector<std::string>& keys) {
         if (std::find(kind.scenario_sections.begin(), kind.scenario_sections.end(), section) ==
@@ -767,7 +777,10 @@ ComponentDecl read_component(const std::string& name, const ComponentKind& kind,
           throw std::logic_error("kind " + kind.name + " reads `" + section +
                                  "` without declaring it");
         return Parameters(std::make_shared<const Parameters::Impl>(top.child(section, keys)));
-      }};
+      },
+      id.file()};
+  const Parameters own(std::make_shared<const Parameters::Impl>(id));
+  if (!kind.component_keys.empty()) context.own = &own;
   auto setup = std::make_shared<ComponentSetup>(
       kind.configure(Parameters(std::make_shared<const Parameters::Impl>(params)), context));
   ComponentDecl decl;
@@ -802,7 +815,12 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
           "got " +
           ticked(name));
     const std::string path = all.path() + "." + name;
-    const Section c(Value(top.file(), item.second, path, line_of(item.first)), kComponentKeys);
+    // The kind first: it may declare keys of its own (the fmu kind's `fmu:`).
+    const ComponentKind* declared = nullptr;
+    if (item.second.IsMap() && item.second["kind"] && item.second["kind"].IsScalar())
+      declared = kind_registry().find(item.second["kind"].Scalar());
+    const Section c(Value(top.file(), item.second, path, line_of(item.first)),
+                    declared ? concat({kComponentKeys, declared->component_keys}) : kComponentKeys);
     if (!c.has("kind")) c.fail("", "missing `kind` (kinds: " + join(known_kinds()) + ")");
     const std::string kind_name = c.get("kind").text();
     const ComponentKind* kind = kind_registry().find(kind_name);
@@ -821,8 +839,9 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
       c.fail("kind", "more components of kind " + ticked(kind_name) + " than a run takes (at most " +
                          std::to_string(kind->max_instances) + ")");
     ComponentDecl decl =
-        read_component(name, *kind, c, c.child("parameters", kind->parameter_keys), top, sc,
-                       participants, readings);
+        read_component(name, *kind, c,
+                       c.child("parameters", kind->open_parameters ? kAnyKey : kind->parameter_keys),
+                       top, sc, participants, readings);
     decl.at = {path, key.line()};
     const std::vector<std::string> period_keys = c.present(kPeriodKeys);
     decl.period_at = period_keys.empty()
@@ -830,18 +849,21 @@ void read_components(const Section& top, Scenario& sc, std::vector<Participant>&
                          : SourceRef{c.path(period_keys[0]), c.get(period_keys[0]).line()};
     sc.structure.components.push_back(std::move(decl));
   }
-  std::vector<std::string> required;
-  for (const std::string& name : known_kinds())
-    if (kind_registry().find(name)->required) required.push_back(name);
-  for (const std::string& name : required) {
-    const ComponentKind& kind = *kind_registry().find(name);
-    const bool given = std::any_of(sc.components.begin(), sc.components.end(),
-                                   [&](const ComponentConfig& c) { return c.kind == name; });
-    if (!given)
-      all.fail((kind.singleton ? "missing the component " + ticked(name) + " (kind " +
-                                     ticked(name) + ")"
-                               : "missing a component of kind " + ticked(name)) +
-               ": every run has one of each of the kinds " + join(required));
+  // A kind that needs others: each of them is there too (the vehicle's motor and terrain).
+  for (const ComponentConfig& c : sc.components) {
+    const ComponentKind& kind = *kind_registry().find(c.kind);
+    for (const std::string& needed : kind.needs) {
+      const bool given = std::any_of(sc.components.begin(), sc.components.end(),
+                                     [&](const ComponentConfig& o) { return o.kind == needed; });
+      if (!given) {
+        const ComponentKind& other = *kind_registry().find(needed);
+        all.fail((other.singleton ? "missing the component " + ticked(needed) + " (kind " +
+                                        ticked(needed) + ")"
+                                  : "missing a component of kind " + ticked(needed)) +
+                 ": a component of kind " + ticked(c.kind) + " (" + ticked(c.component) +
+                 ") needs one of each of the kinds " + join(kind.needs));
+      }
+    }
   }
 }
 
@@ -1152,6 +1174,8 @@ Range range_of(const NumberRange& r) { return Range{r.lo, !r.lo_open, r.hi, !r.h
 Parameters::Parameters(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
 bool Parameters::has(const std::string& key) const { return impl_->section.has(key); }
+
+std::vector<std::string> Parameters::keys() const { return impl_->section.keys(); }
 
 std::vector<std::string> Parameters::present(const std::vector<std::string>& keys) const {
   return impl_->section.present(keys);

@@ -1,5 +1,8 @@
 #include "cosim/service_main.hpp"
 
+#include "cosim/component_participant.hpp"
+#include "cosim/components.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -9,7 +12,7 @@ namespace cosim {
 
 int run_service(int argc, char** argv, const std::string& role,
                 const std::function<std::string(const Scenario&, const ServiceArgs&)>& name_of,
-                const ServiceBody& body, bool wants_db) {
+                const ServiceBody& body, bool wants_db, bool plays_component) {
   CLI::App app{"cosim " + role + " service (normally started by `cosim run`)"};
   ServiceArgs args;
   app.add_option("--scenario", args.scenario_path, "scenario file")->required();
@@ -23,7 +26,7 @@ int run_service(int argc, char** argv, const std::string& role,
                  "DDS-Security folder (deploy/security/make-pki.sh; default: the scenario's "
                  "security.dir)");
   if (wants_db) app.add_option("--db", args.db_path, "recording to write")->required();
-  if (role == "component")
+  if (plays_component)
     app.add_option("--component", args.component, "the component of the scenario to play")
         ->required();
   if (role == "motor")
@@ -54,6 +57,48 @@ int run_service(int argc, char** argv, const std::string& role,
     joined.host.security = security;  // each participant of this service joins with it
     return body(scenario, joined);
   });
+}
+
+namespace {
+
+/// The component `--component` names, played through a model by `program` ("component":
+/// any kind with a model; else the kinds whose ComponentKind::program it is).
+const ComponentConfig& played_component(const Scenario& s, const ServiceArgs& args,
+                                        const std::string& program) {
+  auto plays = [&](const ComponentConfig& c) {
+    if (!c.setup->make_model) return false;  // the paper's kinds have programs of their own
+    return program == "component" || kind_registry().find(c.kind)->program == program;
+  };
+  for (const ComponentConfig& c : s.components)
+    if (plays(c) && c.name == args.component) return c;
+  std::string names;
+  for (const ComponentConfig& c : s.components)
+    if (plays(c)) names += (names.empty() ? "" : ", ") + c.name;
+  throw ScenarioError(s.file, "components",
+                      "no component `" + args.component + "` that cosim-" + program +
+                          " plays (components: " + (names.empty() ? "none" : names) + ")");
+}
+
+}  // namespace
+
+int run_component_service(int argc, char** argv, const std::string& program) {
+  return run_service(
+      argc, argv, program,
+      [program](const Scenario& s, const ServiceArgs& args) {
+        return played_component(s, args, program).name;
+      },
+      [program](const Scenario& s, const ServiceArgs& args) {
+        const ComponentConfig& component = played_component(s, args, program);
+        ParticipantHost host(s, args.host, component.kind, component.name);
+        std::vector<Sink<SignalSample>*> sinks;
+        for (const TopicSpec& topic : s.structure.topics_of(*s.structure.find(component.name)))
+          sinks.push_back(&host.signal_output(topic.name));
+        ComponentParticipant participant(s, component, sinks);
+        ParticipantHost::Inputs inputs(host);
+        participant.attach_inputs(inputs);
+        return host.run(participant);
+      },
+      false, true);
 }
 
 int run_reporting_errors(const std::function<int()>& body) {

@@ -151,7 +151,8 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
   summary.scenario = scenario.name;
   SimTimeNs final_time_ns = 0;
   long long steps = 0;
-  for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
+  const bool has_vehicle = scenario.component("vehicle") != nullptr;
+  for (std::size_t i = 0; has_vehicle && i < scenario.vehicle_ids.size(); ++i) {
     const std::string& id = scenario.vehicle_ids[i];
     const std::vector<Row> rows = vehicle_rows(db, id);
     if (rows.empty()) throw std::runtime_error(db_path + ": vehicle_state: no rows for " + id);
@@ -159,6 +160,15 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
     final_time_ns = std::max(final_time_ns, rows.back().time_ns);
     summary.vehicles[id] =
         summarize_vehicle(rows, scenario, i, floor_at(db, id, scenario.drive_of(i).cutoff_ns));
+  }
+  if (!has_vehicle) {
+    // No vehicle (a generic co-simulation): the run's steps are those of its shortest
+    // period, up to where it ended.
+    SimTimeNs shortest = 0;
+    for (const ComponentConfig& c : scenario.components)
+      if (shortest == 0 || c.period_ns < shortest) shortest = c.period_ns;
+    final_time_ns = std::stoll(db.metadata("final_time_ns", "0"));
+    steps = shortest > 0 ? final_time_ns / shortest + 1 : 0;
   }
   summary.steps = steps;
   summary.sim_time_s = to_seconds(final_time_ns);

@@ -71,6 +71,7 @@ ComponentKind battery_kind() {
     return ComponentSetup{battery_ports(),
                           [c](std::size_t) { return std::make_unique<BatteryComponent>(c); },
                           resolved.dump(),
+                          {},
                           {}};
   };
   return kind;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -99,33 +100,32 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   LocalBus bus(recorder.get());
   for (const TopicPlan& plan : scenario.structure.topics())
     if (plan.type_name.empty()) bus.signals[plan.topic];
-  LocalTopic<VehicleKinematics>& kinematics = bus.kinematics[TopicTraits<VehicleKinematics>::topic];
-  LocalTopic<VehicleState>& vehicle_state = bus.vehicle_states[TopicTraits<VehicleState>::topic];
-  LocalTopic<TerrainState>& terrain_state = bus.terrain_states[TopicTraits<TerrainState>::topic];
-  for (const MotorConfig* m : motors(scenario)) bus.motor_states[m->state_topic()];
-
-  VehicleParticipant vehicle(scenario, kinematics, vehicle_state);
-  std::vector<std::unique_ptr<SteppedParticipant>> motors;
-  for (const MotorConfig* m : cosim::motors(scenario)) {
-    InputPort<VehicleKinematics>* motor_kinematics = nullptr;
-    const std::string supply_topic = motor_supply_topic(scenario, *m);
-    motors.push_back(make_motor_participant(scenario, *m, bus.motor_states[m->state_topic()],
-                                            motor_kinematics,
-                                            supply_topic.empty() ? nullptr : &bus.signals[supply_topic],
-                                            &bus));
-    kinematics.subscribe(*motor_kinematics);
+  // The paper's participants, when the scenario has the vehicle (the motors and the
+  // terrain come with it).
+  std::unique_ptr<VehicleParticipant> vehicle;
+  std::vector<std::unique_ptr<SteppedParticipant>> paper;
+  if (scenario.component("vehicle") != nullptr) {
+    LocalTopic<VehicleKinematics>& kinematics =
+        bus.kinematics[TopicTraits<VehicleKinematics>::topic];
+    LocalTopic<VehicleState>& vehicle_state = bus.vehicle_states[TopicTraits<VehicleState>::topic];
+    LocalTopic<TerrainState>& terrain_state = bus.terrain_states[TopicTraits<TerrainState>::topic];
+    for (const MotorConfig* m : motors(scenario)) bus.motor_states[m->state_topic()];
+    vehicle = std::make_unique<VehicleParticipant>(scenario, kinematics, vehicle_state);
+    for (const MotorConfig* m : cosim::motors(scenario)) {
+      InputPort<VehicleKinematics>* motor_kinematics = nullptr;
+      const std::string supply_topic = motor_supply_topic(scenario, *m);
+      paper.push_back(make_motor_participant(
+          scenario, *m, bus.motor_states[m->state_topic()], motor_kinematics,
+          supply_topic.empty() ? nullptr : &bus.signals[supply_topic], &bus));
+      kinematics.subscribe(*motor_kinematics);
+    }
+    InputPort<VehicleKinematics>* terrain_kinematics = nullptr;
+    paper.push_back(make_terrain_participant(scenario, terrain_state, terrain_kinematics));
+    kinematics.subscribe(*terrain_kinematics);
+    for (auto& port : vehicle->motors) bus.motor_states.subscribe(*port);
+    terrain_state.subscribe(vehicle->terrain);
   }
-  InputPort<VehicleKinematics>* terrain_kinematics = nullptr;
-  auto terrain = make_terrain_participant(scenario, terrain_state, terrain_kinematics);
-  kinematics.subscribe(*terrain_kinematics);
-  for (auto& port : vehicle.motors) bus.motor_states.subscribe(*port);
-  terrain_state.subscribe(vehicle.terrain);
 
-  // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE).
-  StepTimes timed(vehicle, last_step_for(scenario.end.max_time_ns, vehicle_of(scenario).period_ns));
-  std::vector<SteppedParticipant*> participants{&timed.participant()};
-  for (auto& m : motors) participants.push_back(m.get());
-  participants.push_back(terrain.get());
   // The components of registered kinds.
   std::vector<std::unique_ptr<ComponentParticipant>> components;
   for (const ComponentConfig& c : scenario.components) {
@@ -135,10 +135,16 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
       sinks.push_back(&bus.signals[topic.name]);
     components.push_back(std::make_unique<ComponentParticipant>(scenario, c, sinks));
   }
-  for (auto& c : components) {
-    c->attach_inputs(bus);
-    participants.push_back(c.get());
-  }
+  for (auto& c : components) c->attach_inputs(bus);
+  // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE), of the
+  // vehicle, else of the first component.
+  SteppedParticipant* first = vehicle ? static_cast<SteppedParticipant*>(vehicle.get())
+                                      : components.front().get();
+  StepTimes timed(*first, last_step_for(scenario.end.max_time_ns, first->period_ns()));
+  std::vector<SteppedParticipant*> participants{&timed.participant()};
+  for (auto& p : paper) participants.push_back(p.get());
+  for (auto& c : components)
+    if (c.get() != first) participants.push_back(c.get());
   std::vector<LockstepRunner> runners;
   for (SteppedParticipant* p : participants) {
     runners.emplace_back(*p, last_step_for(scenario.end.max_time_ns, p->period_ns()));
@@ -150,35 +156,47 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
     return std::any_of(runners.begin(), runners.end(),
                        [](const LockstepRunner& r) { return r.finished_early(); });
   };
-  while (!ended_early() && !interrupt_requested()) {
-    bool progressed = false;
-    bool all_done = true;
-    for (LockstepRunner& runner : runners) {
-      Step limit = std::numeric_limits<Step>::max();
-      if (realtime_factor > 0.0) {
-        const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-        limit = static_cast<Step>(elapsed_s * realtime_factor * 1e9 /
-                                  static_cast<double>(runner.participant().period_ns())) +
-                1;
+  try {
+    while (!ended_early() && !interrupt_requested()) {
+      bool progressed = false;
+      bool all_done = true;
+      for (LockstepRunner& runner : runners) {
+        Step limit = std::numeric_limits<Step>::max();
+        if (realtime_factor > 0.0) {
+          const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+          limit = static_cast<Step>(elapsed_s * realtime_factor * 1e9 /
+                                    static_cast<double>(runner.participant().period_ns())) +
+                  1;
+        }
+        progressed = runner.advance(limit) == LockstepRunner::Progress::advanced || progressed;
+        all_done = all_done && runner.done();
+        if (runner.finished_early()) break;
       }
-      progressed = runner.advance(limit) == LockstepRunner::Progress::advanced || progressed;
-      all_done = all_done && runner.done();
-      if (runner.finished_early()) break;
+      if (all_done) break;
+      if (on_progress) on_progress(runners.front().time_of(runners.front().last_completed_step()));
+      if (!progressed) {
+        if (realtime_factor > 0.0) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));  // pacing, not syncing
+          continue;
+        }
+        std::string waits;
+        for (LockstepRunner& r : runners) {
+          if (!r.done())
+            waits += " " + r.participant().name() + " waits for " + r.waiting_for() + ";";
+        }
+        throw std::runtime_error("deadlock:" + waits);
+      }
     }
-    if (all_done) break;
-    if (on_progress) on_progress(runners.front().time_of(runners.front().last_completed_step()));
-    if (!progressed) {
-      if (realtime_factor > 0.0) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));  // pacing, not syncing
-        continue;
-      }
-      std::string waits;
-      for (LockstepRunner& r : runners) {
-        if (!r.done())
-          waits += " " + r.participant().name() + " waits for " + r.waiting_for() + ";";
-      }
-      throw std::runtime_error("deadlock:" + waits);
+  } catch (const std::exception& e) {
+    // A model that failed ends the run; the recording keeps every step all participants
+    // completed, and says why it ended.
+    if (recorder) {
+      SimTimeNs through = std::numeric_limits<SimTimeNs>::max();
+      for (const LockstepRunner& r : runners)
+        through = std::min(through, r.time_of(r.last_completed_step()));
+      recorder->finish(through, std::string("failed: ") + e.what());
     }
+    throw;
   }
 
   // The run ends where a model ended it, else at the end time (each participant has then

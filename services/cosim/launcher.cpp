@@ -60,6 +60,12 @@ std::string joined(const std::vector<std::string>& words) {
   return out;
 }
 
+/// Whose progress the progress line shows: the vehicle's, else the first component's.
+const ComponentConfig& progress_component(const Scenario& scenario) {
+  const ComponentConfig* vehicle = scenario.component("vehicle");
+  return vehicle != nullptr ? *vehicle : scenario.components.front();
+}
+
 fs::path service_binary(const std::string& role) {
   return fs::read_symlink("/proc/self/exe").parent_path() / ("cosim-" + role);
 }
@@ -386,7 +392,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
         start_role(role, c, c.period_ns, c.setup->parameters_json, which);
         continue;
       }
-      const fs::path binary = service_binary("component");
+      const fs::path binary = service_binary(kind->program.empty() ? "component" : kind->program);
       if (!fs::exists(binary))
         throw std::runtime_error("missing service binary " + binary.string());
       std::vector<std::string> command{binary.string()};
@@ -399,9 +405,10 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     throw;
   }
 
-  // On a terminal, follow the vehicle's progress reports for the progress line.
-  ProgressDisplay progress(scenario.name, scenario.end.max_time_ns,
-                           scenario.period_of("vehicle"));
+  // On a terminal, follow the vehicle's progress reports for the progress line (else the
+  // first component's).
+  const ComponentConfig& followed = progress_component(scenario);
+  ProgressDisplay progress(scenario.name, scenario.end.max_time_ns, followed.period_ns);
   std::unique_ptr<DdsParticipant> watcher;
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
@@ -412,7 +419,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   while (any_running(children)) {
     if (statuses) {
       statuses->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
-        if (s.run_id() == run_id && s.role() == "vehicle") progress.update(s.last_sim_time_ns());
+        if (s.run_id() == run_id && s.name() == followed.name) progress.update(s.last_sim_time_ns());
       });
     }
     if (interrupt_requested()) {
@@ -454,6 +461,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 /// before the run, for each vehicle of the fleet (their masses may differ), when every
 /// motor is the project's own (others answer for their own torque).
 static void warn_of_slopes_too_steep(const Scenario& scenario) {
+  if (scenario.component("vehicle") == nullptr) return;
   double stall_force_n = 0.0;
   for (const MotorConfig* m : motors(scenario)) {
     if (m->implementation != Implementation::builtin) return;
@@ -540,7 +548,7 @@ int run_scenarios(const RunOptions& options) {
     int attempts = 1;
     if (options.mode == "in-process") {
       ProgressDisplay progress(scenario.name, scenario.end.max_time_ns,
-                           scenario.period_of("vehicle"));
+                               progress_component(scenario).period_ns);
       run_in_process(scenario, db_path, options.realtime_factor,
                      [&](SimTimeNs reached_ns) { progress.update(reached_ns); });
       if (interrupt_requested()) exit_code = kExitInterrupted;

@@ -18,6 +18,17 @@ std::string fixed(double value, int digits) {
 
 std::string results_table(const Scenario& scenario, const RunSummary& summary) {
   std::ostringstream out;
+  if (summary.vehicles.empty()) {  // a run without the vehicle: no vehicle figures
+    out << "\n"
+        << scenario.name << " (" << summary.mode << ", " << summary.steps << " steps, "
+        << fixed(summary.sim_time_s, 3) << " s simulated in " << fixed(summary.wall_time_s, 3)
+        << " s): recorded";
+    std::string tables;
+    for (const TopicPlan& plan : scenario.structure.topics())
+      tables += (tables.empty() ? " " : ", ") + plan.topic;
+    out << tables << "\n";
+    return out.str();
+  }
   for (const auto& [id, v] : summary.vehicles) {
     out << "\n"
         << scenario.name << " / " << id << " (" << summary.mode << ", " << summary.steps

@@ -72,6 +72,7 @@ class LoggerService {
         control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
       }
       if (control_.aborted()) {
+        drain_all();  // what has arrived is kept
         recorder_.finish(complete_through_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
       }
@@ -143,7 +144,14 @@ class LoggerService {
   std::string missing() const { return ledger_.missing(control_.final_time_ns()); }
   SimTimeNs complete_through_ns() const { return ledger_.complete_through_ns(); }
 
+  /// Takes every sample that has arrived (after START: before it, none belongs to the run).
+  void drain_all() {
+    if (!control_.started()) return;
+    for (auto& drain : drains_) drain();
+  }
+
   int finish_interrupted() {
+    drain_all();  // what has arrived is kept
     const SimTimeNs through = complete_through_ns();
     recorder_.finish(through, "interrupted");
     if (through < 0) {

@@ -182,7 +182,7 @@ ComponentKind motor_kind() {
   kind.configure = configure_motor;
   kind.service = "motor";
   kind.replayable = true;
-  kind.required = true;
+  kind.needs = {"vehicle"};
   kind.max_instances = kVehicleMaxMotors;
   kind.fixed_inputs = motor_fixed_inputs;
   kind.connected = connect_motor;

@@ -65,6 +65,7 @@ ComponentKind position_sensor_kind() {
         position_sensor_ports(),
         [c](std::size_t vehicle) { return std::make_unique<PositionSensorComponent>(c, vehicle); },
         resolved.dump(),
+        {},
         {}};
   };
   return kind;

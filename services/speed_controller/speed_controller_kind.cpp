@@ -75,6 +75,7 @@ ComponentKind speed_controller_kind() {
         speed_controller_ports(),
         [c](std::size_t) { return std::make_unique<SpeedControllerComponent>(c); },
         resolved.dump(),
+        {},
         {}};
   };
   return kind;

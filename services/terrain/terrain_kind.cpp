@@ -80,7 +80,7 @@ ComponentKind terrain_kind() {
   kind.service = "terrain";
   kind.replayable = true;
   kind.singleton = true;
-  kind.required = true;
+  kind.needs = {"vehicle"};
   // The vehicle's position (topic vehicle_kinematics).
   kind.fixed_inputs = [](const SystemStructure&, const std::string&) {
     return std::vector<FixedInput>{{"vehicle.position_m", "position_m"}};

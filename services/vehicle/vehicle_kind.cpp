@@ -61,7 +61,7 @@ ComponentKind vehicle_kind() {
   kind.configure = configure_vehicle;
   kind.service = "vehicle";
   kind.singleton = true;
-  kind.required = true;
+  kind.needs = {"motor", "terrain"};
   // Every motor's torque line (topic <motor>_state), the floor under it (terrain_state).
   kind.fixed_inputs = [](const SystemStructure& system, const std::string&) {
     std::vector<FixedInput> in;

@@ -64,7 +64,7 @@ add_library(cosim_fuzz_scenario STATIC
   ${COSIM_KIND_MODEL_SOURCES})
 target_include_directories(cosim_fuzz_scenario PUBLIC ${COSIM_ROOT}/common/include
                                                       ${COSIM_ROOT}/services)
-target_link_libraries(cosim_fuzz_scenario PUBLIC yaml-cpp Eigen3::Eigen)
+target_link_libraries(cosim_fuzz_scenario PUBLIC yaml-cpp Eigen3::Eigen ${COSIM_KIND_LIBRARIES})
 target_compile_options(cosim_fuzz_scenario PRIVATE ${COSIM_FUZZ_WARNINGS})
 
 add_library(cosim_fuzz_lockstep STATIC ${COSIM_ROOT}/common/src/lockstep.cpp)

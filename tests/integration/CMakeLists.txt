@@ -20,6 +20,7 @@ add_executable(cosim_integration_tests
   soak_test.cpp
   security_test.cpp
   fit_test.cpp
+  fmu_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3
@@ -27,7 +28,8 @@ target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_d
 target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COSIM_BINARY="$<TARGET_FILE:cosim>")
+  COSIM_BINARY="$<TARGET_FILE:cosim>"
+  COSIM_TEST_FMU_DIR="${COSIM_TEST_FMU_DIR}")
 # The terrain written in C against Cyclone DDS (tests/interop), where Cyclone is installed;
 # deploy/setup.sh installs it, so CI always runs this.
 if(TARGET cosim-cyclone-terrain)
@@ -43,6 +45,6 @@ if(TARGET cosim-cyclone-terrain)
   endif()
 endif()
 add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor cosim-component
-  cosim-terrain cosim-vehicle)
+  cosim-terrain cosim-vehicle cosim-fmu cosim_test_fmus)
 gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS integration)

@@ -59,14 +59,15 @@ TEST(CodeStructure, ThePapersKindsAreRegisteredWithProgramsOfTheirOwn) {
     const ComponentKind* kind = kind_registry().find(name);
     ASSERT_NE(kind, nullptr) << name;
     EXPECT_EQ(kind->service, name);
-    EXPECT_TRUE(kind->required);
+    // The three come together: each needs the others, none is needed by a run without them.
+    EXPECT_FALSE(kind->needs.empty()) << name;
     EXPECT_TRUE(static_cast<bool>(kind->fixed_inputs)) << name;
   }
-  for (const char* name : {"battery", "speed_controller", "position_sensor"}) {
+  for (const char* name : {"battery", "speed_controller", "position_sensor", "fmu"}) {
     const ComponentKind* kind = kind_registry().find(name);
     ASSERT_NE(kind, nullptr) << name;
     EXPECT_TRUE(kind->service.empty()) << name;
-    EXPECT_FALSE(kind->required) << name;
+    EXPECT_TRUE(kind->needs.empty()) << name;
   }
 }
 

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cosim/parameters.hpp"
@@ -60,6 +61,9 @@ struct ComponentSetup {
   /// The kind's own typed configuration, for its participant program (read through the
   /// accessors in the kind's folder, e.g. motor/motor_kind.hpp); empty for the others.
   std::any config;
+  /// Facts about the model the recording keeps, as metadata `<component>.<key>` (an FMU's
+  /// model name, FMI version, GUID, generating tool).
+  std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 /// Supply voltage against time: on from power_on to cutoff, off otherwise (`drive:`, and
@@ -95,6 +99,11 @@ struct KindContext {
   /// of the given keys (absent: empty).
   std::function<Parameters(const std::string& section, const std::vector<std::string>& keys)>
       scenario_section;
+  /// The scenario file (a kind's relative paths are relative to its folder).
+  std::string file;
+  /// The component's own map, for the keys the kind declared in ComponentKind::
+  /// component_keys (`fmu:`); nullptr in the role form.
+  const Parameters* own = nullptr;
 };
 
 /// A connection a kind's participant reads from a fixed topic: `from` as COMPONENT.PORT,
@@ -108,6 +117,12 @@ struct ComponentKind {
   std::string name;
   std::string description;
   std::vector<std::string> parameter_keys;  ///< what `parameters:` may hold
+  /// `parameters:` may hold any key: the kind checks them itself (the fmu kind's are the
+  /// FMU's parameters), naming an unknown one and the nearest known names.
+  bool open_parameters = false;
+  /// Keys of the component's own map beside kind, period, who plays it and parameters
+  /// (the fmu kind's `fmu:`), read through KindContext::own.
+  std::vector<std::string> component_keys;
   SimTimeNs default_period_ns = 0;          ///< 0: the component must give one
   /// Top-level scenario sections it reads too (the motor's and vehicle's `drivetrain:`).
   std::vector<std::string> scenario_sections;
@@ -117,10 +132,16 @@ struct ComponentKind {
   // What only kinds with a participant program of their own set.
   /// The program that plays a builtin instance (`cosim-<service>`); "": cosim-component.
   std::string service;
+  /// For a kind played through a ComponentModel (no `service`): the program that plays
+  /// it, as cosim-component does (`cosim-<program>`); "": cosim-component. The fmu kind
+  /// has cosim-fmu, so that a crashing FMU is a process of its own, named as such.
+  std::string program;
   bool replayable = false;  ///< may be played from a recording (`replay:`)
   /// One instance at most, named as the kind (its topics carry that name).
   bool singleton = false;
-  bool required = false;          ///< every run has one
+  /// Kinds a run with one of these needs one of each of (the vehicle needs a motor and
+  /// the terrain; they need the vehicle).
+  std::vector<std::string> needs;
   std::size_t max_instances = 0;  ///< 0: no limit
   /// The inputs its participant reads from fixed topics, given the system's components:
   /// those connections must be given, and no other may reach those inputs. Its inputs

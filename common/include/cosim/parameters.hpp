@@ -33,6 +33,8 @@ class Parameters {
   explicit Parameters(std::shared_ptr<const Impl> impl);
 
   bool has(const std::string& key) const;
+  /// Every key given, in file order.
+  std::vector<std::string> keys() const;
   /// Those of `keys` that are given, in file order.
   std::vector<std::string> present(const std::vector<std::string>& keys) const;
   /// Refuses the first of `keys` that is given, saying `why`.
