@@ -2,6 +2,7 @@
 
 #include "cosim/component_participant.hpp"
 #include "cosim/components.hpp"
+#include "cosim/step_times.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -96,7 +97,16 @@ int run_component_service(int argc, char** argv, const std::string& program) {
         ComponentParticipant participant(s, component, sinks);
         ParticipantHost::Inputs inputs(host);
         participant.attach_inputs(inputs);
-        return host.run(participant);
+        // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE) in a
+        // run without the paper's vehicle (whose process records it otherwise): of the
+        // component named vehicle, else of the first.
+        const bool timed_here =
+            s.first_of_kind("vehicle") == nullptr &&
+            (s.component("vehicle") ? s.component("vehicle") == &component
+                                    : &s.components.front() == &component);
+        StepTimes timed(participant,
+                        last_step_for(s.end.max_time_ns, component.period_ns), timed_here ? nullptr : "");
+        return host.run(timed.participant());
       },
       false, true);
 }

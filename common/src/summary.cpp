@@ -130,7 +130,7 @@ VehicleSummary summarize_vehicle(const std::vector<Row>& rows, const Scenario& s
   out.distance_m.total = rest_position_m - start_m;
   const auto [slope_rad, rolling_coefficient] = floor_at_cutoff;
   // g as the vehicle component resolved it (its parameters, as an exec: program gets them).
-  const ComponentConfig* vehicle_component = scenario.component("vehicle");
+  const ComponentConfig* vehicle_component = scenario.first_of_kind("vehicle");
   const double gravity_mps2 = vehicle_component == nullptr
                                   ? 9.81
                                   : nlohmann::json::parse(vehicle_component->setup->parameters_json)
@@ -151,7 +151,7 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
   summary.scenario = scenario.name;
   SimTimeNs final_time_ns = 0;
   long long steps = 0;
-  const bool has_vehicle = scenario.component("vehicle") != nullptr;
+  const bool has_vehicle = scenario.first_of_kind("vehicle") != nullptr;
   for (std::size_t i = 0; has_vehicle && i < scenario.vehicle_ids.size(); ++i) {
     const std::string& id = scenario.vehicle_ids[i];
     const std::vector<Row> rows = vehicle_rows(db, id);

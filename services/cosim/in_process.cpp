@@ -104,7 +104,7 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   // terrain come with it).
   std::unique_ptr<VehicleParticipant> vehicle;
   std::vector<std::unique_ptr<SteppedParticipant>> paper;
-  if (scenario.component("vehicle") != nullptr) {
+  if (scenario.first_of_kind("vehicle") != nullptr) {
     LocalTopic<VehicleKinematics>& kinematics =
         bus.kinematics[TopicTraits<VehicleKinematics>::topic];
     LocalTopic<VehicleState>& vehicle_state = bus.vehicle_states[TopicTraits<VehicleState>::topic];
@@ -137,9 +137,11 @@ SimTimeNs run_in_process(const Scenario& scenario, const std::string& db_path,
   }
   for (auto& c : components) c->attach_inputs(bus);
   // Opt-in per-step wall-clock record for the benchmark (COSIM_STEP_TIMES=FILE), of the
-  // vehicle, else of the first component.
+  // vehicle, else of the component named vehicle, else of the first (as distributed).
   SteppedParticipant* first = vehicle ? static_cast<SteppedParticipant*>(vehicle.get())
                                       : components.front().get();
+  for (auto& c : components)
+    if (!vehicle && c->name() == "vehicle") first = c.get();
   StepTimes timed(*first, last_step_for(scenario.end.max_time_ns, first->period_ns()));
   std::vector<SteppedParticipant*> participants{&timed.participant()};
   for (auto& p : paper) participants.push_back(p.get());

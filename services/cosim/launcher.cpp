@@ -62,7 +62,7 @@ std::string joined(const std::vector<std::string>& words) {
 
 /// Whose progress the progress line shows: the vehicle's, else the first component's.
 const ComponentConfig& progress_component(const Scenario& scenario) {
-  const ComponentConfig* vehicle = scenario.component("vehicle");
+  const ComponentConfig* vehicle = scenario.first_of_kind("vehicle");
   return vehicle != nullptr ? *vehicle : scenario.components.front();
 }
 
@@ -461,7 +461,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
 /// before the run, for each vehicle of the fleet (their masses may differ), when every
 /// motor is the project's own (others answer for their own torque).
 static void warn_of_slopes_too_steep(const Scenario& scenario) {
-  if (scenario.component("vehicle") == nullptr) return;
+  if (scenario.first_of_kind("vehicle") == nullptr) return;
   double stall_force_n = 0.0;
   for (const MotorConfig* m : motors(scenario)) {
     if (m->implementation != Implementation::builtin) return;

@@ -10,6 +10,7 @@
 #include "cosim/launcher.hpp"
 #include "cosim/live.hpp"
 #include "cosim/logging.hpp"
+#include "cosim/check.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/report.hpp"
 #include "cosim/security.hpp"
@@ -47,6 +48,10 @@ int main(int argc, char** argv) {
                       "(deploy/security/make-pki.sh; default: the scenario's security.dir)");
 
   std::string info_db;
+  std::vector<std::string> check_paths;
+  CLI::App* check_cmd = app.add_subcommand(
+      "check", "load scenarios without running them: every check, and each system's ports and wiring");
+  check_cmd->add_option("scenarios", check_paths, "scenario files (YAML)")->required();
   CLI::App* info_cmd = app.add_subcommand("info", "describe a recording (run.db)");
   info_cmd->add_option("recording", info_db, "run.db")->required();
 
@@ -208,6 +213,7 @@ int main(int argc, char** argv) {
         network_scenario.empty() ? NetworkConfig{} : load_scenario(network_scenario).network;
     replay_options.network = network;
     if (*info_cmd) return print_recording_info(info_db);
+    if (*check_cmd) return check_scenarios(check_paths);
     if (*permissions_cmd) {
       // One line per participant: NAME ROLE PUBLISHED SUBSCRIBED (comma-separated, "-"
       // for none), tab-separated; deploy/security/make-pki.sh --scenario reads it.

@@ -86,6 +86,17 @@ std::string fmus_alone() {
          "  max_time_s: 2.0\n";
 }
 
+/// Runs a scenario whose only component is the given FMU section and returns the result.
+ProcessResult run_one(const std::string& dir, const std::string& component_text,
+                      const std::vector<std::string>& extra = {}) {
+  const std::string path = write_scenario(dir, "one",
+                                          "scenario: one\ncomponents:\n  probe:\n    kind: fmu\n" +
+                                              component_text + "end:\n  max_time_s: 1.0\n");
+  std::vector<std::string> args{"run", path, "--out", dir + "/out"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run_cosim(args);
+}
+
 const std::vector<std::string> kAloneTables{"lag_state", "gain_state", "lag3_state"};
 
 /// One in-process run of fmus_alone(), shared by the tests that read it.
@@ -109,6 +120,26 @@ TEST(Fmu, FmusAloneRunDistributedBitIdenticalToInProcess) {
   // Each FMU was its own cosim-fmu process.
   const std::string participants = metadata(dir + "/out/run.db", "participants");
   EXPECT_NE(participants.find("\"role\":\"fmu\""), std::string::npos) << participants;
+}
+
+TEST(Fmu, CheckListsAnFmusPortsWithTheirUnitsAndWiring) {
+  const std::string dir = fresh_dir("fmu-check");
+  const ProcessResult r = run_cosim({"check", write_scenario(dir, "alone", fmus_alone())});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("lag: kind fmu, every 10 ms, builtin\n"
+                       "  in  u [1] = 0.0 (the FMU's start value)\n"
+                       "  out y [1] -> gain.u\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("  in  u [1] <- lag.y\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  out y [1] (depends on u enable) -> lag3.u\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lag3: kind fmu, every 20 ms"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  // A bad scenario: one line, exit 2, as `cosim run` says it.
+  const ProcessResult bad = run_one(dir, "    fmu: " + fmu("Fmi1") + "\n    period_ms: 10\n");
+  const ProcessResult checked = run_cosim({"check", dir + "/one.yaml"});
+  EXPECT_EQ(checked.exit_code, 2);
+  EXPECT_EQ(checked.err, bad.err);
 }
 
 TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
@@ -194,17 +225,6 @@ TEST(Fmu, ALagBetweenTheControllerAndTheMotorRunsDistributedAsInProcess) {
   const auto rows = query(dir + "/local/run.db", "SELECT step, y FROM lag_state ORDER BY step");
   ASSERT_GT(rows.size(), 500u);
   EXPECT_EQ(rows[0][1], 0.6);
-}
-
-/// Runs a scenario whose only component is the given FMU section and returns the result.
-ProcessResult run_one(const std::string& dir, const std::string& component_text,
-                      const std::vector<std::string>& extra = {}) {
-  const std::string path = write_scenario(dir, "one",
-                                          "scenario: one\ncomponents:\n  probe:\n    kind: fmu\n" +
-                                              component_text + "end:\n  max_time_s: 1.0\n");
-  std::vector<std::string> args{"run", path, "--out", dir + "/out"};
-  args.insert(args.end(), extra.begin(), extra.end());
-  return run_cosim(args);
 }
 
 TEST(Fmu, AnFmuThatCannotBePlayedIsRefusedInOneLineBeforeAnythingStarts) {

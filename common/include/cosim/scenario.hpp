@@ -89,6 +89,12 @@ struct Scenario {
       if (c.component == component_name) return &c;
     return nullptr;
   }
+  /// The first component of kind `kind` (the paper's vehicle: "vehicle"), or nullptr.
+  const ComponentConfig* first_of_kind(const std::string& kind) const {
+    for (const ComponentConfig& c : components)
+      if (c.kind == kind) return &c;
+    return nullptr;
+  }
   /// The period of the component named `name` (0: no such component).
   SimTimeNs period_of(const std::string& component_name) const {
     const ComponentConfig* c = component(component_name);
