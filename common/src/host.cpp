@@ -81,6 +81,7 @@ void ControlChannel::poll() {
       case RunCommand::abort:
         abort_ = true;
         abort_reason_ = c.reason().c_str();
+        abort_completed_ns_ = c.final_time_ns();
         break;
     }
   });

@@ -72,7 +72,21 @@ class LoggerService {
         control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
       }
       if (control_.aborted()) {
-        drain_all();  // what has arrived is kept
+        // What the stepped participants completed before the abort may still be on its
+        // way (the ABORT can overtake their samples, and a loaded machine delays them):
+        // take samples until the instant the ABORT names is complete and nothing more has
+        // come for a while, 2 s at most.
+        const auto patience = Clock::now() + std::chrono::seconds(2);
+        auto last_sample = Clock::now();
+        drain_all();
+        while (Clock::now() < patience &&
+               (complete_through_ns() < control_.abort_completed_ns() ||
+                Clock::now() - last_sample < std::chrono::milliseconds(100))) {
+          waitset_.wait(std::chrono::milliseconds(5));
+          const std::size_t before = taken_;
+          drain_all();
+          if (taken_ != before) last_sample = Clock::now();
+        }
         recorder_.finish(complete_through_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
       }
@@ -99,6 +113,7 @@ class LoggerService {
   void add_topic(LedgerEntry& entry) {
     auto record = [this, &entry](const T& s, const SampleOrigin& origin, const std::string& from) {
       if (!control_.admit(from, origin)) return;
+      ++taken_;
       const std::string problem = take_sample(recorder_, entry, s);
       if (problem.empty()) return;
       ++rejected_;
@@ -172,6 +187,7 @@ class LoggerService {
   std::vector<std::function<void()>> drains_;
   Ledger ledger_;
   std::size_t rejected_ = 0;
+  std::size_t taken_ = 0;  ///< samples of admitted writers taken so far
   bool reported_running_ = false;
 };
 

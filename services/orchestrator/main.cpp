@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -99,7 +100,14 @@ class Orchestrator {
   }
 
   int abort(const std::string& reason, int code) {
-    command(RunCommand::abort, -1, reason);
+    // The instant every stepped participant has reported complete: their samples up to it
+    // were written, and the logger waits for them before it closes the recording.
+    poll();
+    SimTimeNs completed_ns = std::numeric_limits<SimTimeNs>::max();
+    for (const auto& [name, e] : expected_)
+      if (e.steps) completed_ns = std::min(completed_ns, e.last_time_ns);
+    if (completed_ns == std::numeric_limits<SimTimeNs>::max()) completed_ns = -1;
+    command(RunCommand::abort, completed_ns, reason);
     // Short: when aborting, some readers may be gone and never acknowledge.
     control_->wait_for_acknowledgments(std::chrono::milliseconds(300));
     exit_code_ = code;

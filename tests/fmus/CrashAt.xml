@@ -12,6 +12,7 @@
   <CoSimulation modelIdentifier="CrashAt" canHandleVariableCommunicationStepSize="true"/>
 
   <UnitDefinitions>
+    <Unit name="1"/>
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
@@ -32,6 +33,12 @@
     <ScalarVariable name="t" valueReference="1" description="The current time"
                     causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="u" valueReference="2"
+                    description="An input it ignores (for placing it in a chain)"
+                    causality="input" variability="continuous">
+      <Real unit="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
 

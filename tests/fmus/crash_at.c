@@ -4,12 +4,14 @@
 #include "fmi2_frame.h"
 
 /* Value references, as in CrashAt.xml. */
-enum { VR_CRASH_STEP, VR_T };
+enum { VR_CRASH_STEP, VR_T, VR_U };
 
 static const Fmi2Variable variables[] = {
     [VR_CRASH_STEP] = {"crash_step", FMI2_INTEGER, FMI2_PARAMETER, FMI2_FIXED, 5.0, NULL, 0.0,
                        INFINITY},
     [VR_T] = {"t", FMI2_REAL, FMI2_OUTPUT, FMI2_CONTINUOUS, 0.0, NULL, FMI2_UNBOUNDED},
+    /* Read and ignored: it lets a test put the FMU in a chain, in step with the others. */
+    [VR_U] = {"u", FMI2_REAL, FMI2_INPUT, FMI2_CONTINUOUS, 0.0, NULL, FMI2_UNBOUNDED},
 };
 
 static void initialize(Fmi2Instance* instance) {

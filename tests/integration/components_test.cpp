@@ -26,23 +26,6 @@ namespace fs = std::filesystem;
 constexpr const char* kObserved = "configs/examples/observed_flat.yaml";
 const std::vector<std::string> kAddedTables{"camera_state", "cruise_state", "pack_state"};
 
-/// Rows of `sql` on `db` as doubles (every column read as a number).
-std::vector<std::vector<double>> query_rows(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* s = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  std::vector<std::vector<double>> rows;
-  while (s != nullptr && sqlite3_step(s) == SQLITE_ROW) {
-    std::vector<double> row;
-    for (int c = 0; c < sqlite3_column_count(s); ++c) row.push_back(sqlite3_column_double(s, c));
-    rows.push_back(std::move(row));
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return rows;
-}
-
 /// The folder of one in-process run of `scenario` (a path in the source tree), made once
 /// per test binary and shared by the tests that read it.
 const std::string& in_process_of(const std::string& scenario) {

@@ -250,4 +250,20 @@ std::string integrity_check(const std::string& db_path) {
   return result;
 }
 
+std::vector<std::vector<double>> query_rows(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::vector<std::vector<double>> rows;
+  while (s != nullptr && sqlite3_step(s) == SQLITE_ROW) {
+    std::vector<double> row;
+    for (int c = 0; c < sqlite3_column_count(s); ++c) row.push_back(sqlite3_column_double(s, c));
+    rows.push_back(std::move(row));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return rows;
+}
+
 }  // namespace cosim::testing

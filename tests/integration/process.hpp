@@ -91,4 +91,7 @@ void expect_tables_identical(const std::string& db, const std::string& reference
 /// `PRAGMA integrity_check` of a database: "ok" when sound.
 std::string integrity_check(const std::string& db_path);
 
+/// The rows `sql` gives on `db_path`, every column read as a double.
+std::vector<std::vector<double>> query_rows(const std::string& db_path, const std::string& sql);
+
 }  // namespace cosim::testing

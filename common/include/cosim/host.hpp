@@ -80,6 +80,10 @@ class ControlChannel {
   bool aborted() const { return abort_; }
   SimTimeNs final_time_ns() const { return final_time_ns_; }
   const std::string& abort_reason() const { return abort_reason_; }
+  /// ABORT: the instant through which every stepped participant had reported its steps
+  /// complete (-1: none, or an orchestrator that does not say): what the recording waits
+  /// for before it closes.
+  SimTimeNs abort_completed_ns() const { return abort_completed_ns_; }
 
  private:
   std::string run_id_, role_, name_;
@@ -90,6 +94,7 @@ class ControlChannel {
   bool abort_ = false;
   SimTimeNs final_time_ns_ = -1;
   std::string abort_reason_;
+  SimTimeNs abort_completed_ns_ = -1;
   std::vector<std::string> admitted_;      ///< GUID prefixes from START
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
   SimTimeNs period_ns_ = 0;
