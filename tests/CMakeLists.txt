@@ -14,6 +14,7 @@ gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 # The test FMUs (FMI 2.0 and 3.0), before the tests that load them; interop before the
 # integration tests, which include the Cyclone DDS test when it is built.
 add_subdirectory(fmus)
+add_subdirectory(fmu_export)  # the project's models exported as FMUs (services/fmu/export)
 add_subdirectory(interop)
 add_subdirectory(integration)
 add_subdirectory(bench)

@@ -1,6 +1,6 @@
 # The fmu kind (FMI 2.0 and 3.0 co-simulation import) is built with the other kinds
 # (kinds.cmake); here: its own program and the project's models exported as FMUs.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/export/CMakeLists.txt AND NOT COSIM_SKIP_EXPORT)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/export/CMakeLists.txt)
   add_subdirectory(export)
 endif()
 

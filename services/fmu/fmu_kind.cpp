@@ -48,17 +48,23 @@ class FmuComponent final : public ComponentModel {
             vehicle == 0 ? spec_->component : spec_->component + "#" + std::to_string(vehicle),
             spec_->parameters)) {
     for (std::size_t i : spec_->feedthrough) feedthrough_.push_back(spec_->inputs[i]);
-    feedthrough_values_.resize(feedthrough_.size());
   }
 
   void outputs(const StepContext& at, const std::vector<double>& inputs,
                std::vector<double>& outputs) override {
     try {
-      if (!feedthrough_.empty()) {
-        for (std::size_t k = 0; k < feedthrough_.size(); ++k)
-          feedthrough_values_[k] = inputs[spec_->feedthrough[k]];
-        instance_->set(feedthrough_, feedthrough_values_);
+      // The inputs some output depends on, those that are there: all of them when the
+      // topic of those outputs is published; when only the outputs of the state are (the
+      // early topic of an FMU with both), some may still be missing (NaN).
+      arrived_.clear();
+      arrived_values_.clear();
+      for (std::size_t k = 0; k < feedthrough_.size(); ++k) {
+        const double value = inputs[spec_->feedthrough[k]];
+        if (std::isnan(value)) continue;
+        arrived_.push_back(feedthrough_[k]);
+        arrived_values_.push_back(value);
       }
+      if (!arrived_.empty()) instance_->set(arrived_, arrived_values_);
       instance_->get(spec_->outputs, outputs);
     } catch (const FmuError& e) {
       throw FmuError("FMU " + spec_->component + " at step " + std::to_string(at.step) + ": " + e.what());
@@ -80,7 +86,8 @@ class FmuComponent final : public ComponentModel {
   std::shared_ptr<const FmuSpec> spec_;
   std::unique_ptr<FmuInstance> instance_;
   std::vector<const FmuVariable*> feedthrough_;
-  std::vector<double> feedthrough_values_;
+  std::vector<const FmuVariable*> arrived_;
+  std::vector<double> arrived_values_;
 };
 
 SignalType signal_type(FmuType type) {
@@ -182,6 +189,20 @@ ComponentSetup configure_fmu(const Parameters& p, const KindContext& context) {
     spec->outputs.push_back(v);
   }
   std::sort(spec->feedthrough.begin(), spec->feedthrough.end());
+  // One topic, NAME_state, with every output; an FMU with outputs of both kinds (of its
+  // state alone, and depending on inputs of the step) also publishes the first in
+  // NAME_early, at the start of the step, so that reading them waits for none of its
+  // inputs (in a loop through its direct feedthrough, that wait would be an algebraic
+  // loop). Connections read an output from the first topic that carries it.
+  std::vector<std::string> early, all;
+  for (const OutputSpec& out : setup.interface.outputs) {
+    all.push_back(out.name);
+    if (out.depends_on.empty()) early.push_back(out.name);
+  }
+  if (!early.empty() && early.size() < all.size()) {
+    const std::string& name = context.component.component;
+    setup.interface.topics = {{name + "_early", early, ""}, {name + "_state", all, ""}};
+  }
   setup.parameters_json = resolved.dump();
   setup.metadata = {{"fmu", path},
                     {"model_name", d.model_name},

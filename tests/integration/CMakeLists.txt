@@ -29,7 +29,8 @@ target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COSIM_BINARY="$<TARGET_FILE:cosim>"
-  COSIM_TEST_FMU_DIR="${COSIM_TEST_FMU_DIR}")
+  COSIM_TEST_FMU_DIR="${COSIM_TEST_FMU_DIR}"
+  COSIM_EXPORTED_FMU_DIR="${PROJECT_BINARY_DIR}/fmus")
 # The terrain written in C against Cyclone DDS (tests/interop), where Cyclone is installed;
 # deploy/setup.sh installs it, so CI always runs this.
 if(TARGET cosim-cyclone-terrain)
@@ -45,6 +46,7 @@ if(TARGET cosim-cyclone-terrain)
   endif()
 endif()
 add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger cosim-motor cosim-component
-  cosim-terrain cosim-vehicle cosim-fmu cosim_test_fmus)
+  cosim-terrain cosim-vehicle cosim-fmu cosim_test_fmus
+  cosim_fmu_motor cosim_fmu_vehicle cosim_fmu_terrain)
 gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 LABELS integration)

@@ -29,23 +29,6 @@ std::string write_scenario(const std::string& dir, const std::string& name, cons
   return path;
 }
 
-/// Rows of `sql` on `db` as doubles.
-std::vector<std::vector<double>> query(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* s = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  std::vector<std::vector<double>> rows;
-  while (s != nullptr && sqlite3_step(s) == SQLITE_ROW) {
-    std::vector<double> row;
-    for (int c = 0; c < sqlite3_column_count(s); ++c) row.push_back(sqlite3_column_double(s, c));
-    rows.push_back(std::move(row));
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return rows;
-}
-
 std::string metadata(const std::string& db_path, const std::string& key) {
   sqlite3* db = nullptr;
   sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
@@ -145,7 +128,7 @@ TEST(Fmu, CheckListsAnFmusPortsWithTheirUnitsAndWiring) {
 TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
   const std::string db = alone_in_process() + "/run.db";
   // The lag holds y(0) = y0 = 1 and decays exactly: y_n = exp(-n h / T).
-  const auto lag = query(db, "SELECT step, sim_time_ns, y FROM lag_state ORDER BY step");
+  const auto lag = query_rows(db, "SELECT step, sim_time_ns, y FROM lag_state ORDER BY step");
   ASSERT_EQ(lag.size(), 201u);
   for (const auto& row : lag) {
     EXPECT_EQ(row[1], row[0] * 1e7);
@@ -153,7 +136,7 @@ TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
   }
   // The gain reads the lag's output of the same step (direct feedthrough, evaluated in the
   // chain's order), and counts its steps.
-  const auto gain = query(db,
+  const auto gain = query_rows(db,
                           "SELECT g.step, g.y, l.y, g.calls FROM gain_state g JOIN lag_state l "
                           "ON l.step = g.step ORDER BY g.step");
   ASSERT_EQ(gain.size(), 201u);
@@ -163,7 +146,7 @@ TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
   }
   // FMI 3.0 at 20 ms: its input is the gain's output at its own instants; its Int32 and
   // Boolean outputs arrive as numbers.
-  const auto lag3 = query(db, "SELECT step, y, steps, settled FROM lag3_state ORDER BY step");
+  const auto lag3 = query_rows(db, "SELECT step, y, steps, settled FROM lag3_state ORDER BY step");
   ASSERT_EQ(lag3.size(), 101u);
   double y = 0.0;
   for (const auto& row : lag3) {
@@ -222,7 +205,7 @@ TEST(Fmu, ALagBetweenTheControllerAndTheMotorRunsDistributedAsInProcess) {
   expect_tables_identical(dir + "/spread/run.db", dir + "/local/run.db", 150,
                           {"lag_state", "cruise_state", "camera_state", "pack_state", "motor_supply"});
   // The motor's duty is the lag's output: the lag moves from y0 towards the duty asked.
-  const auto rows = query(dir + "/local/run.db", "SELECT step, y FROM lag_state ORDER BY step");
+  const auto rows = query_rows(dir + "/local/run.db", "SELECT step, y FROM lag_state ORDER BY step");
   ASSERT_GT(rows.size(), 500u);
   EXPECT_EQ(rows[0][1], 0.6);
 }
@@ -302,7 +285,8 @@ TEST(Fmu, PortsCarryTheirUnitsAndFeedthroughIntoTheStructuresChecks) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
-/// A lag feeding an FMU that fails (or crashes) at step 42 of 100.
+/// A chain, lag -> gain -> an FMU that fails (or crashes) at step 42 of 100: in step, so
+/// that the others have completed the steps before it.
 std::string failing(const std::string& dir, const std::string& which, const std::string& key) {
   return write_scenario(dir, which,
                         "scenario: " + which + "\ncomponents:\n"
@@ -310,7 +294,7 @@ std::string failing(const std::string& dir, const std::string& which, const std:
                         "  g:\n    kind: fmu\n    fmu: " + fmu("Gain") + "\n    period_ms: 10\n"
                         "  boom:\n    kind: fmu\n    fmu: " + fmu(which) + "\n    period_ms: 10\n"
                         "    parameters: { " + key + ": 42 }\n"
-                        "connections:\n  - { from: lag.y, to: g.u }\n"
+                        "connections:\n  - { from: lag.y, to: g.u }\n  - { from: g.y, to: boom.u }\n"
                         "end:\n  max_time_s: 1.0\n");
 }
 
@@ -329,7 +313,7 @@ TEST(Fmu, AnFmuReturningErrorEndsTheRunNamingItsStepAndLastMessage) {
     // The steps done are kept, and the recording says why the run ended.
     ASSERT_TRUE(fs::exists(out + "/run.db")) << mode;
     EXPECT_EQ(integrity_check(out + "/run.db"), "ok");
-    const auto rows = query(out + "/run.db", "SELECT MAX(step), COUNT(*) FROM boom_state");
+    const auto rows = query_rows(out + "/run.db", "SELECT MAX(step), COUNT(*) FROM boom_state");
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_GE(rows[0][0], 41.0) << mode;
     EXPECT_EQ(rows[0][1], rows[0][0] + 1) << mode;
@@ -349,6 +333,92 @@ TEST(Fmu, AnFmuThatCrashesTakesOnlyItsProcessAndIsNamed) {
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
   ASSERT_TRUE(fs::exists(dir + "/out/run.db"));
   EXPECT_EQ(integrity_check(dir + "/out/run.db"), "ok");
+}
+
+/// Every value of `column` of `table`, ordered by step and vehicle, as bit patterns.
+std::vector<std::string> column_bits(const std::string& db_path, const std::string& table,
+                                     const std::string& column) {
+  std::vector<std::string> out;
+  for (const auto& row : query_rows(db_path, "SELECT \"" + column + "\" FROM " + table +
+                                            " ORDER BY step, vehicle_id"))
+    out.push_back(double_bits(row[0]));
+  return out;
+}
+
+std::vector<std::string> columns_of(const std::string& db_path, const std::string& table) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, ("SELECT name FROM pragma_table_info('" + table + "')").c_str(), -1, &s, nullptr);
+  std::vector<std::string> names;
+  while (s != nullptr && sqlite3_step(s) == SQLITE_ROW)
+    names.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return names;
+}
+
+/// configs/examples/fmu_flat.yaml for one of the paper's floors, the FMUs from this build,
+/// up to `max_time_s`.
+std::string exported_floor(const std::string& dir, const std::string& floor, double slope_deg,
+                           double max_time_s) {
+  std::ifstream in(source_path("configs/examples/fmu_flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = std::regex_replace(text.str(), std::regex("\\.\\./\\.\\./build/fmus"),
+                                     std::string(COSIM_EXPORTED_FMU_DIR));
+  s = std::regex_replace(s, std::regex("segment_1_slope_deg: 0.0"),
+                         "segment_1_slope_deg: " + std::to_string(slope_deg));
+  s = std::regex_replace(s, std::regex("max_time_s: 10.8"), "max_time_s: " + nlohmann::json(max_time_s).dump());
+  s = std::regex_replace(s, std::regex("scenario: fmu-flat"), "scenario: fmu-" + floor);
+  return write_scenario(dir, floor, s);
+}
+
+/// The exported FMUs in place of the builtin vehicle, motor and terrain give every column
+/// of the builtin floor's tables, bit for bit, distributed and in-process.
+void expect_exported_floor_like_builtin(const std::string& floor, double slope_deg, int domain) {
+  const std::string dir = fresh_dir("fmu-exported-" + floor);
+  const ProcessResult builtin = run_cosim({"run", source_path("configs/paper/" + floor + ".yaml"),
+                                           "--out", dir + "/builtin", "--mode", "in-process"});
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  std::ifstream in(dir + "/builtin/summary.json");
+  const double end_s = nlohmann::json::parse(in).at("sim_time_s");
+  ASSERT_GT(end_s, 5.0);
+  const std::string scenario = exported_floor(dir, floor, slope_deg, end_s);
+  // Which FMU table holds each builtin table's columns.
+  const std::vector<std::pair<std::string, std::string>> tables{{"vehicle_kinematics", "vehicle_state"},
+                                                                {"vehicle_state", "vehicle_state"},
+                                                                {"motor_state", "motor_state"},
+                                                                {"terrain_state", "terrain_state"}};
+  for (const std::string mode : {"in-process", "distributed"}) {
+    const std::string out = dir + "/" + mode;
+    const ProcessResult r = run_cosim({"run", scenario, "--out", out, "--mode", mode, "--domain",
+                                       std::to_string(domain)});
+    ASSERT_EQ(r.exit_code, 0) << mode << r.err;
+    std::size_t compared = 0;
+    for (const auto& [ours, theirs] : tables) {
+      for (const std::string& column : columns_of(dir + "/builtin/run.db", ours)) {
+        if (column == "vehicle_id") continue;
+        const std::vector<std::string> expected = column_bits(dir + "/builtin/run.db", ours, column);
+        ASSERT_GT(expected.size(), 50u) << ours << "." << column;
+        EXPECT_EQ(column_bits(out + "/run.db", theirs, column), expected)
+            << floor << " " << mode << ": " << theirs << "." << column << " against the builtin "
+            << ours << "." << column;
+        compared += expected.size();
+      }
+    }
+    EXPECT_GT(compared, 1000u);
+  }
+}
+
+TEST(FmuExported, OnTheFlatFloorTheyAreTheBuiltinModelsBitForBit) {
+  expect_exported_floor_like_builtin("flat", 0.0, 144);
+}
+TEST(FmuExported, OnTheUpslopeTheyAreTheBuiltinModelsBitForBit) {
+  expect_exported_floor_like_builtin("upslope", 3.0, 146);
+}
+TEST(FmuExported, OnTheDownslopeTheyAreTheBuiltinModelsBitForBit) {
+  expect_exported_floor_like_builtin("downslope", -3.0, 147);
 }
 
 }  // namespace
