@@ -29,6 +29,9 @@ struct Options {
   std::string out = "results/bench/bench.json";
   std::string work_dir;  ///< default: work/ beside --out
   std::string scenario = COSIM_SOURCE_DIR "/configs/paper/flat.yaml";
+  /// The same floor played by the exported FMUs, and where they are ("": the build's).
+  std::string fmu_scenario = COSIM_SOURCE_DIR "/configs/examples/fmu_flat.yaml";
+  std::string fmu_dir;
   bool quick = false;
   int repeat = 3;
   int domain_base = 200;
@@ -45,8 +48,8 @@ struct Options {
   std::vector<std::string> only;  ///< "" : everything
 };
 
-const std::vector<std::string> kParts{"round_trip", "flat",         "in_process",
-                                      "startup",    "participants", "fleet"};
+const std::vector<std::string> kParts{"round_trip",   "flat",  "in_process", "startup",
+                                      "participants", "fleet", "fmu"};
 
 /// The sizes --quick uses unless given explicitly: a smoke run in seconds.
 void apply_quick(Options& o, const CLI::App& app) {
@@ -188,6 +191,7 @@ class Bench {
     if (wanted("startup")) attempt("start-up", [&] { startup(); });
     if (wanted("participants")) attempt("participants", [&] { participants(); });
     if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
+    if (wanted("fmu")) attempt("fmu", [&] { fmu(); });
     results_["errors"] = errors_;
     results_["targets"] = targets(results_);
     return results_;
@@ -395,6 +399,32 @@ class Bench {
     }
   }
 
+  /// The flat 1 ms floor with its vehicle, motor and terrain as the exported FMUs
+  /// (configs/examples/fmu_flat.yaml, FMUs from this build's fmus/) against the builtin
+  /// ones, distributed, logger on, alternately: what an FMU component costs per step over
+  /// DDS beside a builtin component of the same model.
+  void fmu() {
+    Json builtin = Json::array(), fmus = Json::array();
+    std::vector<double> ratios;
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const CosimRun b = run_cosim(context_, flat(true), "distributed", false, "fmu-builtin");
+      FlatScenario f = flat(true);
+      f.source = o_.fmu_scenario;
+      f.fmu_dir = o_.fmu_dir;
+      const CosimRun m = run_cosim(context_, f, "distributed", false, "fmu-exported");
+      ratios.push_back(m.step_us.median / b.step_us.median);
+      note("fmu", rep,
+           std::to_string(m.steps_per_s) + " steps/s with FMUs, " + std::to_string(b.steps_per_s) +
+               " builtin: step " + std::to_string(ratios.back()) + " x");
+      builtin.push_back(cosim_run_json(b));
+      fmus.push_back(cosim_run_json(m));
+    }
+    results_["fmu"] = {{"builtin", combine(builtin)},
+                       {"exported_fmus", combine(fmus)},
+                       {"step_ratio", median_of(ratios)},
+                       {"step_ratio_runs", ratios}};
+  }
+
   Options o_;
   BenchContext context_;
   Json results_;
@@ -413,6 +443,9 @@ int main(int argc, char** argv) {
   app.add_option("--work-dir", o.work_dir,
                  "scenarios, runs and logs (default: work/ beside --out)");
   app.add_option("--scenario", o.scenario, "the paper's flat floor (configs/paper/flat.yaml)");
+  app.add_option("--fmu-scenario", o.fmu_scenario,
+                 "the floor played by FMUs (configs/examples/fmu_flat.yaml)");
+  app.add_option("--fmu-dir", o.fmu_dir, "the exported FMUs (default: this build's fmus/)");
   app.add_flag("--quick", o.quick, "tiny sizes, one repetition (CI smoke)");
   app.add_option("--repeat", o.repeat, "repetitions of each measurement (medians are reported)")
       ->check(CLI::Range(1, 100));
@@ -461,6 +494,7 @@ int main(int argc, char** argv) {
   context.cosim_binary = (bin_dir / "cosim").string();
   context.node_binary = (bin_dir / "cosim-bench-node").string();
   context.flat_scenario = fs::absolute(o.scenario).string();
+  if (o.fmu_dir.empty()) o.fmu_dir = (bin_dir.parent_path() / "fmus").string();
   context.work_dir = o.work_dir.empty() ? (out.parent_path() / "work").string()
                                         : fs::absolute(o.work_dir).string();
   context.domain_base = o.domain_base;

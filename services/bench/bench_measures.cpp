@@ -214,9 +214,17 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, Rt
 
 std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,
                                 const std::string& stem) {
-  YAML::Node s = YAML::LoadFile(context.flat_scenario);
+  const std::string source = flat.source.empty() ? context.flat_scenario : flat.source;
+  YAML::Node s = YAML::LoadFile(source);
   s["scenario"] = "bench-" + fs::path(stem).filename().string();
-  s["description"] = "cosim-bench: the paper's flat floor, generated from " + context.flat_scenario;
+  s["description"] = "cosim-bench: the paper's flat floor, generated from " + source;
+  if (s["components"]) {
+    for (auto component : s["components"])
+      if (component.second["fmu"])
+        component.second["fmu"] =
+            (fs::path(flat.fmu_dir) / fs::path(component.second["fmu"].as<std::string>()).filename())
+                .string();
+  }
   YAML::Node vehicles(YAML::NodeType::Sequence);
   for (int i = 1; i <= flat.vehicles; ++i) vehicles.push_back(vehicle_id(i));
   s["vehicles"] = vehicles;

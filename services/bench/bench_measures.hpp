@@ -47,6 +47,10 @@ struct FlatScenario {
   int vehicles = 1;
   bool logger = true;
   bool batched = false;  ///< `network.samples: batched`
+  /// The scenario it starts from; "": the context's flat_scenario. Its FMUs (`fmu:`) are
+  /// taken from `fmu_dir` (the build's exported FMUs) under their file names.
+  std::string source;
+  std::string fmu_dir;
 };
 /// Writes it beside the run's other files; returns its path.
 std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,

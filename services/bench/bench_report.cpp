@@ -133,6 +133,16 @@ std::string markdown(const Json& r) {
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
   }
+  if (has(r, "fmu")) {
+    const Json& f = r["fmu"];
+    row("flat 1 ms, distributed, vehicle, motor and terrain as FMUs: step",
+        number(f["exported_fmus"]["step_median_us"]) + " µs median against " +
+            number(f["builtin"]["step_median_us"]) + " µs builtin (" +
+            number(f["exported_fmus"]["steps_per_s"]) + " vs " +
+            number(f["builtin"]["steps_per_s"]) + " steps/s); " + number(f["step_ratio"], 3) +
+            " × (median of alternating pairs)",
+        nullptr);
+  }
   if (has(r, "flat_in_process")) {
     row("flat 1 ms, in-process: rate", number(r["flat_in_process"]["steps_per_s"]) + " steps/s",
         nullptr);
