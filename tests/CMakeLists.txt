@@ -9,6 +9,8 @@ target_link_libraries(cosim_unit_tests PRIVATE cosim_core cosim_participants cos
 target_compile_options(cosim_unit_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_unit_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A scenario test loads configs/examples/fmu_flat.yaml, whose FMUs the build exports.
+add_dependencies(cosim_unit_tests cosim_fmu_vehicle cosim_fmu_motor cosim_fmu_terrain)
 gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The test FMUs (FMI 2.0 and 3.0), before the tests that load them; interop before the

@@ -314,8 +314,9 @@ class Section {
 /// Ours, after `scenario`, `description`, `vehicles` and the sections of the kinds and of
 /// the role form (top_keys()).
 const std::vector<std::string> kTopKeys{
-    "logger",    "drive", "end",          "analysis", "timeouts",   "reference",  "faults",
-    "network",   "hosts", "orchestrator", "security", "components", "connections"};
+    "logger",      "drive",   "end",          "analysis", "timeouts",
+    "reference",   "faults",  "network",      "hosts",    "orchestrator",
+    "security",    "components", "connections", "paths_relative_to"};
 const std::vector<std::string> kFaultKeys{"bad_sample"};
 const std::vector<std::string> kSecurityKeys{"dir"};
 // Published values that the results table puts beside ours (keys of the table's rows).
@@ -403,6 +404,15 @@ Implementation read_implementation(const Section& s, RoleAbilities can) {
   return chosen;
 }
 
+/// The folder a scenario's relative paths are relative to while it is read: its
+/// `paths_relative_to`, else its own folder (set by read_scenario for its thread).
+thread_local std::filesystem::path tls_relative_base;
+
+/// `given` as a path: absolute, or relative to the scenario's base folder.
+std::filesystem::path resolve_path(const std::filesystem::path& given) {
+  return given.is_absolute() ? given : tls_relative_base / given;
+}
+
 /// implementation, name, replay and exec, common to every participant.
 Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbilities can = {}) {
   config.implementation = read_implementation(s, can);
@@ -410,8 +420,7 @@ Participant read_identity(const Section& s, ParticipantConfig& config, RoleAbili
     if (!s.has("replay"))
       s.fail("implementation", "`replay` needs " + ticked(s.path("replay")) + ": PATH");
     const std::filesystem::path given = s.get("replay").text();
-    const std::filesystem::path resolved =
-        given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
+    const std::filesystem::path resolved = resolve_path(given);
     std::error_code error;
     if (!std::filesystem::is_regular_file(resolved, error))
       s.fail("replay", "no such recording: " + resolved.string() +
@@ -541,8 +550,7 @@ SecurityConfig read_security(const Section& s) {
   if (!s.has("dir")) s.fail("dir", "missing (the folder made by deploy/security/make-pki.sh)");
   const std::filesystem::path given = s.get("dir").text();
   if (given.empty()) s.fail("dir", "must not be empty");
-  const std::filesystem::path resolved =
-      given.is_absolute() ? given : std::filesystem::path(s.file()).parent_path() / given;
+  const std::filesystem::path resolved = resolve_path(given);
   std::error_code error;
   if (!std::filesystem::is_directory(resolved, error))
     s.fail("dir", "no such folder: " + resolved.string());
@@ -778,7 +786,7 @@ ComponentDecl read_component(const std::string& name, const ComponentKind& kind,
                                  "` without declaring it");
         return Parameters(std::make_shared<const Parameters::Impl>(top.child(section, keys)));
       },
-      id.file()};
+      id.file(), tls_relative_base.string()};
   const Parameters own(std::make_shared<const Parameters::Impl>(id));
   if (!kind.component_keys.empty()) context.own = &own;
   auto setup = std::make_shared<ComponentSetup>(
@@ -1008,6 +1016,18 @@ std::vector<Connection> read_connections(const Section& top) {
 
 Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section top(Value(file, root, "", 0), top_keys());
+  // Where relative paths start: the file's folder, or `paths_relative_to` (a scenario
+  // written elsewhere, as cosim sweep writes each run's, names its origin's folder).
+  const std::filesystem::path own = std::filesystem::path(file).parent_path();
+  tls_relative_base = own;
+  if (top.has("paths_relative_to")) {
+    const std::filesystem::path given = top.get("paths_relative_to").text();
+    if (given.empty()) top.fail("paths_relative_to", "must name a folder");
+    tls_relative_base = given.is_absolute() ? given : own / given;
+    std::error_code error;
+    if (!std::filesystem::is_directory(tls_relative_base, error))
+      top.fail("paths_relative_to", "no such folder: " + tls_relative_base.string());
+  }
   Scenario sc;
   sc.name = read_name(top);
   sc.description = top.text("description", sc.description);

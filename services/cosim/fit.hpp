@@ -33,7 +33,8 @@ FitSpec parse_fit_spec(const std::string& text);
 
 /// A numeric value of a scenario file found by its path: `vehicle.mass_kg`,
 /// `terrain.segments[0].rolling_coefficient`, `components.pack.parameters.capacity_ah`;
-/// in the components form `NAME.KEY` also reads `components.NAME.parameters.KEY`.
+/// in the components form `NAME.KEY` and `components.NAME.KEY` also read
+/// `components.NAME.parameters.KEY`.
 struct ScenarioNumber {
   std::string path;      ///< as found (the long form when the short one was given)
   std::size_t pos = 0;   ///< where its text starts in the file

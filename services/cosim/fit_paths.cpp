@@ -105,10 +105,12 @@ ScenarioNumber find_scenario_number(const std::string& text, const std::string& 
       if (!node.IsMap()) return std::nullopt;
       const YAML::Node child = static_cast<const YAML::Node&>(node)[key];
       if (!child.IsDefined()) return std::nullopt;
-      node = child;
+      // reset(), not =: assigning a YAML::Node writes through to the node it refers to
+      // (here the document's root).
+      node.reset(child);
       if (index) {
         if (!node.IsSequence() || *index >= node.size()) return std::nullopt;
-        node = node[*index];
+        node.reset(static_cast<const YAML::Node&>(node)[*index]);
       }
     }
     return node;
@@ -116,13 +118,17 @@ ScenarioNumber find_scenario_number(const std::string& text, const std::string& 
   std::vector<std::string> segments = split_fit_text(path, '.');
   std::string found_path = path;
   std::optional<YAML::Node> node = walk(segments);
+  // In the components form, NAME.KEY and components.NAME.KEY are short for
+  // components.NAME.parameters.KEY.
   if (!node && segments.size() > 1 && root.IsMap() && root["components"]) {
-    std::vector<std::string> long_form{"components", segments[0], "parameters"};
-    long_form.insert(long_form.end(), segments.begin() + 1, segments.end());
+    const std::size_t first = segments[0] == "components" && segments.size() > 2 ? 1 : 0;
+    std::vector<std::string> long_form{"components", segments[first], "parameters"};
+    long_form.insert(long_form.end(), segments.begin() + static_cast<std::ptrdiff_t>(first) + 1,
+                     segments.end());
     node = walk(long_form);
     if (node) {
-      found_path = "components." + segments[0] + ".parameters";
-      for (std::size_t i = 1; i < segments.size(); ++i) found_path += "." + segments[i];
+      found_path = "components." + segments[first] + ".parameters";
+      for (std::size_t i = first + 1; i < segments.size(); ++i) found_path += "." + segments[i];
     }
   }
   if (!node)

@@ -127,7 +127,7 @@ ComponentSetup configure_fmu(const Parameters& p, const KindContext& context) {
   const std::string path =
       std::filesystem::absolute(relative.is_absolute()
                                     ? relative
-                                    : std::filesystem::path(context.file).parent_path() / relative)
+                                    : std::filesystem::path(context.base_dir) / relative)
           .lexically_normal()
           .string();
   auto spec = std::make_shared<FmuSpec>();

@@ -59,6 +59,31 @@ TEST(FitPaths, FindNumbersInEitherFormAndWriteOthersInTheirPlace) {
   // Everything else, comments included, is as it was.
   EXPECT_NE(changed.find("# Table 1"), std::string::npos);
   EXPECT_EQ(substitute_numbers(text, {mass}, {1.2}), text);
+  // components.NAME.KEY is short for components.NAME.parameters.KEY too (the long walk that
+  // fails part way must not change the document the short one then walks).
+  EXPECT_EQ(find_scenario_number(text, "flat.yaml", "components.vehicle.mass_kg").pos, mass.pos);
+  EXPECT_EQ(find_scenario_number(text, "flat.yaml", "components.terrain.segments[0].slope_deg").path,
+            "components.terrain.parameters.segments[0].slope_deg");
+}
+
+TEST(Scenario, PathsRelativeToMovesWhereRelativePathsStart) {
+  // A copy written elsewhere (as cosim sweep writes each run's) names its origin's folder.
+  const std::string dir = std::string(COSIM_SOURCE_DIR) + "/configs/examples";
+  std::ifstream in(dir + "/fmu_flat.yaml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  EXPECT_THROW(parse_scenario(text.str(), "/tmp/elsewhere/copy.yaml"), ScenarioError);
+  const std::string moved = text.str() + "paths_relative_to: " + dir + "\n";
+  const Scenario sc = parse_scenario(moved, "/tmp/elsewhere/copy.yaml");
+  ASSERT_EQ(sc.components.size(), 3u);
+  try {
+    parse_scenario(text.str() + "paths_relative_to: no/such\n", "/tmp/elsewhere/copy.yaml");
+    FAIL() << "a missing folder was taken";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("paths_relative_to: no such folder: /tmp/elsewhere/no/such"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(FitPaths, RefuseWhatIsNotANumberOfTheFile) {

@@ -99,8 +99,11 @@ struct KindContext {
   /// of the given keys (absent: empty).
   std::function<Parameters(const std::string& section, const std::vector<std::string>& keys)>
       scenario_section;
-  /// The scenario file (a kind's relative paths are relative to its folder).
+  /// The scenario file.
   std::string file;
+  /// The folder the scenario's relative paths are relative to (the file's, unless
+  /// `paths_relative_to` says otherwise).
+  std::string base_dir;
   /// The component's own map, for the keys the kind declared in ComponentKind::
   /// component_keys (`fmu:`); nullptr in the role form.
   const Parameters* own = nullptr;
