@@ -21,7 +21,7 @@ packages=(
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libsqlite3-dev sqlite3 nlohmann-json3-dev
   cyclonedds-dev cyclonedds-tools libcjson-dev gnuplot-nox
-  openssl libssl-dev libtinyxml2-dev libzip-dev zip unzip
+  openssl libssl-dev libtinyxml2-dev libzip-dev zip unzip parallel
   procps iproute2 iptables
 )
 

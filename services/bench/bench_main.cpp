@@ -49,7 +49,7 @@ struct Options {
 };
 
 const std::vector<std::string> kParts{"round_trip",   "flat",  "in_process", "startup",
-                                      "participants", "fleet", "fmu"};
+                                      "participants", "fleet", "fmu",        "sweep"};
 
 /// The sizes --quick uses unless given explicitly: a smoke run in seconds.
 void apply_quick(Options& o, const CLI::App& app) {
@@ -192,6 +192,7 @@ class Bench {
     if (wanted("participants")) attempt("participants", [&] { participants(); });
     if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
     if (wanted("fmu")) attempt("fmu", [&] { fmu(); });
+    if (wanted("sweep")) attempt("sweep", [&] { sweep(); });
     results_["errors"] = errors_;
     results_["targets"] = targets(results_);
     return results_;
@@ -423,6 +424,51 @@ class Bench {
                        {"exported_fmus", combine(fmus)},
                        {"step_ratio", median_of(ratios)},
                        {"step_ratio_runs", ratios}};
+  }
+
+  /// `cosim sweep` of configs/examples/sweep_mass_slope.yaml (24 runs of the paper's flat
+  /// floor, 200 ms steps): in-process with a job per core, against one in-process run's
+  /// rate times the cores; and distributed runs per minute one, two and four at a time.
+  void sweep() {
+    const std::string file = fs::path(o_.scenario).parent_path().parent_path().string() +
+                             "/examples/sweep_mass_slope.yaml";
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    auto timed = [&](const std::vector<std::string>& args, const std::string& tag) {
+      const std::string stem = context_.next_stem(tag);
+      std::vector<std::string> all = args;
+      all.insert(all.end(), {"--out", stem + "-out", "--log-level", "warn"});
+      const auto start = std::chrono::steady_clock::now();
+      Process p({context_.cosim_binary, all, context_.env(), stem + ".log"});
+      const int code = p.wait(std::chrono::minutes(10));
+      if (code != 0) throw std::runtime_error("cosim " + args.front() + " exited with code " +
+                                              std::to_string(code) + " (" + stem + ".log)");
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    Json runs = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const double one = timed({"run", o_.scenario, "--mode", "in-process"}, "sweep-one");
+      const double all = timed({"sweep", file, "--mode", "in-process", "--jobs",
+                                std::to_string(cores)}, "sweep-inproc");
+      Json j{{"single_run_s", one},
+             {"in_process_runs_per_s", 24.0 / all},
+             {"in_process_vs_single_times_cores", (24.0 / all) / (cores / one)}};
+      for (int jobs : {1, 2, 4}) {
+        const double wall =
+            timed({"sweep", file, "--jobs", std::to_string(jobs), "--domain",
+                   std::to_string(context_.next_domain())}, "sweep-dist");
+        context_.runs += 4;  // the sweep took up to four domains from here
+        j["distributed_runs_per_min_" + std::to_string(jobs)] = 24.0 / wall * 60.0;
+      }
+      note("sweep", rep,
+           std::to_string(j["in_process_runs_per_s"].get<double>()) + " runs/s in-process, " +
+               std::to_string(j["distributed_runs_per_min_1"].get<double>()) + "/" +
+               std::to_string(j["distributed_runs_per_min_2"].get<double>()) + "/" +
+               std::to_string(j["distributed_runs_per_min_4"].get<double>()) +
+               " distributed runs/min at 1/2/4 at a time");
+      runs.push_back(j);
+    }
+    results_["sweep"] = combine(runs);
+    results_["sweep"]["cores"] = cores;
   }
 
   Options o_;

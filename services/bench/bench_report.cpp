@@ -143,6 +143,17 @@ std::string markdown(const Json& r) {
             " × (median of alternating pairs)",
         nullptr);
   }
+  if (has(r, "sweep")) {
+    const Json& w = r["sweep"];
+    row("cosim sweep, 24 runs of the 200 ms flat floor",
+        number(w["in_process_runs_per_s"]) + " runs/s in-process on " +
+            std::to_string(w["cores"].get<int>()) + " cores (" +
+            number(w["in_process_vs_single_times_cores"], 3) +
+            " × one run's rate × cores); distributed " + number(w["distributed_runs_per_min_1"]) +
+            ", " + number(w["distributed_runs_per_min_2"]) + ", " +
+            number(w["distributed_runs_per_min_4"]) + " runs/min at 1, 2, 4 at a time",
+        nullptr);
+  }
   if (has(r, "flat_in_process")) {
     row("flat 1 ms, in-process: rate", number(r["flat_in_process"]["steps_per_s"]) + " steps/s",
         nullptr);

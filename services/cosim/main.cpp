@@ -1,4 +1,5 @@
 // cosim: the command line: run scenarios; inspect, export and replay recordings (README.md).
+#include <filesystem>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include "cosim/check.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/report.hpp"
+#include "cosim/sweep.hpp"
 #include "cosim/security.hpp"
 #include "cosim/service_main.hpp"
 #include "cosim/version.hpp"
@@ -48,6 +50,25 @@ int main(int argc, char** argv) {
                       "(deploy/security/make-pki.sh; default: the scenario's security.dir)");
 
   std::string info_db;
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "many runs of a scenario over a grid or random samples of its parameters");
+  sweep_cmd->add_option("sweep", sweep.sweep_path, "sweep file (YAML; docs/sweeps.md)");
+  sweep_cmd->add_option("--out", sweep.out_dir, "output folder (sweep.csv, runs/<index>/)")->required();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "runs at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  sweep_cmd->add_option("--mode", sweep.mode, "each run: distributed (default) or in-process")
+      ->check(CLI::IsMember({"distributed", "in-process"}));
+  sweep_cmd->add_option("--domain", sweep.domain,
+                        "first DDS domain (distributed; runs at once take the next ones)")
+      ->check(CLI::Range(0, 232));
+  sweep_cmd->add_option("--log-level", run.log_level, kLogLevels)
+      ->description("the sweep's log level (each run's log, runs/<index>/log.txt, holds warnings and errors)");
+  sweep_cmd->add_flag("--resume", sweep.resume, "run only the runs missing or failed in --out");
+  sweep_cmd->add_option("--shard", sweep.shard, "run only the K-th of N shares of the runs (K/N)");
+  sweep_cmd->add_option("--collect", sweep.collect,
+                        "merge the results of these sweep folders (shards) into --out")
+      ->expected(1, -1);
   std::vector<std::string> check_paths;
   CLI::App* check_cmd = app.add_subcommand(
       "check", "load scenarios without running them: every check, and each system's ports and wiring");
@@ -83,10 +104,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> plot_dbs;
   std::string plot_out_dir;
   CLI::App* plot_cmd = app.add_subcommand(
-      "plot", "draw the paper's Figures 2-8 from recordings (PNG, with gnuplot)");
-  plot_cmd->add_option("recordings", plot_dbs, "recordings (run.db)")->required();
-  plot_cmd->add_option("--out", plot_out_dir, "output folder (PNG, gnuplot scripts, data/)")
-      ->required();
+      "plot",
+      "draw the paper's Figures 2-8 from recordings, or a sweep's figures against its parameters (PNG, with gnuplot)");
+  plot_cmd->add_option("recordings", plot_dbs, "recordings (run.db), or one sweep folder")->required();
+  plot_cmd->add_option("--out", plot_out_dir,
+                       "output folder (PNG, gnuplot scripts, data/); a sweep's default: its figures/");
 
   std::vector<std::string> report_dirs;
   std::string report_out_file;
@@ -214,6 +236,7 @@ int main(int argc, char** argv) {
     replay_options.network = network;
     if (*info_cmd) return print_recording_info(info_db);
     if (*check_cmd) return check_scenarios(check_paths);
+    if (*sweep_cmd) return run_sweep(sweep);
     if (*permissions_cmd) {
       // One line per participant: NAME ROLE PUBLISHED SUBSCRIBED (comma-separated, "-"
       // for none), tab-separated; deploy/security/make-pki.sh --scenario reads it.
@@ -244,7 +267,13 @@ int main(int argc, char** argv) {
       replay_options.security = secure(replay_security, replay_identity, replay_options.domain_id);
       return replay_to_domain(replay_options);
     }
-    if (*plot_cmd) return plot_recordings(plot_dbs, plot_out_dir);
+    if (*plot_cmd) {
+      // A sweep's folder: its figures against its parameters.
+      if (plot_dbs.size() == 1 && std::filesystem::exists(std::filesystem::path(plot_dbs[0]) / "sweep.csv"))
+        return plot_sweep(plot_dbs[0], plot_out_dir);
+      if (plot_out_dir.empty()) throw std::invalid_argument("cosim plot: --out DIR is required for recordings");
+      return plot_recordings(plot_dbs, plot_out_dir);
+    }
     if (*report_cmd) return write_report(report_dirs, report_out_file);
     const JoinSecurity live_join = secure(live_security, live_identity, live_domain);
     if (*topics_cmd) return list_topics(live_domain, live_seconds, network, live_join);

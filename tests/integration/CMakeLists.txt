@@ -21,6 +21,7 @@ add_executable(cosim_integration_tests
   security_test.cpp
   fit_test.cpp
   fmu_test.cpp
+  sweep_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3
