@@ -152,7 +152,7 @@ TEST(Cli, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
   const ProcessResult r = run_cosim({"frobnicate"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find("unknown command `frobnicate` (commands: run, check, info, export"),
+  EXPECT_NE(r.err.find("unknown command `frobnicate` (commands: run, sweep, check, info, export"),
             std::string::npos)
       << r.err;
 }

@@ -118,6 +118,33 @@ TEST(Sweep, EachTopSpeedOfTheMassSlopeGridIsItsClosedForm) {
   EXPECT_NE(text.str().find("slope_deg: 5,"), std::string::npos) << text.str();
 }
 
+TEST(Sweep, PlotDrawsEachFigureAgainstEachParameter) {
+  const std::string dir = example_in_process();
+  const ProcessResult r = run_cosim({"plot", dir, "--out", dir + "/plots"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string stem :
+       {"vehicles_ev1_top_speed_mps_vs_components_terrain_segments_0__slope_deg",
+        "vehicles_ev1_top_speed_mps_vs_components_vehicle_mass_kg"}) {
+    const std::string png = dir + "/plots/" + stem + ".png";
+    ASSERT_TRUE(fs::exists(png)) << r.out;
+    std::ifstream in(png, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+    // One line per mass against the slope: four blocks of six points.
+    std::ifstream data(dir + "/plots/data/" + stem + ".dat");
+    std::string line;
+    int points = 0, blocks = 0;
+    while (std::getline(data, line)) {
+      if (line.rfind("# ", 0) == 0) ++blocks;
+      else if (!line.empty()) ++points;
+    }
+    EXPECT_EQ(points, 24) << stem;
+    EXPECT_EQ(blocks, stem.find("slope") != std::string::npos ? 4 : 6) << stem;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/plots/wall_time_s_vs_components_vehicle_mass_kg.png"));
+}
+
 TEST(Sweep, ThreeShardsThroughGnuParallelCollectIntoTheUnshardedTable) {
   const std::string dir = fresh_dir("sweep-shards");
   const ProcessResult shards = run_program(
