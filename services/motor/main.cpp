@@ -27,6 +27,16 @@ int main(int argc, char** argv) {
       [](const Scenario& s, const ServiceArgs& args) { return motor_of(s, args).name; },
       [](const Scenario& s, const ServiceArgs& args) {
         const MotorConfig& config = motor_of(s, args);
+        // A motor left to another program may give no model: this one cannot play it (it
+        // would run with no torque at all).
+        if (!config.model_given)
+          throw ScenarioError(
+              s.file, config.component,
+              "cosim-motor cannot play this motor: it is `implementation: " +
+                  std::string(config.implementation == Implementation::replay ? "replay" : "external/exec") +
+                  "` and the scenario gives no torque-speed line (max_tractive_force_n and "
+                  "wheel_torque_slope_nm_per_mps, or stall_torque_nm and "
+                  "torque_slope_nm_per_radps) for cosim-motor to play it with");
         ParticipantHost host(s, args.host, "motor", config.name);
         InputPort<VehicleKinematics>* kinematics = nullptr;
         const std::string supply_topic = motor_supply_topic(s, config);

@@ -42,6 +42,10 @@ struct MotorConfig : ParticipantConfig {
   double back_emf_constant_v_per_radps = 0.0;  ///< k_e (dynamic)
   double rated_voltage_v =
       6.0;  ///< supply voltage at which stall_torque_nm holds (= drive.supply_voltage_v)
+  /// Whether the scenario gives the model's parameters (always for a builtin motor; for one
+  /// played by another program only if its section gives them): cosim-motor refuses to
+  /// play a motor without them.
+  bool model_given = true;
 };
 
 }  // namespace cosim

@@ -88,7 +88,7 @@ void read_electrical(const Parameters& p, const DrivetrainConfig& d, MotorConfig
 std::string resolved_json(const MotorConfig& m) {
   nlohmann::json j{{"model", m.model == MotorModelKind::dynamic ? "dynamic" : "quasi_static"},
                    {"rated_voltage_v", m.rated_voltage_v}};
-  if (m.implementation == Implementation::builtin) {
+  if (m.model_given) {
     j["stall_torque_nm"] = m.stall_torque_nm;
     j["torque_slope_nm_per_radps"] = m.torque_slope_nm_per_radps;
     if (m.model == MotorModelKind::dynamic) {
@@ -111,8 +111,12 @@ ComponentSetup configure_motor(const Parameters& p, const KindContext& context) 
   m.rated_voltage_v = context.drive.supply_voltage_v;
   const std::string model = p.choice("model", "quasi_static", {"quasi_static", "dynamic"});
   m.model = model == "dynamic" ? MotorModelKind::dynamic : MotorModelKind::quasi_static;
-  // Someone else's model (or a recording) answers for the torque line.
-  if (m.implementation == Implementation::builtin) {
+  // Someone else's model (or a recording) answers for the torque line; its keys are read
+  // when given all the same (cosim-motor may be that other program, started by hand).
+  const bool line_given =
+      !p.present(concat({kWheelForm, kShaftForm, kElectricalKeys})).empty();
+  m.model_given = m.implementation == Implementation::builtin || line_given;
+  if (m.model_given) {
     if (m.model == MotorModelKind::dynamic) {
       read_electrical(p, d, m);
     } else {

@@ -2,6 +2,8 @@
 // `external` participants that join by themselves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -166,6 +168,52 @@ TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {
             std::string::npos)
       << refused.err;
   EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
+            table_bits(builtin_reference(), "vehicle_state"));
+}
+
+}  // namespace
+}  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+/// The role-form flat floor with the motor section given as `motor_section` (its keys).
+std::string flat_with_motor(const std::string& dir, const std::string& motor_section) {
+  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  const auto start = scenario.find("motor:\n");
+  const auto end = scenario.find("\n\n", start);
+  scenario.replace(start, end - start, "motor:\n" + motor_section);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream(path) << scenario;
+  return path;
+}
+
+TEST(BuiltinProgram, RefusesAMotorLeftToAnotherProgramWithoutItsModel) {
+  const std::string dir = fresh_dir("motor-unconfigured");
+  // The scenario leaves the motor to someone else and gives no torque-speed line: started
+  // by hand, cosim-motor would run with no torque.
+  const std::string bare = flat_with_motor(dir, "  implementation: external\n  period_ms: 200");
+  BackgroundProcess motor = start_process(service_binary("cosim-motor"), terrain_args(62, "bare", bare));
+  const ProcessResult r = motor.wait();
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("scenario.yaml: motor: cosim-motor cannot play this motor: it is "
+                       "`implementation: external/exec` and the scenario gives no torque-speed line"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // With the line given it may play it (as an external participant started by hand).
+  const std::string full = flat_with_motor(
+      dir, "  implementation: external\n  period_ms: 200\n  max_tractive_force_n: 2.8\n"
+           "  wheel_torque_slope_nm_per_mps: 0.0284");
+  BackgroundProcess played = start_process(service_binary("cosim-motor"), terrain_args(62, "full", full));
+  const ProcessResult run = run_cosim({"run", full, "--out", dir + "/out", "--domain", "62", "--run-id", "full"});
+  const ProcessResult m = played.wait();
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(table_bits(dir + "/out/run.db", "vehicle_state"),
             table_bits(builtin_reference(), "vehicle_state"));
 }
 
