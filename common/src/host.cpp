@@ -33,6 +33,14 @@ void install_interrupt_handlers() {
                                std::strerror(errno));
 }
 
+namespace {
+std::string list_text(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : ",") + i;
+  return out;
+}
+}  // namespace
+
 ControlChannel::ControlChannel(DdsParticipant& dds, std::string run_id, std::string role,
                                std::string name)
     : run_id_(std::move(run_id)),
@@ -60,18 +68,38 @@ void ControlChannel::publish(ParticipantState state, Step last_step, SimTimeNs l
 }
 
 void ControlChannel::poll() {
-  commands_->take_all([&](const RunControl& c, const SampleOrigin&) {
+  commands_->take_all([&](const RunControl& c, const SampleOrigin& origin) {
     if (c.run_id() != run_id_) return;  // another run in this domain
+    // Commands come from the run's orchestrator: the participant whose START was taken
+    // first. Without DDS-Security this raises the bar only (a participant can claim any
+    // GUID prefix); under --secure no other participant may write run_control at all.
+    const std::string from = origin.participant();
+    if (!orchestrator_.empty() && from != orchestrator_) {
+      if (ignored_.insert(from).second)
+        spdlog::error("ignored run commands from participant {}: not this run's orchestrator ({})",
+                      from, orchestrator_);
+      return;
+    }
     switch (static_cast<RunCommand>(c.command())) {
       case RunCommand::start: {
-        started_ = true;
-        admitted_.clear();
+        std::vector<std::string> admitted;
         std::string list = c.admitted().c_str();
         for (std::size_t at = 0; at < list.size();) {
           const std::size_t comma = std::min(list.find(',', at), list.size());
-          admitted_.push_back(list.substr(at, comma - at));
+          admitted.push_back(list.substr(at, comma - at));
           at = comma + 1;
         }
+        if (started_ && admitted != admitted_) {  // who takes part is decided once
+          if (!restart_refused_)
+            spdlog::error("refused a second START that changes the admitted participants "
+                          "(from {} to {})",
+                          list_text(admitted_), list);
+          restart_refused_ = true;
+          return;
+        }
+        orchestrator_ = from;
+        started_ = true;
+        admitted_ = std::move(admitted);
         break;
       }
       case RunCommand::stop:

@@ -97,9 +97,18 @@ class LoggerService {
       // wakes once per batch rather than once per sample and leaves the CPU to the models.
       if (control_.started() && !control_.stop_requested()) std::this_thread::sleep_for(kBatch);
     }
-    recorder_.finish(control_.final_time_ns(), "completed");
-    spdlog::info("committed every step up to t = {} s ({} rejected samples)",
-                 to_seconds(control_.final_time_ns()), rejected_);
+    // Recorded data is never deleted because of a command: a final instant before what
+    // every topic already holds is refused (no participant can have completed less).
+    SimTimeNs final_ns = control_.final_time_ns();
+    if (final_ns < complete_through_ns()) {
+      spdlog::error("refused STOP's final instant t = {} s: every topic holds its steps up to "
+                    "t = {} s, which are kept",
+                    to_seconds(final_ns), to_seconds(complete_through_ns()));
+      final_ns = complete_through_ns();
+    }
+    recorder_.finish(final_ns, "completed");
+    spdlog::info("committed every step up to t = {} s ({} rejected samples)", to_seconds(final_ns),
+                 rejected_);
     control_.publish(ParticipantState::committed, -1, control_.final_time_ns());
     if (!control_.flush())
       spdlog::warn("the orchestrator did not acknowledge the committed state within 5 s");

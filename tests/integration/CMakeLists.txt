@@ -22,6 +22,7 @@ add_executable(cosim_integration_tests
   fit_test.cpp
   fmu_test.cpp
   sweep_test.cpp
+  hostile_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3

@@ -55,7 +55,8 @@ class ControlChannel {
   void publish(ParticipantState state, Step last_step = -1, SimTimeNs last_time_ns = -1,
                const std::string& message = {}, const Wait& waiting = {},
                const std::string& matched = {});
-  /// Takes the commands that arrived (of this run only).
+  /// Takes the commands that arrived (of this run only, and once START is taken, from the
+  /// participant that sent it only; a second START that changes who takes part is refused).
   void poll();
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }
   /// The step period reported in every status from now on.
@@ -96,6 +97,9 @@ class ControlChannel {
   std::string abort_reason_;
   SimTimeNs abort_completed_ns_ = -1;
   std::vector<std::string> admitted_;      ///< GUID prefixes from START
+  std::string orchestrator_;               ///< whose START was taken: its commands only
+  std::set<std::string> ignored_;          ///< participants whose commands were ignored
+  bool restart_refused_ = false;           ///< a second START with other participants came
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
   SimTimeNs period_ns_ = 0;
 };

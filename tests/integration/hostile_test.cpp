@@ -1,0 +1,61 @@
+// An outsider on the run's domain (issue 19): written with the project's own DDS wrapper,
+// it sends forged run commands (a second START that swaps the admitted participants, a
+// STOP with an early final instant, an ABORT) in the middle of an unsecured run. The
+// participants take commands from the run's orchestrator only: the run completes with
+// every step recorded, and each participant says whose commands it ignored.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "cosim/dds.hpp"
+#include "cosim/host.hpp"
+#include "cosim/topics.hpp"
+#include "process.hpp"
+
+namespace cosim::testing {
+namespace {
+
+TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
+  const std::string dir = fresh_dir("outsider");
+  const std::string scenario = long_run_scenario(dir, "outsider-run");
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/out", "--domain", "63",
+                                   "--run-id", "besieged"});
+  ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/out/run.db", 200), 0);
+
+  DdsParticipant outsider(63, "outsider");
+  auto commands = outsider.writer<RunControl>(QosKind::status, kRunControlTopic);
+  // Until every participant's command reader has matched it (bounded: discovery).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (commands->matched_readers() < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::yield();
+  ASSERT_GE(commands->matched_readers(), 4) << "the run's participants never matched";
+  auto send = [&](RunCommand command, SimTimeNs final_time_ns, const std::string& admitted) {
+    RunControl c;
+    c.run_id("besieged");
+    c.command(static_cast<std::int32_t>(command));
+    c.final_time_ns(final_time_ns);
+    c.reason("forged by an outsider");
+    c.admitted(admitted);
+    commands->write(c);
+  };
+  send(RunCommand::start, -1, "0102030405060708090a0b0c");  // "admit me instead"
+  send(RunCommand::stop, 1'000'000'000, "");                // "the run ends at 1 s"
+  send(RunCommand::abort, -1, "");
+  ASSERT_TRUE(commands->wait_for_acknowledgments(std::chrono::seconds(5)));
+
+  const ProcessResult r = run.wait();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ignored run commands from participant"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("forged by an outsider"), std::string::npos) << r.err;
+  // Every step of the 600 s at 10 ms is there, and the recording says it completed.
+  EXPECT_EQ(recorded_rows(dir + "/out/run.db", "vehicle_state"), 60001);
+  EXPECT_EQ(query_integer(dir + "/out/run.db",
+                          "SELECT COUNT(*) FROM metadata WHERE key = 'outcome' AND value = 'completed'", -1),
+            1);
+}
+
+}  // namespace
+}  // namespace cosim::testing
