@@ -444,10 +444,14 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       progress.finish();
       spdlog::error("participant {} {}", who(*failed, ", pid " + std::to_string(failed->pid)),
                     failed->how);
-      const int code = failed->exit_code == kExitUsage ? kExitFailed : failed->exit_code;
+      // Every ending is one of the documented codes: a participant that died of a signal
+      // (137, 139), could not be started (127) or ended otherwise failed the run (1).
+      const int code = failed->exit_code;
+      const bool documented =
+          code == kExitTimeout || code == kExitAborted || code == kExitRefused;
       stop_all(children, std::chrono::milliseconds(2000));
       clean_shared_memory_after(children);
-      return code == kExitInterrupted ? kExitFailed : code;
+      return documented ? code : kExitFailed;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -61,7 +61,7 @@ TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
   const double ended_after_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
 
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // a documented code, whatever killed it
   EXPECT_NE(r.err.find("participant " + victim.role + " (role " + victim.role + ", pid " +
                        std::to_string(pid) + ") killed by signal 9"),
             std::string::npos)
@@ -80,7 +80,8 @@ TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
 
 INSTANTIATE_TEST_SUITE_P(Services, Crash,
                          ::testing::Values(Victim{"motor", 134}, Victim{"vehicle", 135},
-                                           Victim{"terrain", 136}, Victim{"logger", 137}),
+                                           Victim{"terrain", 136}, Victim{"logger", 137},
+                                           Victim{"orchestrator", 64}),
                          [](const auto& test) { return test.param.role; });
 
 TEST(Crash, AKilledComponentIsNamedByItsNameAndKindAndTheRecordingStaysComplete) {

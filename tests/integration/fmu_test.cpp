@@ -327,7 +327,7 @@ TEST(Fmu, AnFmuThatCrashesTakesOnlyItsProcessAndIsNamed) {
   const std::string dir = fresh_dir("fmu-crash");
   const std::string scenario = failing(dir, "CrashAt", "crash_step");
   const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "139"});
-  EXPECT_NE(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(std::regex_search(r.err, std::regex("participant boom \\(role fmu, pid [0-9]+\\) killed by signal 11")))
       << r.err;
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
