@@ -294,18 +294,30 @@ TEST(Sweep, RandomSamplesAreSeededAndWithinTheirRanges) {
 
 TEST(Sweep, CtrlCStopsEveryRunAndKeepsTheFinishedOnes) {
   const std::string dir = fresh_dir("sweep-interrupt");
-  // Each run: every role at 10 ms for 600 s, distributed: several seconds each.
-  const std::string base = long_run_scenario(dir, "long");
+  // Each run: every role at 10 ms for 200 s, distributed: a few seconds each.
+  const std::string base = write_file(
+      dir + "/base.yaml",
+      "scenario: interrupted
+"
+      "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
+"
+      "vehicle: { period_ms: 10 }
+terrain: { period_ms: 10 }
+drive: { cutoff_s: 150 }
+"
+      "end: { max_time_s: 200, stop_when_at_rest: false }
+");
   const std::string sweep = write_file(dir + "/sweep.yaml",
                                        "scenario: " + base + "\ngrid:\n  drive.cutoff_s: [1, 2, 3, 4]\n");
   BackgroundProcess run = start_process(
       COSIM_BINARY, {"sweep", sweep, "--out", dir + "/out", "--jobs", "1", "--domain", "61"});
-  // Until the first run has finished (bounded): then interrupt.
+  // Until the first run has finished and the second has started (bounded): then interrupt.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(dir + "/out/runs/0/result.json") && std::chrono::steady_clock::now() < deadline &&
+  while (!fs::exists(dir + "/out/runs/1/log.txt") && std::chrono::steady_clock::now() < deadline &&
          run.running())
     std::this_thread::yield();
   ASSERT_TRUE(fs::exists(dir + "/out/runs/0/result.json")) << "the first run never finished";
+  ASSERT_TRUE(fs::exists(dir + "/out/runs/1/log.txt")) << "the second run never started";
   ASSERT_TRUE(run.running()) << "the sweep ended before it could be interrupted";
   ASSERT_EQ(kill(run.pid, SIGINT), 0);
   const ProcessResult r = run.wait();
