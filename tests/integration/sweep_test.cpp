@@ -297,16 +297,10 @@ TEST(Sweep, CtrlCStopsEveryRunAndKeepsTheFinishedOnes) {
   // Each run: every role at 10 ms for 200 s, distributed: a few seconds each.
   const std::string base = write_file(
       dir + "/base.yaml",
-      "scenario: interrupted
-"
-      "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }
-"
-      "vehicle: { period_ms: 10 }
-terrain: { period_ms: 10 }
-drive: { cutoff_s: 150 }
-"
-      "end: { max_time_s: 200, stop_when_at_rest: false }
-");
+      "scenario: interrupted\n"
+      "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }\n"
+      "vehicle: { period_ms: 10 }\nterrain: { period_ms: 10 }\ndrive: { cutoff_s: 150 }\n"
+      "end: { max_time_s: 200, stop_when_at_rest: false }\n");
   const std::string sweep = write_file(dir + "/sweep.yaml",
                                        "scenario: " + base + "\ngrid:\n  drive.cutoff_s: [1, 2, 3, 4]\n");
   BackgroundProcess run = start_process(
