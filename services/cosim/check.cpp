@@ -23,18 +23,19 @@ void describe_system(const Scenario& scenario, std::ostream& out) {
   const auto count = [](std::size_t n, const char* what) {
     return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
   };
-  out << scenario.name << " (" << scenario.file << "): " << count(system.components.size(), "component")
-      << ", " << count(system.connections.size(), "connection") << ", up to t = "
-      << static_cast<double>(scenario.end.max_time_ns) / 1e9 << " s\n";
+  out << scenario.name << " (" << scenario.file
+      << "): " << count(system.components.size(), "component") << ", "
+      << count(system.connections.size(), "connection")
+      << ", up to t = " << static_cast<double>(scenario.end.max_time_ns) / 1e9 << " s\n";
   for (const ComponentDecl& c : system.components) {
-    out << "\n" << c.name << ": kind " << c.kind << ", every " << milliseconds(c.period_ns)
-        << " ms, " << kImplementations[static_cast<int>(c.implementation)]
+    out << "\n"
+        << c.name << ": kind " << c.kind << ", every " << milliseconds(c.period_ns) << " ms, "
+        << kImplementations[static_cast<int>(c.implementation)]
         << (c.host.empty() ? "" : " on " + c.host) << "\n";
     for (const InputSpec& in : c.interface.inputs) {
       out << "  in  " << in.name << " [" << unit_of(in.unit) << "]";
       const std::vector<const Connection*> sources = system.sources_of(c.name, in.name);
-      if (sources.empty())
-        out << (in.has_default ? " = " + in.default_text : " (not connected)");
+      if (sources.empty()) out << (in.has_default ? " = " + in.default_text : " (not connected)");
       for (std::size_t i = 0; i < sources.size(); ++i)
         out << (i == 0 ? " <- " : " + ") << sources[i]->from.text();
       out << "\n";

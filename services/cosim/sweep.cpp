@@ -95,8 +95,8 @@ std::string values_text(const SweepPlan& plan, std::size_t index) {
 Json plan_json(const SweepPlan& plan) {
   Json runs = Json::array();
   for (const auto& values : plan.runs) runs.push_back(values);
-  return {{"sweep", plan.name},      {"file", plan.file},       {"scenario", plan.base_path},
-          {"method", plan.method},   {"seed", plan.seed},       {"parameters", plan.paths},
+  return {{"sweep", plan.name},    {"file", plan.file}, {"scenario", plan.base_path},
+          {"method", plan.method}, {"seed", plan.seed}, {"parameters", plan.paths},
           {"runs", runs}};
 }
 
@@ -150,7 +150,8 @@ std::string last_error(const fs::path& log) {
 }
 
 /// The numbers of a summary.json, flattened: "steps", "vehicles.ev1.top_speed_mps", ...
-void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, double>>& out) {
+void flatten(const Json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, double>>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
     if (it->is_object())
@@ -250,11 +251,12 @@ class SweepProgress {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string left = "";
     if (done > 0)
-      left = ", about " + std::to_string(static_cast<long>(
-                              elapsed / static_cast<double>(done) * static_cast<double>(total_ - done))) +
+      left = ", about " +
+             std::to_string(static_cast<long>(elapsed / static_cast<double>(done) *
+                                              static_cast<double>(total_ - done))) +
              " s left";
-    std::fprintf(stderr, "\r\033[Ksweep %s: %zu of %zu done, %zu failed, %zu running%s", name_.c_str(),
-                 done, total_, failed, running, left.c_str());
+    std::fprintf(stderr, "\r\033[Ksweep %s: %zu of %zu done, %zu failed, %zu running%s",
+                 name_.c_str(), done, total_, failed, running, left.c_str());
     std::fflush(stderr);
     drawn_ = true;
   }
@@ -277,7 +279,8 @@ class SweepProgress {
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   const auto k = parse_fit_number(text.substr(0, slash));
-  const auto n = slash == std::string::npos ? std::nullopt : parse_fit_number(text.substr(slash + 1));
+  const auto n =
+      slash == std::string::npos ? std::nullopt : parse_fit_number(text.substr(slash + 1));
   if (!k || !n || *k != std::floor(*k) || *n != std::floor(*n) || *n < 1 || *k < 1 || *k > *n)
     throw std::invalid_argument("--shard " + text + ": expected K/N with 1 <= K <= N, e.g. 2/3");
   return {static_cast<std::size_t>(*k), static_cast<std::size_t>(*n)};
@@ -293,8 +296,7 @@ int collect_shards(const SweepOptions& options) {
   for (const std::string& dir : options.collect) {
     const fs::path file = fs::path(dir) / "sweep.json";
     std::error_code ec;
-    if (!fs::exists(file, ec))
-      throw ScenarioError(dir, "-", "not a sweep folder (no sweep.json)");
+    if (!fs::exists(file, ec)) throw ScenarioError(dir, "-", "not a sweep folder (no sweep.json)");
     Json j = Json::parse(read_text(file));
     j.erase("shard");
     if (!plan) {
@@ -306,7 +308,8 @@ int collect_shards(const SweepOptions& options) {
       merged.paths = j.at("parameters").get<std::vector<std::string>>();
       for (const auto& r : j.at("runs")) merged.runs.push_back(r.get<std::vector<double>>());
     } else if (j != *plan) {
-      throw ScenarioError(dir, "sweep.json", "another sweep than " + options.collect.front() + "'s");
+      throw ScenarioError(dir, "sweep.json",
+                          "another sweep than " + options.collect.front() + "'s");
     }
     for (std::size_t i = 0; i < merged.runs.size(); ++i) {
       const fs::path run = fs::path(dir) / "runs" / std::to_string(i);
@@ -332,7 +335,8 @@ int collect_shards(const SweepOptions& options) {
   std::cout << "sweep " << merged.name << ": " << merged.runs.size() - failed - missing << " of "
             << merged.runs.size() << " runs succeeded, " << failed << " failed, " << missing
             << " in no shard; " << (fs::path(options.out_dir) / "sweep.csv").string() << "\n";
-  if (missing > 0) spdlog::warn("sweep {}: {} runs are in none of the folders", merged.name, missing);
+  if (missing > 0)
+    spdlog::warn("sweep {}: {} runs are in none of the folders", merged.name, missing);
   return failed + missing == 0 ? kExitOk : kExitFailed;
 }
 
@@ -361,10 +365,9 @@ SweepPlan read_sweep(const std::string& path) {
   plan.name = root["sweep"] ? root["sweep"].as<std::string>() : fs::path(path).stem().string();
   if (!root["scenario"]) throw ScenarioError(path, "scenario", "missing (the base scenario file)");
   const fs::path given = root["scenario"].as<std::string>();
-  plan.base_path =
-      fs::absolute(given.is_absolute() ? given : fs::path(path).parent_path() / given)
-          .lexically_normal()
-          .string();
+  plan.base_path = fs::absolute(given.is_absolute() ? given : fs::path(path).parent_path() / given)
+                       .lexically_normal()
+                       .string();
   {
     std::error_code ec;
     if (!fs::is_regular_file(plan.base_path, ec))
@@ -383,7 +386,8 @@ SweepPlan read_sweep(const std::string& path) {
   if (grid) {
     plan.method = "grid";
     const YAML::Node g = root["grid"];
-    if (!g.IsMap() || g.size() == 0) fail(path, "grid", "expected a map of parameter paths to lists of values", g);
+    if (!g.IsMap() || g.size() == 0)
+      fail(path, "grid", "expected a map of parameter paths to lists of values", g);
     std::vector<std::vector<double>> axes;
     for (const auto& item : g) {
       const std::string p = item.first.as<std::string>();
@@ -400,7 +404,8 @@ SweepPlan read_sweep(const std::string& path) {
     std::size_t total = 1;
     for (const auto& axis : axes) {
       total *= axis.size();
-      if (total > kMaxRuns) fail(path, "grid", "more than " + std::to_string(kMaxRuns) + " runs", g);
+      if (total > kMaxRuns)
+        fail(path, "grid", "more than " + std::to_string(kMaxRuns) + " runs", g);
     }
     // Every combination, the last parameter varying fastest.
     for (std::size_t r = 0; r < total; ++r) {
@@ -415,12 +420,14 @@ SweepPlan read_sweep(const std::string& path) {
   } else {
     plan.method = "random";
     const YAML::Node r = root["random"];
-    if (!r.IsMap()) fail(path, "random", "expected {samples: N, seed: S, ranges: {PATH: [LO, HI]}}", r);
+    if (!r.IsMap())
+      fail(path, "random", "expected {samples: N, seed: S, ranges: {PATH: [LO, HI]}}", r);
     check_keys(path, "random", r, kRandomKeys);
     if (!r["samples"]) fail(path, "random.samples", "missing (how many runs)", r);
     const double samples = number_at(path, "random.samples", r["samples"]);
     if (samples < 1 || samples > static_cast<double>(kMaxRuns) || samples != std::floor(samples))
-      fail(path, "random.samples", "must be a whole number from 1 to " + std::to_string(kMaxRuns), r["samples"]);
+      fail(path, "random.samples", "must be a whole number from 1 to " + std::to_string(kMaxRuns),
+           r["samples"]);
     if (r["seed"]) {
       const double seed = number_at(path, "random.seed", r["seed"]);
       if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
@@ -429,7 +436,8 @@ SweepPlan read_sweep(const std::string& path) {
     }
     const YAML::Node ranges = r["ranges"];
     if (!ranges || !ranges.IsMap() || ranges.size() == 0)
-      fail(path, "random.ranges", "expected a map of parameter paths to [LO, HI]", ranges ? ranges : r);
+      fail(path, "random.ranges", "expected a map of parameter paths to [LO, HI]",
+           ranges ? ranges : r);
     std::vector<std::pair<double, double>> bounds;
     for (const auto& item : ranges) {
       const std::string p = item.first.as<std::string>();
@@ -449,7 +457,8 @@ SweepPlan read_sweep(const std::string& path) {
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<double> values;
       for (std::size_t k = 0; k < bounds.size(); ++k)
-        values.push_back(bounds[k].first + u[i * bounds.size() + k] * (bounds[k].second - bounds[k].first));
+        values.push_back(bounds[k].first +
+                         u[i * bounds.size() + k] * (bounds[k].second - bounds[k].first));
       plan.runs.push_back(values);
     }
   }
@@ -462,7 +471,8 @@ SweepPlan read_sweep(const std::string& path) {
     try {
       (void)parse_scenario(sweep_run_text(plan, i), plan.base_path);
     } catch (const ScenarioError& e) {
-      throw ScenarioError(path, "run " + std::to_string(i) + " (" + values_text(plan, i) + ")", e.what());
+      throw ScenarioError(path, "run " + std::to_string(i) + " (" + values_text(plan, i) + ")",
+                          e.what());
     }
   }
   return plan;
@@ -479,7 +489,8 @@ std::string sweep_run_text(const SweepPlan& plan, std::size_t index) {
 
 int run_sweep(const SweepOptions& options) {
   if (!options.collect.empty()) return collect_shards(options);
-  if (options.sweep_path.empty()) throw std::invalid_argument("a sweep file is required (or --collect DIR...)");
+  if (options.sweep_path.empty())
+    throw std::invalid_argument("a sweep file is required (or --collect DIR...)");
   if (options.mode != "distributed" && options.mode != "in-process")
     throw std::invalid_argument("--mode must be distributed or in-process");
   std::pair<std::size_t, std::size_t> shard{1, 1};
@@ -496,7 +507,8 @@ int run_sweep(const SweepOptions& options) {
     before.erase("shard");
     if (before != plan_file) {
       if (options.resume)
-        throw ScenarioError(out.string(), "--resume", "holds another sweep (its sweep.json differs)");
+        throw ScenarioError(out.string(), "--resume",
+                            "holds another sweep (its sweep.json differs)");
       spdlog::info("{} held another sweep: its runs are replaced", out.string());
     }
   }
@@ -520,8 +532,8 @@ int run_sweep(const SweepOptions& options) {
   }
   const std::size_t jobs = static_cast<std::size_t>(
       options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency()));
-  spdlog::info("sweep {}: {} runs ({}{}), {} at a time, {}{}", plan.name, todo.size(),
-               plan.method, options.shard.empty() ? "" : ", shard " + options.shard, jobs, options.mode,
+  spdlog::info("sweep {}: {} runs ({}{}), {} at a time, {}{}", plan.name, todo.size(), plan.method,
+               options.shard.empty() ? "" : ", shard " + options.shard, jobs, options.mode,
                skipped ? ", " + std::to_string(skipped) + " done before" : "");
   const std::string cosim = fs::read_symlink("/proc/self/exe").string();
   const int base_domain = options.domain >= 0 ? options.domain : 1 + getpid() % 200;
@@ -543,8 +555,8 @@ int run_sweep(const SweepOptions& options) {
     if (code != 0) {
       ++failed;
       progress.finish();
-      spdlog::warn("sweep {}: run {} ({}) failed ({}): {}", plan.name, c.index, values_text(plan, c.index),
-                   code, result["message"].get<std::string>());
+      spdlog::warn("sweep {}: run {} ({}) failed ({}): {}", plan.name, c.index,
+                   values_text(plan, c.index), code, result["message"].get<std::string>());
     }
   };
   while ((next < todo.size() || !running.empty())) {
@@ -557,9 +569,9 @@ int run_sweep(const SweepOptions& options) {
       std::size_t slot = 0;
       while (slot_busy[slot]) ++slot;
       slot_busy[slot] = true;
-      std::vector<std::string> words{cosim, "run", (dir / "scenario.yaml").string(), "--out",
-                                     dir.string(), "--mode", options.mode, "--log-level",
-                                     options.log_level};
+      std::vector<std::string> words{cosim,        "run",         (dir / "scenario.yaml").string(),
+                                     "--out",      dir.string(),  "--mode",
+                                     options.mode, "--log-level", options.log_level};
       if (options.mode == "distributed") {  // runs at once never share a domain
         words.push_back("--domain");
         words.push_back(std::to_string((base_domain + static_cast<int>(slot)) % 233));
@@ -589,16 +601,21 @@ int run_sweep(const SweepOptions& options) {
       int status = 0;
       waitpid(c.pid, &status, 0);
       const fs::path dir = out / "runs" / std::to_string(c.index);
-      Json result{{"index", c.index}, {"values", plan.runs[c.index]}, {"exit_code", kExitInterrupted},
-                  {"message", "interrupted"}, {"wall_time_s", 0.0}};
+      Json result{{"index", c.index},
+                  {"values", plan.runs[c.index]},
+                  {"exit_code", kExitInterrupted},
+                  {"message", "interrupted"},
+                  {"wall_time_s", 0.0}};
       write_checked(dir / "result.json", result.dump(2) + "\n");
     }
   }
   progress.finish();
   write_checked(out / "sweep.csv", sweep_table(plan, mine));
-  std::cout << "sweep " << plan.name << ": " << mine.size() - failed - (todo.size() - done) << " of "
-            << mine.size() << " runs succeeded, " << failed << " failed"
-            << (interrupt_requested() ? ", " + std::to_string(todo.size() - done) + " not run (interrupted)" : "")
+  std::cout << "sweep " << plan.name << ": " << mine.size() - failed - (todo.size() - done)
+            << " of " << mine.size() << " runs succeeded, " << failed << " failed"
+            << (interrupt_requested()
+                    ? ", " + std::to_string(todo.size() - done) + " not run (interrupted)"
+                    : "")
             << "; " << (out / "sweep.csv").string() << "\n";
   if (interrupt_requested()) return kExitInterrupted;
   return failed == 0 ? kExitOk : kExitFailed;
@@ -683,7 +700,8 @@ int plot_sweep(const std::string& dir, const std::string& out_dir) {
     for (std::size_t f = first_figure; f < header.size(); ++f) {
       // A figure that is the same in every run says nothing about the parameter.
       bool varies = false;
-      for (const auto& row : rows) varies = varies || (row[f] != rows.front()[f] && !std::isnan(row[f]));
+      for (const auto& row : rows)
+        varies = varies || (row[f] != rows.front()[f] && !std::isnan(row[f]));
       if (!varies || header[f] == "wall_time_s") continue;
       // One line per combination of the other parameters' values (a grid), in order.
       std::map<std::vector<double>, std::vector<std::pair<double, double>>> lines;
@@ -701,17 +719,21 @@ int plot_sweep(const std::string& dir, const std::string& out_dir) {
         std::sort(points.begin(), points.end());
         std::string title;
         for (std::size_t k = 0, j = 0; k < params.size(); ++k)
-          if (k != p && j < others.size()) title += (title.empty() ? "" : ", ") + params[k] + " = " + gnuplot_number(others[j++]);
+          if (k != p && j < others.size())
+            title += (title.empty() ? "" : ", ") + params[k] + " = " + gnuplot_number(others[j++]);
         titles.push_back(title);
         data << "# " << (title.empty() ? "all runs" : title) << "\n";
-        for (const auto& [x, y] : points) data << gnuplot_number(x) << " " << gnuplot_number(y) << "\n";
+        for (const auto& [x, y] : points)
+          data << gnuplot_number(x) << " " << gnuplot_number(y) << "\n";
         data << "\n\n";
       }
       write_text(out / "data" / (stem + ".dat"), data.str());
       gp << "# Written by cosim plot from " << (fs::path(dir) / "sweep.csv").string()
          << ". Redraw with: cd <this folder> && gnuplot <this file>\n"
-         << "set terminal pngcairo size 900,600 noenhanced\nset output " << gp_quoted(stem + ".png") << "\n"
-         << "set title " << gp_quoted("sweep " + plan.at("sweep").get<std::string>() + ": " + header[f]) << "\n"
+         << "set terminal pngcairo size 900,600 noenhanced\nset output " << gp_quoted(stem + ".png")
+         << "\n"
+         << "set title "
+         << gp_quoted("sweep " + plan.at("sweep").get<std::string>() + ": " + header[f]) << "\n"
          << "set xlabel " << gp_quoted(params[p]) << "\nset ylabel " << gp_quoted(header[f]) << "\n"
          << "set grid\nset key below\n";
       gp << "plot ";

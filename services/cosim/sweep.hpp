@@ -44,9 +44,9 @@ struct SweepOptions {
   /// process id, as `cosim run`).
   int domain = -1;
   bool resume = false;
-  std::string shard;                     ///< "K/N": the K-th of N shares (1-based)
-  std::vector<std::string> collect;      ///< --collect DIR...: merge these shards' results
-  std::string log_level = "warn";        ///< each run's
+  std::string shard;                 ///< "K/N": the K-th of N shares (1-based)
+  std::vector<std::string> collect;  ///< --collect DIR...: merge these shards' results
+  std::string log_level = "warn";    ///< each run's
 };
 
 /// Runs (or collects) a sweep; returns the exit code: 0 every run succeeded, 1 some

@@ -44,8 +44,7 @@ typedef enum {
 } fmi2StatusKind;
 
 typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment environment, fmi2String instanceName,
-                                   fmi2Status status, fmi2String category, fmi2String message,
-                                   ...);
+                                   fmi2Status status, fmi2String category, fmi2String message, ...);
 typedef void* (*fmi2CallbackAllocateMemory)(size_t count, size_t size);
 typedef void (*fmi2CallbackFreeMemory)(void* object);
 typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment environment, fmi2Status status);
@@ -61,12 +60,12 @@ typedef struct {
 
 typedef const char* fmi2GetTypesPlatform_t(void);
 typedef const char* fmi2GetVersion_t(void);
-typedef fmi2Status fmi2SetDebugLogging_t(fmi2Component c, fmi2Boolean loggingOn,
-                                         size_t nCategories, const fmi2String categories[]);
+typedef fmi2Status fmi2SetDebugLogging_t(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
+                                         const fmi2String categories[]);
 typedef fmi2Component fmi2Instantiate_t(fmi2String instanceName, fmi2Type fmuType,
                                         fmi2String fmuGUID, fmi2String fmuResourceLocation,
-                                        const fmi2CallbackFunctions* functions,
-                                        fmi2Boolean visible, fmi2Boolean loggingOn);
+                                        const fmi2CallbackFunctions* functions, fmi2Boolean visible,
+                                        fmi2Boolean loggingOn);
 typedef void fmi2FreeInstance_t(fmi2Component c);
 typedef fmi2Status fmi2SetupExperiment_t(fmi2Component c, fmi2Boolean toleranceDefined,
                                          fmi2Real tolerance, fmi2Real startTime,
@@ -94,8 +93,7 @@ typedef fmi2Status fmi2SetString_t(fmi2Component c, const fmi2ValueReference vr[
 typedef fmi2Status fmi2GetFMUstate_t(fmi2Component c, fmi2FMUstate* state);
 typedef fmi2Status fmi2SetFMUstate_t(fmi2Component c, fmi2FMUstate state);
 typedef fmi2Status fmi2FreeFMUstate_t(fmi2Component c, fmi2FMUstate* state);
-typedef fmi2Status fmi2SerializedFMUstateSize_t(fmi2Component c, fmi2FMUstate state,
-                                                size_t* size);
+typedef fmi2Status fmi2SerializedFMUstateSize_t(fmi2Component c, fmi2FMUstate state, size_t* size);
 typedef fmi2Status fmi2SerializeFMUstate_t(fmi2Component c, fmi2FMUstate state,
                                            fmi2Byte serializedState[], size_t size);
 typedef fmi2Status fmi2DeSerializeFMUstate_t(fmi2Component c, const fmi2Byte serializedState[],
@@ -103,9 +101,8 @@ typedef fmi2Status fmi2DeSerializeFMUstate_t(fmi2Component c, const fmi2Byte ser
 typedef fmi2Status fmi2GetDirectionalDerivative_t(fmi2Component c,
                                                   const fmi2ValueReference unknowns[],
                                                   size_t nUnknown,
-                                                  const fmi2ValueReference knowns[],
-                                                  size_t nKnown, const fmi2Real dvKnown[],
-                                                  fmi2Real dvUnknown[]);
+                                                  const fmi2ValueReference knowns[], size_t nKnown,
+                                                  const fmi2Real dvKnown[], fmi2Real dvUnknown[]);
 /* Co-simulation */
 typedef fmi2Status fmi2SetRealInputDerivatives_t(fmi2Component c, const fmi2ValueReference vr[],
                                                  size_t nvr, const fmi2Integer order[],
@@ -176,28 +173,24 @@ typedef void fmi3FreeInstance_t(fmi3Instance instance);
 typedef fmi3Status fmi3EnterInitializationMode_t(fmi3Instance instance,
                                                  fmi3Boolean toleranceDefined,
                                                  fmi3Float64 tolerance, fmi3Float64 startTime,
-                                                 fmi3Boolean stopTimeDefined,
-                                                 fmi3Float64 stopTime);
+                                                 fmi3Boolean stopTimeDefined, fmi3Float64 stopTime);
 typedef fmi3Status fmi3ExitInitializationMode_t(fmi3Instance instance);
 typedef fmi3Status fmi3Terminate_t(fmi3Instance instance);
 typedef fmi3Status fmi3Reset_t(fmi3Instance instance);
 typedef fmi3Status fmi3DoStep_t(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
                                 fmi3Float64 communicationStepSize,
                                 fmi3Boolean noSetFMUStatePriorToCurrentPoint,
-                                fmi3Boolean* eventHandlingNeeded,
-                                fmi3Boolean* terminateSimulation, fmi3Boolean* earlyReturn,
-                                fmi3Float64* lastSuccessfulTime);
+                                fmi3Boolean* eventHandlingNeeded, fmi3Boolean* terminateSimulation,
+                                fmi3Boolean* earlyReturn, fmi3Float64* lastSuccessfulTime);
 
 /* Getters and setters of the numeric types and Boolean: one signature per type. */
-#define COSIM_FMI3_ACCESSORS(Type)                                                         \
-  typedef fmi3Status fmi3Get##Type##_t(fmi3Instance instance,                              \
-                                       const fmi3ValueReference valueReferences[],         \
-                                       size_t nValueReferences, fmi3##Type values[],       \
-                                       size_t nValues);                                    \
-  typedef fmi3Status fmi3Set##Type##_t(fmi3Instance instance,                              \
-                                       const fmi3ValueReference valueReferences[],         \
-                                       size_t nValueReferences, const fmi3##Type values[], \
-                                       size_t nValues);
+#define COSIM_FMI3_ACCESSORS(Type)                                                                \
+  typedef fmi3Status fmi3Get##Type##_t(                                                           \
+      fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, \
+      fmi3##Type values[], size_t nValues);                                                       \
+  typedef fmi3Status fmi3Set##Type##_t(                                                           \
+      fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences, \
+      const fmi3##Type values[], size_t nValues);
 COSIM_FMI3_ACCESSORS(Float32)
 COSIM_FMI3_ACCESSORS(Float64)
 COSIM_FMI3_ACCESSORS(Int8)

@@ -40,8 +40,7 @@ FmuArchive::~FmuArchive() {
 std::string FmuArchive::read(const std::string& entry) const {
   zip_stat_t st;
   zip_stat_init(&st);
-  if (zip_stat(zip_, entry.c_str(), 0, &st) != 0)
-    throw FmuError("the archive has no " + entry);
+  if (zip_stat(zip_, entry.c_str(), 0, &st) != 0) throw FmuError("the archive has no " + entry);
   zip_file_t* file = zip_fopen(zip_, entry.c_str(), 0);
   if (file == nullptr) throw FmuError("cannot read " + entry + ": " + zip_strerror(zip_));
   std::string out(static_cast<std::size_t>(st.size), '\0');
@@ -57,7 +56,8 @@ void FmuArchive::extract_to(const std::string& dir) const {
     const fs::path relative(name);
     bool escapes = relative.is_absolute();
     for (const fs::path& part : relative) escapes = escapes || part == "..";
-    if (escapes) throw FmuError("the archive's entry " + name + " would be written outside the FMU");
+    if (escapes)
+      throw FmuError("the archive's entry " + name + " would be written outside the FMU");
     const fs::path target = fs::path(dir) / relative;
     if (!name.empty() && name.back() == '/') {
       fs::create_directories(target);

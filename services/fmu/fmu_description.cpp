@@ -18,17 +18,28 @@ namespace cosim {
 
 const char* to_string(FmuType type) {
   switch (type) {
-    case FmuType::float64: return "Float64";
-    case FmuType::float32: return "Float32";
-    case FmuType::int8: return "Int8";
-    case FmuType::uint8: return "UInt8";
-    case FmuType::int16: return "Int16";
-    case FmuType::uint16: return "UInt16";
-    case FmuType::int32: return "Int32";
-    case FmuType::uint32: return "UInt32";
-    case FmuType::int64: return "Int64";
-    case FmuType::uint64: return "UInt64";
-    case FmuType::boolean: return "Boolean";
+    case FmuType::float64:
+      return "Float64";
+    case FmuType::float32:
+      return "Float32";
+    case FmuType::int8:
+      return "Int8";
+    case FmuType::uint8:
+      return "UInt8";
+    case FmuType::int16:
+      return "Int16";
+    case FmuType::uint16:
+      return "UInt16";
+    case FmuType::int32:
+      return "Int32";
+    case FmuType::uint32:
+      return "UInt32";
+    case FmuType::int64:
+      return "Int64";
+    case FmuType::uint64:
+      return "UInt64";
+    case FmuType::boolean:
+      return "Boolean";
   }
   return "?";
 }
@@ -112,7 +123,8 @@ std::map<std::string, std::string> declared_units(const XMLElement* root, int ma
   std::map<std::string, std::string> units;
   const XMLElement* types = root->FirstChildElement("TypeDefinitions");
   if (types == nullptr) return units;
-  for (const XMLElement* t = types->FirstChildElement(); t != nullptr; t = t->NextSiblingElement()) {
+  for (const XMLElement* t = types->FirstChildElement(); t != nullptr;
+       t = t->NextSiblingElement()) {
     if (major == 2) {  // <SimpleType name="..."><Real unit="..."/></SimpleType>
       const XMLElement* real = t->FirstChildElement("Real");
       if (real != nullptr && real->Attribute("unit") != nullptr)
@@ -129,7 +141,8 @@ std::map<std::string, std::string> declared_units(const XMLElement* root, int ma
 bool read_variable(const XMLElement* e, int major, const std::map<std::string, std::string>& units,
                    FmuVariable& v) {
   v.name = attribute(e, "name");
-  if (v.name.empty()) throw FmuError("a variable without a name (line " + std::to_string(e->GetLineNum()) + ")");
+  if (v.name.empty())
+    throw FmuError("a variable without a name (line " + std::to_string(e->GetLineNum()) + ")");
   const std::string causality = attribute(e, "causality", "local");
   v.causality = causality_of(causality);
   if (v.causality == FmuCausality::other) return false;
@@ -159,7 +172,8 @@ bool read_variable(const XMLElement* e, int major, const std::map<std::string, s
   if (reference.empty() || *end != '\0' || vr > 0xFFFFFFFFul)
     throw FmuError(where(e, v.name) + ": valueReference=\"" + reference + "\" is not a number");
   v.value_reference = static_cast<std::uint32_t>(vr);
-  v.variability = attribute(e, "variability", major == 2 && v.type == FmuType::float64 ? "continuous" : "discrete");
+  v.variability = attribute(e, "variability",
+                            major == 2 && v.type == FmuType::float64 ? "continuous" : "discrete");
   if (typed->Attribute("start") != nullptr) {
     v.has_start = true;
     v.start = number(typed, "start", v.name, v.type);
@@ -188,8 +202,8 @@ bool read_variable(const XMLElement* e, int major, const std::map<std::string, s
 /// indices of ModelVariables), FMI 3.0 `<Output valueReference dependencies>` (value
 /// references). An output depends on the inputs among its dependencies, on every input
 /// when it gives none.
-void read_dependencies(const XMLElement* root, int major, const std::vector<std::uint32_t>& index_to_vr,
-                       FmuDescription& d) {
+void read_dependencies(const XMLElement* root, int major,
+                       const std::vector<std::uint32_t>& index_to_vr, FmuDescription& d) {
   std::map<std::uint32_t, std::size_t> input_of_vr;
   std::vector<std::size_t> all_inputs;
   for (std::size_t i = 0; i < d.variables.size(); ++i)
@@ -213,7 +227,8 @@ void read_dependencies(const XMLElement* root, int major, const std::vector<std:
                          "\" names no variable (line " + std::to_string(o->GetLineNum()) + ")");
         vr = index_to_vr[index - 1];
       } else {
-        vr = static_cast<std::uint32_t>(std::strtoul(attribute(o, "valueReference").c_str(), nullptr, 10));
+        vr = static_cast<std::uint32_t>(
+            std::strtoul(attribute(o, "valueReference").c_str(), nullptr, 10));
       }
       if (o->Attribute("dependencies") == nullptr)
         without_list.insert(vr);
@@ -250,7 +265,8 @@ void read_dependencies(const XMLElement* root, int major, const std::vector<std:
 
 }  // namespace
 
-FmuDescription parse_fmu_description(const std::string& xml, const std::vector<std::string>& entries) {
+FmuDescription parse_fmu_description(const std::string& xml,
+                                     const std::vector<std::string>& entries) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
     throw FmuError(std::string("modelDescription.xml is not well-formed XML: ") + doc.ErrorStr());
@@ -272,7 +288,9 @@ FmuDescription parse_fmu_description(const std::string& xml, const std::vector<s
   const XMLElement* cs = root->FirstChildElement("CoSimulation");
   if (cs == nullptr)
     throw FmuError("no CoSimulation element: the FMU is not for co-simulation" +
-                   std::string(root->FirstChildElement("ModelExchange") ? " (model exchange only, which is not supported)" : ""));
+                   std::string(root->FirstChildElement("ModelExchange")
+                                   ? " (model exchange only, which is not supported)"
+                                   : ""));
   d.model_identifier = attribute(cs, "modelIdentifier");
   if (d.model_identifier.empty()) throw FmuError("CoSimulation has no modelIdentifier");
   d.can_be_instantiated_only_once_per_process =
@@ -289,9 +307,10 @@ FmuDescription parse_fmu_description(const std::string& xml, const std::vector<s
   const std::map<std::string, std::string> units = declared_units(root, d.fmi_major);
   const XMLElement* variables = root->FirstChildElement("ModelVariables");
   if (variables == nullptr) throw FmuError("modelDescription.xml has no ModelVariables");
-  std::vector<std::uint32_t> index_to_vr;  // FMI 2.0 ModelStructure indices
+  std::vector<std::uint32_t> index_to_vr;    // FMI 2.0 ModelStructure indices
   std::map<std::string, std::string> ports;  // port -> variable name, for collisions
-  for (const XMLElement* e = variables->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+  for (const XMLElement* e = variables->FirstChildElement(); e != nullptr;
+       e = e->NextSiblingElement()) {
     FmuVariable v;
     const bool used = read_variable(e, d.fmi_major, units, v);
     index_to_vr.push_back(v.value_reference);

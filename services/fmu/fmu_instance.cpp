@@ -56,8 +56,7 @@ namespace {
 /// One binary per FMU file in a process, unless the FMU can be instantiated only once per
 /// process: then each instance loads a copy of its own.
 std::shared_ptr<FmuBinary> binary_for(const std::string& fmu_path, const FmuDescription& d) {
-  if (d.can_be_instantiated_only_once_per_process)
-    return std::make_shared<FmuBinary>(fmu_path, d);
+  if (d.can_be_instantiated_only_once_per_process) return std::make_shared<FmuBinary>(fmu_path, d);
   static std::mutex mutex;
   static std::map<std::string, std::weak_ptr<FmuBinary>> loaded;
   const std::lock_guard<std::mutex> lock(mutex);
@@ -77,8 +76,8 @@ struct LogSink {
   std::string last;
   void log(int level, const std::string& category, const std::string& message) {
     last = message;
-    const std::string line = "FMU " + instance + (category.empty() ? "" : " [" + category + "]") +
-                             ": " + message;
+    const std::string line =
+        "FMU " + instance + (category.empty() ? "" : " [" + category + "]") + ": " + message;
     if (level >= 3)
       spdlog::error("{}", line);
     else if (level >= 1)
@@ -149,8 +148,8 @@ class Fmi2Instance final : public FmuInstance {
     check("fmi2SetupExperiment", binary_->function<fmi2SetupExperiment_t>("fmi2SetupExperiment")(
                                      instance_, fmi2False, 0.0, 0.0, fmi2False, 0.0));
     for (const FmuStartValue& p : parameters) set({p.variable}, {p.value});
-    check("fmi2EnterInitializationMode",
-          binary_->function<fmi2EnterInitializationMode_t>("fmi2EnterInitializationMode")(instance_));
+    check("fmi2EnterInitializationMode", binary_->function<fmi2EnterInitializationMode_t>(
+                                             "fmi2EnterInitializationMode")(instance_));
     check("fmi2ExitInitializationMode",
           binary_->function<fmi2ExitInitializationMode_t>("fmi2ExitInitializationMode")(instance_));
   }
@@ -167,7 +166,8 @@ class Fmi2Instance final : public FmuInstance {
         check("fmi2SetBoolean", set_boolean_(instance_, &vr, 1, &b));
       } else {
         const long long n = as_integer(v, values[i]);
-        if (n < std::numeric_limits<fmi2Integer>::min() || n > std::numeric_limits<fmi2Integer>::max())
+        if (n < std::numeric_limits<fmi2Integer>::min() ||
+            n > std::numeric_limits<fmi2Integer>::max())
           throw FmuError("variable \"" + v.name + "\" (Integer) cannot take " + std::to_string(n));
         const fmi2Integer k = static_cast<fmi2Integer>(n);
         check("fmi2SetInteger", set_integer_(instance_, &vr, 1, &k));
@@ -277,17 +277,39 @@ class Fmi3Instance final : public FmuInstance {
       const FmuVariable& v = *variables[i];
       const double x = values[i];
       switch (v.type) {
-        case FmuType::float64: put(float64_, v, x); break;
-        case FmuType::float32: put(float32_, v, static_cast<fmi3Float32>(x)); break;
-        case FmuType::boolean: put(boolean_, v, static_cast<fmi3Boolean>(x != 0.0)); break;
-        case FmuType::int8: put(int8_, v, narrow<fmi3Int8>(v, x)); break;
-        case FmuType::uint8: put(uint8_, v, narrow<fmi3UInt8>(v, x)); break;
-        case FmuType::int16: put(int16_, v, narrow<fmi3Int16>(v, x)); break;
-        case FmuType::uint16: put(uint16_, v, narrow<fmi3UInt16>(v, x)); break;
-        case FmuType::int32: put(int32_, v, narrow<fmi3Int32>(v, x)); break;
-        case FmuType::uint32: put(uint32_, v, narrow<fmi3UInt32>(v, x)); break;
-        case FmuType::int64: put(int64_, v, narrow<fmi3Int64>(v, x)); break;
-        case FmuType::uint64: put(uint64_, v, narrow<fmi3UInt64>(v, x)); break;
+        case FmuType::float64:
+          put(float64_, v, x);
+          break;
+        case FmuType::float32:
+          put(float32_, v, static_cast<fmi3Float32>(x));
+          break;
+        case FmuType::boolean:
+          put(boolean_, v, static_cast<fmi3Boolean>(x != 0.0));
+          break;
+        case FmuType::int8:
+          put(int8_, v, narrow<fmi3Int8>(v, x));
+          break;
+        case FmuType::uint8:
+          put(uint8_, v, narrow<fmi3UInt8>(v, x));
+          break;
+        case FmuType::int16:
+          put(int16_, v, narrow<fmi3Int16>(v, x));
+          break;
+        case FmuType::uint16:
+          put(uint16_, v, narrow<fmi3UInt16>(v, x));
+          break;
+        case FmuType::int32:
+          put(int32_, v, narrow<fmi3Int32>(v, x));
+          break;
+        case FmuType::uint32:
+          put(uint32_, v, narrow<fmi3UInt32>(v, x));
+          break;
+        case FmuType::int64:
+          put(int64_, v, narrow<fmi3Int64>(v, x));
+          break;
+        case FmuType::uint64:
+          put(uint64_, v, narrow<fmi3UInt64>(v, x));
+          break;
       }
     }
   }
@@ -297,17 +319,39 @@ class Fmi3Instance final : public FmuInstance {
     for (std::size_t i = 0; i < variables.size(); ++i) {
       const FmuVariable& v = *variables[i];
       switch (v.type) {
-        case FmuType::float64: values[i] = take(float64_, v); break;
-        case FmuType::float32: values[i] = static_cast<double>(take(float32_, v)); break;
-        case FmuType::boolean: values[i] = take(boolean_, v) ? 1.0 : 0.0; break;
-        case FmuType::int8: values[i] = take(int8_, v); break;
-        case FmuType::uint8: values[i] = take(uint8_, v); break;
-        case FmuType::int16: values[i] = take(int16_, v); break;
-        case FmuType::uint16: values[i] = take(uint16_, v); break;
-        case FmuType::int32: values[i] = take(int32_, v); break;
-        case FmuType::uint32: values[i] = take(uint32_, v); break;
-        case FmuType::int64: values[i] = static_cast<double>(take(int64_, v)); break;
-        case FmuType::uint64: values[i] = static_cast<double>(take(uint64_, v)); break;
+        case FmuType::float64:
+          values[i] = take(float64_, v);
+          break;
+        case FmuType::float32:
+          values[i] = static_cast<double>(take(float32_, v));
+          break;
+        case FmuType::boolean:
+          values[i] = take(boolean_, v) ? 1.0 : 0.0;
+          break;
+        case FmuType::int8:
+          values[i] = take(int8_, v);
+          break;
+        case FmuType::uint8:
+          values[i] = take(uint8_, v);
+          break;
+        case FmuType::int16:
+          values[i] = take(int16_, v);
+          break;
+        case FmuType::uint16:
+          values[i] = take(uint16_, v);
+          break;
+        case FmuType::int32:
+          values[i] = take(int32_, v);
+          break;
+        case FmuType::uint32:
+          values[i] = take(uint32_, v);
+          break;
+        case FmuType::int64:
+          values[i] = static_cast<double>(take(int64_, v));
+          break;
+        case FmuType::uint64:
+          values[i] = static_cast<double>(take(uint64_, v));
+          break;
       }
     }
   }
@@ -357,17 +401,39 @@ class Fmi3Instance final : public FmuInstance {
   void bind(FmuType type) {
     const std::string name = to_string(type);
     switch (type) {
-      case FmuType::float64: bind_access(float64_, name); break;
-      case FmuType::float32: bind_access(float32_, name); break;
-      case FmuType::boolean: bind_access(boolean_, name); break;
-      case FmuType::int8: bind_access(int8_, name); break;
-      case FmuType::uint8: bind_access(uint8_, name); break;
-      case FmuType::int16: bind_access(int16_, name); break;
-      case FmuType::uint16: bind_access(uint16_, name); break;
-      case FmuType::int32: bind_access(int32_, name); break;
-      case FmuType::uint32: bind_access(uint32_, name); break;
-      case FmuType::int64: bind_access(int64_, name); break;
-      case FmuType::uint64: bind_access(uint64_, name); break;
+      case FmuType::float64:
+        bind_access(float64_, name);
+        break;
+      case FmuType::float32:
+        bind_access(float32_, name);
+        break;
+      case FmuType::boolean:
+        bind_access(boolean_, name);
+        break;
+      case FmuType::int8:
+        bind_access(int8_, name);
+        break;
+      case FmuType::uint8:
+        bind_access(uint8_, name);
+        break;
+      case FmuType::int16:
+        bind_access(int16_, name);
+        break;
+      case FmuType::uint16:
+        bind_access(uint16_, name);
+        break;
+      case FmuType::int32:
+        bind_access(int32_, name);
+        break;
+      case FmuType::uint32:
+        bind_access(uint32_, name);
+        break;
+      case FmuType::int64:
+        bind_access(int64_, name);
+        break;
+      case FmuType::uint64:
+        bind_access(uint64_, name);
+        break;
     }
   }
   void check(const char* call, fmi3Status status) {

@@ -67,7 +67,8 @@ class FmuComponent final : public ComponentModel {
       if (!arrived_.empty()) instance_->set(arrived_, arrived_values_);
       instance_->get(spec_->outputs, outputs);
     } catch (const FmuError& e) {
-      throw FmuError("FMU " + spec_->component + " at step " + std::to_string(at.step) + ": " + e.what());
+      throw FmuError("FMU " + spec_->component + " at step " + std::to_string(at.step) + ": " +
+                     e.what());
     }
   }
 
@@ -111,8 +112,10 @@ double parameter_value(const Parameters& p, const std::string& key, const FmuVar
   if (v.has_max) range.hi = v.max;
   const double x = p.number(key, v.start, range);
   if (is_integer(v.type) && x != std::floor(x))
-    p.fail(key, "must be a whole number (the FMU's " + v.name + " is " + to_string(v.type) + "), got " + show(x));
-  if (v.type == FmuType::float32 && std::isfinite(x) && std::fabs(x) > std::numeric_limits<float>::max())
+    p.fail(key, "must be a whole number (the FMU's " + v.name + " is " + to_string(v.type) +
+                    "), got " + show(x));
+  if (v.type == FmuType::float32 && std::isfinite(x) &&
+      std::fabs(x) > std::numeric_limits<float>::max())
     p.fail(key, "out of the range of Float32");
   return x;
 }
@@ -125,9 +128,8 @@ ComponentSetup configure_fmu(const Parameters& p, const KindContext& context) {
   const std::filesystem::path relative(given);
   // Absolute, so that every process that plays it (on this machine) finds the same file.
   const std::string path =
-      std::filesystem::absolute(relative.is_absolute()
-                                    ? relative
-                                    : std::filesystem::path(context.base_dir) / relative)
+      std::filesystem::absolute(
+          relative.is_absolute() ? relative : std::filesystem::path(context.base_dir) / relative)
           .lexically_normal()
           .string();
   auto spec = std::make_shared<FmuSpec>();
@@ -147,13 +149,16 @@ ComponentSetup configure_fmu(const Parameters& p, const KindContext& context) {
   for (const std::string& key : p.keys()) {
     const FmuVariable* v = d.find(fmu_port_name(key));
     if (v == nullptr || v->causality != FmuCausality::parameter) {
-      const std::string what = v == nullptr ? "no variable of the FMU is named " + ticked(key)
-                                            : ticked(key) + " is an " +
-                                                  (v->causality == FmuCausality::input ? "input"
-                                                                                       : "output") +
-                                                  " of the FMU, not a parameter";
+      const std::string what =
+          v == nullptr ? "no variable of the FMU is named " + ticked(key)
+                       : ticked(key) + " is an " +
+                             (v->causality == FmuCausality::input ? "input" : "output") +
+                             " of the FMU, not a parameter";
       const std::string hint = did_you_mean(key, names);
-      p.fail(key, what + (hint.empty() ? " (its parameters: " + (names.empty() ? std::string("none") : join(names)) + ")" : hint));
+      p.fail(key,
+             what + (hint.empty() ? " (its parameters: " +
+                                        (names.empty() ? std::string("none") : join(names)) + ")"
+                                  : hint));
     }
     spec->parameters.push_back({v, parameter_value(p, key, *v)});
   }
@@ -182,7 +187,8 @@ ComponentSetup configure_fmu(const Parameters& p, const KindContext& context) {
       out.depends_on.push_back(d.variables[input].port);
       for (std::size_t k = 0; k < spec->inputs.size(); ++k)
         if (spec->inputs[k] == &d.variables[input] &&
-            std::find(spec->feedthrough.begin(), spec->feedthrough.end(), k) == spec->feedthrough.end())
+            std::find(spec->feedthrough.begin(), spec->feedthrough.end(), k) ==
+                spec->feedthrough.end())
           spec->feedthrough.push_back(k);
     }
     setup.interface.outputs.push_back(std::move(out));

@@ -20,10 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmu(const std::string& name) { return std::string(COSIM_TEST_FMU_DIR) + "/" + name + ".fmu"; }
+std::string fmu(const std::string& name) {
+  return std::string(COSIM_TEST_FMU_DIR) + "/" + name + ".fmu";
+}
 
 /// Writes `text` to DIR/NAME.yaml and returns its path.
-std::string write_scenario(const std::string& dir, const std::string& name, const std::string& text) {
+std::string write_scenario(const std::string& dir, const std::string& name,
+                           const std::string& text) {
   const std::string path = dir + "/" + name + ".yaml";
   std::ofstream(path) << text;
   return path;
@@ -36,7 +39,8 @@ std::string metadata(const std::string& db_path, const std::string& key) {
   sqlite3_prepare_v2(db, "SELECT value FROM metadata WHERE key = ?", -1, &s, nullptr);
   sqlite3_bind_text(s, 1, key.c_str(), -1, SQLITE_TRANSIENT);
   std::string value;
-  if (sqlite3_step(s) == SQLITE_ROW) value = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  if (sqlite3_step(s) == SQLITE_ROW)
+    value = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
   sqlite3_finalize(s);
   sqlite3_close(db);
   return value;
@@ -49,17 +53,23 @@ std::string fmus_alone() {
          "components:\n"
          "  lag:\n"
          "    kind: fmu\n"
-         "    fmu: " + fmu("FirstOrderLag") + "\n"
+         "    fmu: " +
+         fmu("FirstOrderLag") +
+         "\n"
          "    period_ms: 10\n"
          "    parameters: { T: 0.5, y0: 1.0 }\n"
          "  gain:\n"
          "    kind: fmu\n"
-         "    fmu: " + fmu("Gain") + "\n"
+         "    fmu: " +
+         fmu("Gain") +
+         "\n"
          "    period_ms: 10\n"
          "    parameters: { k: 3 }\n"
          "  lag3:\n"
          "    kind: fmu\n"
-         "    fmu: " + fmu("FirstOrderLag3") + "\n"
+         "    fmu: " +
+         fmu("FirstOrderLag3") +
+         "\n"
          "    period_ms: 20\n"
          "    parameters: { T: 0.25, unused_count: 7 }\n"
          "connections:\n"
@@ -86,8 +96,8 @@ const std::vector<std::string> kAloneTables{"lag_state", "gain_state", "lag3_sta
 const std::string& alone_in_process() {
   static const std::string dir = [] {
     const std::string d = fresh_dir("fmu-alone-in-process");
-    const ProcessResult r =
-        run_cosim({"run", write_scenario(d, "alone", fmus_alone()), "--out", d + "/out", "--mode", "in-process"});
+    const ProcessResult r = run_cosim({"run", write_scenario(d, "alone", fmus_alone()), "--out",
+                                       d + "/out", "--mode", "in-process"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return d + "/out";
   }();
@@ -96,8 +106,8 @@ const std::string& alone_in_process() {
 
 TEST(Fmu, FmusAloneRunDistributedBitIdenticalToInProcess) {
   const std::string dir = fresh_dir("fmu-alone-distributed");
-  const ProcessResult r = run_cosim(
-      {"run", write_scenario(dir, "alone", fmus_alone()), "--out", dir + "/out", "--domain", "110"});
+  const ProcessResult r = run_cosim({"run", write_scenario(dir, "alone", fmus_alone()), "--out",
+                                     dir + "/out", "--domain", "110"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_tables_identical(dir + "/out/run.db", alone_in_process() + "/run.db", 50, kAloneTables);
   // Each FMU was its own cosim-fmu process.
@@ -115,7 +125,8 @@ TEST(Fmu, CheckListsAnFmusPortsWithTheirUnitsAndWiring) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("  in  u [1] <- lag.y\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("  out y [1] (depends on u enable) -> lag3.u\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  out y [1] (depends on u enable) -> lag3.u\n"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("lag3: kind fmu, every 20 ms"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/out"));
   // A bad scenario: one line, exit 2, as `cosim run` says it.
@@ -136,9 +147,10 @@ TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
   }
   // The gain reads the lag's output of the same step (direct feedthrough, evaluated in the
   // chain's order), and counts its steps.
-  const auto gain = query_rows(db,
-                          "SELECT g.step, g.y, l.y, g.calls FROM gain_state g JOIN lag_state l "
-                          "ON l.step = g.step ORDER BY g.step");
+  const auto gain =
+      query_rows(db,
+                 "SELECT g.step, g.y, l.y, g.calls FROM gain_state g JOIN lag_state l "
+                 "ON l.step = g.step ORDER BY g.step");
   ASSERT_EQ(gain.size(), 201u);
   for (const auto& row : gain) {
     EXPECT_EQ(row[1], 3.0 * row[2]) << "step " << row[0];
@@ -184,11 +196,13 @@ std::string camera_with_lag(const std::string& dir) {
   std::stringstream text;
   text << in.rdbuf();
   std::string s = text.str();
-  s = std::regex_replace(s, std::regex("  - \\{ from: cruise.duty, to: motor.duty \\}"),
-                         "  - { from: cruise.duty, to: lag.u }\n  - { from: lag.y, to: motor.duty }");
-  s = std::regex_replace(s, std::regex("\nconnections:\n"),
-                         "\n  lag:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") +
-                             "\n    period_ms: 10\n    parameters: { T: 0.2, y0: 0.6 }\n\nconnections:\n");
+  s = std::regex_replace(
+      s, std::regex("  - \\{ from: cruise.duty, to: motor.duty \\}"),
+      "  - { from: cruise.duty, to: lag.u }\n  - { from: lag.y, to: motor.duty }");
+  s = std::regex_replace(
+      s, std::regex("\nconnections:\n"),
+      "\n  lag:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") +
+          "\n    period_ms: 10\n    parameters: { T: 0.2, y0: 0.6 }\n\nconnections:\n");
   s = std::regex_replace(s, std::regex("max_time_s: 20"), "max_time_s: 10");
   EXPECT_NE(s.find("to: lag.u"), std::string::npos);
   return write_scenario(dir, "camera_lag", s);
@@ -197,15 +211,19 @@ std::string camera_with_lag(const std::string& dir) {
 TEST(Fmu, ALagBetweenTheControllerAndTheMotorRunsDistributedAsInProcess) {
   const std::string dir = fresh_dir("fmu-camera-lag");
   const std::string scenario = camera_with_lag(dir);
-  const ProcessResult local = run_cosim({"run", scenario, "--out", dir + "/local", "--mode", "in-process"});
+  const ProcessResult local =
+      run_cosim({"run", scenario, "--out", dir + "/local", "--mode", "in-process"});
   ASSERT_EQ(local.exit_code, 0) << local.err;
-  const ProcessResult spread = run_cosim({"run", scenario, "--out", dir + "/spread", "--domain", "111"});
+  const ProcessResult spread =
+      run_cosim({"run", scenario, "--out", dir + "/spread", "--domain", "111"});
   ASSERT_EQ(spread.exit_code, 0) << spread.err;
   expect_tables_identical(dir + "/spread/run.db", dir + "/local/run.db", 500);
-  expect_tables_identical(dir + "/spread/run.db", dir + "/local/run.db", 150,
-                          {"lag_state", "cruise_state", "camera_state", "pack_state", "motor_supply"});
+  expect_tables_identical(
+      dir + "/spread/run.db", dir + "/local/run.db", 150,
+      {"lag_state", "cruise_state", "camera_state", "pack_state", "motor_supply"});
   // The motor's duty is the lag's output: the lag moves from y0 towards the duty asked.
-  const auto rows = query_rows(dir + "/local/run.db", "SELECT step, y FROM lag_state ORDER BY step");
+  const auto rows =
+      query_rows(dir + "/local/run.db", "SELECT step, y FROM lag_state ORDER BY step");
   ASSERT_GT(rows.size(), 500u);
   EXPECT_EQ(rows[0][1], 0.6);
 }
@@ -220,7 +238,8 @@ TEST(Fmu, AnFmuThatCannotBePlayedIsRefusedInOneLineBeforeAnythingStarts) {
       {"    fmu: " + fmu("NoModelDescription") + "\n    period_ms: 10\n",
        "the archive has no modelDescription.xml"},
       {"    fmu: " + fmu("NoBinary") + "\n    period_ms: 10\n",
-       "no binary for this platform (binaries/linux64/FirstOrderLag.so); the FMU holds no binaries"},
+       "no binary for this platform (binaries/linux64/FirstOrderLag.so); the FMU holds no "
+       "binaries"},
       {"    fmu: " + fmu("NoCoSimulation") + "\n    period_ms: 10\n", "no CoSimulation element"},
       {"    fmu: " + fmu("Fmi1") + "\n    period_ms: 10\n", "fmiVersion \"1.0\" is not supported"},
       {"    fmu: " + fmu("StringInput") + "\n    period_ms: 10\n",
@@ -240,7 +259,8 @@ TEST(Fmu, AnFmuThatCannotBePlayedIsRefusedInOneLineBeforeAnythingStarts) {
     const std::string dir = fresh_dir("fmu-refused");
     const ProcessResult r = run_one(dir, c.section);
     EXPECT_EQ(r.exit_code, 2) << c.section << r.err;
-    EXPECT_NE(r.err.find(c.cause), std::string::npos) << "expected: " << c.cause << "\ngot: " << r.err;
+    EXPECT_NE(r.err.find(c.cause), std::string::npos)
+        << "expected: " << c.cause << "\ngot: " << r.err;
     EXPECT_NE(r.err.find(dir + "/one.yaml: components.probe"), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/out/run.db")) << c.section;
@@ -250,37 +270,51 @@ TEST(Fmu, AnFmuThatCannotBePlayedIsRefusedInOneLineBeforeAnythingStarts) {
 TEST(Fmu, PortsCarryTheirUnitsAndFeedthroughIntoTheStructuresChecks) {
   const std::string dir = fresh_dir("fmu-structure");
   // The lag's output is dimensionless; the vehicle's speed is not.
-  const std::string units = write_scenario(
-      dir, "units",
-      "scenario: units\ncomponents:\n"
-      "  a:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") + "\n    period_ms: 10\n"
-      "  b:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") + "\n    period_ms: 10\n"
-      "  s:\n    kind: speed_controller\n    period_ms: 10\n"
-      "    parameters: { profile_time_s: [0], profile_speed_mps: [1] }\n"
-      "connections:\n  - { from: a.y, to: s.measured_speed_mps }\n  - { from: s.duty, to: b.u }\n");
+  const std::string units =
+      write_scenario(dir, "units",
+                     "scenario: units\ncomponents:\n"
+                     "  a:\n    kind: fmu\n    fmu: " +
+                         fmu("FirstOrderLag") +
+                         "\n    period_ms: 10\n"
+                         "  b:\n    kind: fmu\n    fmu: " +
+                         fmu("FirstOrderLag") +
+                         "\n    period_ms: 10\n"
+                         "  s:\n    kind: speed_controller\n    period_ms: 10\n"
+                         "    parameters: { profile_time_s: [0], profile_speed_mps: [1] }\n"
+                         "connections:\n  - { from: a.y, to: s.measured_speed_mps }\n  - { from: "
+                         "s.duty, to: b.u }\n");
   ProcessResult r = run_cosim({"run", units, "--out", dir + "/units"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("unit mismatch: `a.y` is in 1, `s.measured_speed_mps` in m/s"), std::string::npos)
+  EXPECT_NE(r.err.find("unit mismatch: `a.y` is in 1, `s.measured_speed_mps` in m/s"),
+            std::string::npos)
       << r.err;
   // Two gains feeding each other through their direct feedthrough: an algebraic loop.
   const std::string loop = write_scenario(
       dir, "loop",
       "scenario: loop\ncomponents:\n"
-      "  g1:\n    kind: fmu\n    fmu: " + fmu("Gain") + "\n    period_ms: 10\n"
-      "  g2:\n    kind: fmu\n    fmu: " + fmu("Gain") + "\n    period_ms: 10\n"
-      "connections:\n  - { from: g1.y, to: g2.u }\n  - { from: g2.y, to: g1.u }\n");
+      "  g1:\n    kind: fmu\n    fmu: " +
+          fmu("Gain") +
+          "\n    period_ms: 10\n"
+          "  g2:\n    kind: fmu\n    fmu: " +
+          fmu("Gain") +
+          "\n    period_ms: 10\n"
+          "connections:\n  - { from: g1.y, to: g2.u }\n  - { from: g2.y, to: g1.u }\n");
   r = run_cosim({"run", loop, "--out", dir + "/loop"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("algebraic loop"), std::string::npos) << r.err;
   // The lag's output depends on its state alone: the same pair through lags is no loop.
-  const std::string lags = write_scenario(
-      dir, "lags",
-      "scenario: lags\ncomponents:\n"
-      "  g:\n    kind: fmu\n    fmu: " + fmu("Gain") + "\n    period_ms: 10\n"
-      "  l:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") + "\n    period_ms: 10\n"
-      "    parameters: { y0: 1 }\n"
-      "connections:\n  - { from: g.y, to: l.u }\n  - { from: l.y, to: g.u }\n"
-      "end:\n  max_time_s: 0.5\n");
+  const std::string lags =
+      write_scenario(dir, "lags",
+                     "scenario: lags\ncomponents:\n"
+                     "  g:\n    kind: fmu\n    fmu: " +
+                         fmu("Gain") +
+                         "\n    period_ms: 10\n"
+                         "  l:\n    kind: fmu\n    fmu: " +
+                         fmu("FirstOrderLag") +
+                         "\n    period_ms: 10\n"
+                         "    parameters: { y0: 1 }\n"
+                         "connections:\n  - { from: g.y, to: l.u }\n  - { from: l.y, to: g.u }\n"
+                         "end:\n  max_time_s: 0.5\n");
   r = run_cosim({"run", lags, "--out", dir + "/lags", "--mode", "in-process"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
@@ -288,14 +322,24 @@ TEST(Fmu, PortsCarryTheirUnitsAndFeedthroughIntoTheStructuresChecks) {
 /// A chain, lag -> gain -> an FMU that fails (or crashes) at step 42 of 100: in step, so
 /// that the others have completed the steps before it.
 std::string failing(const std::string& dir, const std::string& which, const std::string& key) {
-  return write_scenario(dir, which,
-                        "scenario: " + which + "\ncomponents:\n"
-                        "  lag:\n    kind: fmu\n    fmu: " + fmu("FirstOrderLag") + "\n    period_ms: 10\n"
-                        "  g:\n    kind: fmu\n    fmu: " + fmu("Gain") + "\n    period_ms: 10\n"
-                        "  boom:\n    kind: fmu\n    fmu: " + fmu(which) + "\n    period_ms: 10\n"
-                        "    parameters: { " + key + ": 42 }\n"
-                        "connections:\n  - { from: lag.y, to: g.u }\n  - { from: g.y, to: boom.u }\n"
-                        "end:\n  max_time_s: 1.0\n");
+  return write_scenario(
+      dir, which,
+      "scenario: " + which +
+          "\ncomponents:\n"
+          "  lag:\n    kind: fmu\n    fmu: " +
+          fmu("FirstOrderLag") +
+          "\n    period_ms: 10\n"
+          "  g:\n    kind: fmu\n    fmu: " +
+          fmu("Gain") +
+          "\n    period_ms: 10\n"
+          "  boom:\n    kind: fmu\n    fmu: " +
+          fmu(which) +
+          "\n    period_ms: 10\n"
+          "    parameters: { " +
+          key +
+          ": 42 }\n"
+          "connections:\n  - { from: lag.y, to: g.u }\n  - { from: g.y, to: boom.u }\n"
+          "end:\n  max_time_s: 1.0\n");
 }
 
 TEST(Fmu, AnFmuReturningErrorEndsTheRunNamingItsStepAndLastMessage) {
@@ -328,7 +372,8 @@ TEST(Fmu, AnFmuThatCrashesTakesOnlyItsProcessAndIsNamed) {
   const std::string scenario = failing(dir, "CrashAt", "crash_step");
   const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "139"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_TRUE(std::regex_search(r.err, std::regex("participant boom \\(role fmu, pid [0-9]+\\) killed by signal 11")))
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex("participant boom \\(role fmu, pid [0-9]+\\) killed by signal 11")))
       << r.err;
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
   ASSERT_TRUE(fs::exists(dir + "/out/run.db"));
@@ -339,8 +384,8 @@ TEST(Fmu, AnFmuThatCrashesTakesOnlyItsProcessAndIsNamed) {
 std::vector<std::string> column_bits(const std::string& db_path, const std::string& table,
                                      const std::string& column) {
   std::vector<std::string> out;
-  for (const auto& row : query_rows(db_path, "SELECT \"" + column + "\" FROM " + table +
-                                            " ORDER BY step, vehicle_id"))
+  for (const auto& row : query_rows(
+           db_path, "SELECT \"" + column + "\" FROM " + table + " ORDER BY step, vehicle_id"))
     out.push_back(double_bits(row[0]));
   return out;
 }
@@ -349,7 +394,8 @@ std::vector<std::string> columns_of(const std::string& db_path, const std::strin
   sqlite3* db = nullptr;
   sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
   sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(db, ("SELECT name FROM pragma_table_info('" + table + "')").c_str(), -1, &s, nullptr);
+  sqlite3_prepare_v2(db, ("SELECT name FROM pragma_table_info('" + table + "')").c_str(), -1, &s,
+                     nullptr);
   std::vector<std::string> names;
   while (s != nullptr && sqlite3_step(s) == SQLITE_ROW)
     names.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
@@ -369,7 +415,8 @@ std::string exported_floor(const std::string& dir, const std::string& floor, dou
                                      std::string(COSIM_EXPORTED_FMU_DIR));
   s = std::regex_replace(s, std::regex("segment_1_slope_deg: 0.0"),
                          "segment_1_slope_deg: " + std::to_string(slope_deg));
-  s = std::regex_replace(s, std::regex("max_time_s: 10.8"), "max_time_s: " + nlohmann::json(max_time_s).dump());
+  s = std::regex_replace(s, std::regex("max_time_s: 10.8"),
+                         "max_time_s: " + nlohmann::json(max_time_s).dump());
   s = std::regex_replace(s, std::regex("scenario: fmu-flat"), "scenario: fmu-" + floor);
   return write_scenario(dir, floor, s);
 }
@@ -386,20 +433,22 @@ void expect_exported_floor_like_builtin(const std::string& floor, double slope_d
   ASSERT_GT(end_s, 5.0);
   const std::string scenario = exported_floor(dir, floor, slope_deg, end_s);
   // Which FMU table holds each builtin table's columns.
-  const std::vector<std::pair<std::string, std::string>> tables{{"vehicle_kinematics", "vehicle_state"},
-                                                                {"vehicle_state", "vehicle_state"},
-                                                                {"motor_state", "motor_state"},
-                                                                {"terrain_state", "terrain_state"}};
+  const std::vector<std::pair<std::string, std::string>> tables{
+      {"vehicle_kinematics", "vehicle_state"},
+      {"vehicle_state", "vehicle_state"},
+      {"motor_state", "motor_state"},
+      {"terrain_state", "terrain_state"}};
   for (const std::string mode : {"in-process", "distributed"}) {
     const std::string out = dir + "/" + mode;
-    const ProcessResult r = run_cosim({"run", scenario, "--out", out, "--mode", mode, "--domain",
-                                       std::to_string(domain)});
+    const ProcessResult r = run_cosim(
+        {"run", scenario, "--out", out, "--mode", mode, "--domain", std::to_string(domain)});
     ASSERT_EQ(r.exit_code, 0) << mode << r.err;
     std::size_t compared = 0;
     for (const auto& [ours, theirs] : tables) {
       for (const std::string& column : columns_of(dir + "/builtin/run.db", ours)) {
         if (column == "vehicle_id") continue;
-        const std::vector<std::string> expected = column_bits(dir + "/builtin/run.db", ours, column);
+        const std::vector<std::string> expected =
+            column_bits(dir + "/builtin/run.db", ours, column);
         ASSERT_GT(expected.size(), 50u) << ours << "." << column;
         EXPECT_EQ(column_bits(out + "/run.db", theirs, column), expected)
             << floor << " " << mode << ": " << theirs << "." << column << " against the builtin "

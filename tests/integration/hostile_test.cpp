@@ -20,9 +20,8 @@ namespace {
 TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
   const std::string dir = fresh_dir("outsider");
   const std::string scenario = long_run_scenario(dir, "outsider-run");
-  BackgroundProcess run =
-      start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/out", "--domain", "63",
-                                   "--run-id", "besieged"});
+  BackgroundProcess run = start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/out",
+                                                       "--domain", "63", "--run-id", "besieged"});
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/out/run.db", 200), 0);
 
   DdsParticipant outsider(63, "outsider");
@@ -52,8 +51,9 @@ TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
   EXPECT_EQ(r.err.find("forged by an outsider"), std::string::npos) << r.err;
   // Every step of the 600 s at 10 ms is there, and the recording says it completed.
   EXPECT_EQ(recorded_rows(dir + "/out/run.db", "vehicle_state"), 60001);
-  EXPECT_EQ(query_integer(dir + "/out/run.db",
-                          "SELECT COUNT(*) FROM metadata WHERE key = 'outcome' AND value = 'completed'", -1),
+  EXPECT_EQ(query_integer(
+                dir + "/out/run.db",
+                "SELECT COUNT(*) FROM metadata WHERE key = 'outcome' AND value = 'completed'", -1),
             1);
 }
 

@@ -6,11 +6,11 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -44,7 +44,8 @@ std::vector<std::vector<std::string>> read_table(const std::string& dir) {
 }
 
 /// The table without its wall-clock column (the one thing two runs of a sweep differ in).
-std::vector<std::vector<std::string>> without_wall_time(std::vector<std::vector<std::string>> rows) {
+std::vector<std::vector<std::string>> without_wall_time(
+    std::vector<std::vector<std::string>> rows) {
   if (rows.empty()) return rows;
   const auto& header = rows.front();
   const auto at = std::find(header.begin(), header.end(), "wall_time_s");
@@ -136,8 +137,10 @@ TEST(Sweep, PlotDrawsEachFigureAgainstEachParameter) {
     std::string line;
     int points = 0, blocks = 0;
     while (std::getline(data, line)) {
-      if (line.rfind("# ", 0) == 0) ++blocks;
-      else if (!line.empty()) ++points;
+      if (line.rfind("# ", 0) == 0)
+        ++blocks;
+      else if (!line.empty())
+        ++points;
     }
     EXPECT_EQ(points, 24) << stem;
     EXPECT_EQ(blocks, stem.find("slope") != std::string::npos ? 4 : 6) << stem;
@@ -147,16 +150,15 @@ TEST(Sweep, PlotDrawsEachFigureAgainstEachParameter) {
 
 TEST(Sweep, ThreeShardsThroughGnuParallelCollectIntoTheUnshardedTable) {
   const std::string dir = fresh_dir("sweep-shards");
-  const ProcessResult shards = run_program(
-      {"parallel", "--will-cite", "--halt", "now,fail=1", COSIM_BINARY, "sweep",
-       source_path(kExample), "--out", dir + "/shard{}", "--mode", "in-process", "--shard",
-       "{}/3", ":::", "1", "2", "3"});
+  const ProcessResult shards =
+      run_program({"parallel", "--will-cite", "--halt", "now,fail=1", COSIM_BINARY, "sweep",
+                   source_path(kExample), "--out", dir + "/shard{}", "--mode", "in-process",
+                   "--shard", "{}/3", ":::", "1", "2", "3"});
   ASSERT_EQ(shards.exit_code, 0) << shards.out << shards.err;
   for (int k = 1; k <= 3; ++k)
     EXPECT_EQ(read_table(dir + "/shard" + std::to_string(k)).size(), 25u);  // all rows, 8 run
-  const ProcessResult collected =
-      run_cosim({"sweep", "--collect", dir + "/shard1", dir + "/shard2", dir + "/shard3", "--out",
-                 dir + "/all"});
+  const ProcessResult collected = run_cosim({"sweep", "--collect", dir + "/shard1", dir + "/shard2",
+                                             dir + "/shard3", "--out", dir + "/all"});
   ASSERT_EQ(collected.exit_code, 0) << collected.err;
   const auto all = without_wall_time(read_table(dir + "/all"));
   ASSERT_EQ(all.size(), 25u);
@@ -166,16 +168,18 @@ TEST(Sweep, ThreeShardsThroughGnuParallelCollectIntoTheUnshardedTable) {
   const ProcessResult partial =
       run_cosim({"sweep", "--collect", dir + "/shard2", "--out", dir + "/partial"});
   EXPECT_EQ(partial.exit_code, 1) << partial.err;
-  EXPECT_NE(partial.err.find("16 runs are in none of the folders"), std::string::npos) << partial.err;
+  EXPECT_NE(partial.err.find("16 runs are in none of the folders"), std::string::npos)
+      << partial.err;
 }
 
 TEST(Sweep, DistributedRunsTwoAtATimeGiveTheInProcessTable) {
   const std::string dir = fresh_dir("sweep-distributed");
   const std::string sweep = write_file(
-      dir + "/small.yaml",
-      "sweep: small\nscenario: " + source_path("configs/paper/flat.yaml") +
-          "\ngrid:\n  vehicle.mass_kg: [1.0, 1.4]\n  terrain.segments[0].rolling_coefficient: [0.1, 0.15]\n");
-  const ProcessResult local = run_cosim({"sweep", sweep, "--out", dir + "/local", "--mode", "in-process"});
+      dir + "/small.yaml", "sweep: small\nscenario: " + source_path("configs/paper/flat.yaml") +
+                               "\ngrid:\n  vehicle.mass_kg: [1.0, 1.4]\n  "
+                               "terrain.segments[0].rolling_coefficient: [0.1, 0.15]\n");
+  const ProcessResult local =
+      run_cosim({"sweep", sweep, "--out", dir + "/local", "--mode", "in-process"});
   ASSERT_EQ(local.exit_code, 0) << local.err;
   const ProcessResult spread =
       run_cosim({"sweep", sweep, "--out", dir + "/spread", "--jobs", "2", "--domain", "59"});
@@ -194,16 +198,21 @@ TEST(Sweep, DistributedRunsTwoAtATimeGiveTheInProcessTable) {
 TEST(Sweep, AFailedRunIsRecordedAndResumeRunsOnlyWhatIsMissingOrFailed) {
   const std::string dir = fresh_dir("sweep-failed");
   // Run 1's FMU fails at step 42; run 0's never does.
-  const std::string base = write_file(
-      dir + "/base.yaml",
-      "scenario: failing\ncomponents:\n"
-      "  lag:\n    kind: fmu\n    fmu: " + std::string(COSIM_TEST_FMU_DIR) + "/FirstOrderLag.fmu\n    period_ms: 10\n"
-      "  boom:\n    kind: fmu\n    fmu: " + std::string(COSIM_TEST_FMU_DIR) + "/FailAt.fmu\n    period_ms: 10\n"
-      "    parameters: { fail_step: 1000 }\n"
-      "connections:\n  - { from: lag.y, to: boom.u }\nend:\n  max_time_s: 1.0\n");
+  const std::string base =
+      write_file(dir + "/base.yaml",
+                 "scenario: failing\ncomponents:\n"
+                 "  lag:\n    kind: fmu\n    fmu: " +
+                     std::string(COSIM_TEST_FMU_DIR) +
+                     "/FirstOrderLag.fmu\n    period_ms: 10\n"
+                     "  boom:\n    kind: fmu\n    fmu: " +
+                     std::string(COSIM_TEST_FMU_DIR) +
+                     "/FailAt.fmu\n    period_ms: 10\n"
+                     "    parameters: { fail_step: 1000 }\n"
+                     "connections:\n  - { from: lag.y, to: boom.u }\nend:\n  max_time_s: 1.0\n");
   const std::string sweep = write_file(
       dir + "/sweep.yaml", "scenario: base.yaml\ngrid:\n  boom.fail_step: [1000, 42, 2000]\n");
-  const ProcessResult first = run_cosim({"sweep", sweep, "--out", dir + "/out", "--mode", "in-process"});
+  const ProcessResult first =
+      run_cosim({"sweep", sweep, "--out", dir + "/out", "--mode", "in-process"});
   EXPECT_EQ(first.exit_code, 1) << first.err;
   EXPECT_NE(first.err.find("run 1 (boom.fail_step=42) failed (1)"), std::string::npos) << first.err;
   auto rows = read_table(dir + "/out");
@@ -246,11 +255,14 @@ TEST(Sweep, ABadSweepFileIsOneLineAndExit2BeforeAnythingStarts) {
     std::string says;
   };
   const std::vector<Case> cases{
-      {"scenario: " + flat + "\ngrid:\n  vehicle.mass_kg: [1, 2]\ngird: {}\n", "gird: unknown key; did you mean `grid`?"},
+      {"scenario: " + flat + "\ngrid:\n  vehicle.mass_kg: [1, 2]\ngird: {}\n",
+       "gird: unknown key; did you mean `grid`?"},
       {"grid:\n  vehicle.mass_kg: [1]\n", "scenario: missing"},
       {"scenario: " + flat + "\n", "missing grid (values to combine) or random (ranges to sample)"},
-      {"scenario: " + flat + "\ngrid:\n  vehicle.wheels: [4]\n", "grid.vehicle.wheels: not a parameter of"},
-      {"scenario: " + flat + "\ngrid:\n  vehicle.mass_kg: [1, x]\n", "grid.vehicle.mass_kg[1]: expected a finite number, got `x`"},
+      {"scenario: " + flat + "\ngrid:\n  vehicle.wheels: [4]\n",
+       "grid.vehicle.wheels: not a parameter of"},
+      {"scenario: " + flat + "\ngrid:\n  vehicle.mass_kg: [1, x]\n",
+       "grid.vehicle.mass_kg[1]: expected a finite number, got `x`"},
       {"scenario: " + flat + "\ngrid:\n  vehicle.mass_kg: [1, -2]\n", "run 1 (vehicle.mass_kg=-2)"},
       {"scenario: " + flat + "\nrandom:\n  samples: 4\n  ranges:\n    vehicle.mass_kg: [2, 1]\n",
        "random.ranges.vehicle.mass_kg: LO must be below HI"},
@@ -260,7 +272,8 @@ TEST(Sweep, ABadSweepFileIsOneLineAndExit2BeforeAnythingStarts) {
     const std::string sweep = write_file(dir + "/bad.yaml", c.text);
     const ProcessResult r = run_cosim({"sweep", sweep, "--out", dir + "/out"});
     EXPECT_EQ(r.exit_code, 2) << c.text << r.err;
-    EXPECT_NE(r.err.find(c.says), std::string::npos) << "expected: " << c.says << "\ngot: " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos)
+        << "expected: " << c.says << "\ngot: " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/out")) << c.text;
   }
@@ -275,7 +288,8 @@ TEST(Sweep, RandomSamplesAreSeededAndWithinTheirRanges) {
           "    terrain.segments[0].rolling_coefficient: [0.1, 0.16]\n");
   const ProcessResult a = run_cosim({"sweep", sweep, "--out", dir + "/a", "--mode", "in-process"});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  const ProcessResult b = run_cosim({"sweep", sweep, "--out", dir + "/b", "--mode", "in-process", "--jobs", "1"});
+  const ProcessResult b =
+      run_cosim({"sweep", sweep, "--out", dir + "/b", "--mode", "in-process", "--jobs", "1"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto rows = read_table(dir + "/a");
   ASSERT_EQ(rows.size(), 7u);
@@ -301,8 +315,8 @@ TEST(Sweep, CtrlCStopsEveryRunAndKeepsTheFinishedOnes) {
       "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }\n"
       "vehicle: { period_ms: 10 }\nterrain: { period_ms: 10 }\ndrive: { cutoff_s: 150 }\n"
       "end: { max_time_s: 200, stop_when_at_rest: false }\n");
-  const std::string sweep = write_file(dir + "/sweep.yaml",
-                                       "scenario: " + base + "\ngrid:\n  drive.cutoff_s: [1, 2, 3, 4]\n");
+  const std::string sweep = write_file(
+      dir + "/sweep.yaml", "scenario: " + base + "\ngrid:\n  drive.cutoff_s: [1, 2, 3, 4]\n");
   BackgroundProcess run = start_process(
       COSIM_BINARY, {"sweep", sweep, "--out", dir + "/out", "--jobs", "1", "--domain", "61"});
   // Until the first run has finished and the second has started (bounded): then interrupt.

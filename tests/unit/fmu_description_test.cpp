@@ -1,11 +1,11 @@
 // The fmu kind's reading of modelDescription.xml (FMI 2.0 and 3.0): variables, units,
 // direct feedthrough, port names, and each refusal in one line.
+#include "fmu/fmu_description.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
-
-#include "fmu/fmu_description.hpp"
 
 namespace cosim {
 namespace {
@@ -21,7 +21,8 @@ std::string fmi2(const std::string& variables, const std::string& outputs,
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription )" +
          head + R"( modelName="Lag" guid="{abc}" generationTool="hand">
-  )" + kind + R"(
+  )" + kind +
+         R"(
   <TypeDefinitions><SimpleType name="Time"><Real quantity="Time" unit="s"/></SimpleType></TypeDefinitions>
   <ModelVariables>)" +
          variables + R"(</ModelVariables>
@@ -42,7 +43,8 @@ const std::string kLagVariables = R"(
 
 TEST(FmuDescription, ReadsAnFmi2CoSimulationModel) {
   const FmuDescription d = parse_fmu_description(
-      fmi2(kLagVariables, R"(<Unknown index="3" dependencies=""/><Unknown index="4" dependencies="1 6"/>
+      fmi2(kLagVariables,
+           R"(<Unknown index="3" dependencies=""/><Unknown index="4" dependencies="1 6"/>
       <Unknown index="7"/>)"),
       kFmi2Entries);
   EXPECT_EQ(d.fmi_major, 2);
@@ -111,7 +113,8 @@ TEST(FmuDescription, ReadsAnFmi3CoSimulationModel) {
 }
 
 /// The message of the FmuError that `xml` gives ("" if it reads).
-std::string refusal(const std::string& xml, const std::vector<std::string>& entries = kFmi2Entries) {
+std::string refusal(const std::string& xml,
+                    const std::vector<std::string>& entries = kFmi2Entries) {
   try {
     parse_fmu_description(xml, entries);
   } catch (const FmuError& e) {
@@ -122,32 +125,47 @@ std::string refusal(const std::string& xml, const std::vector<std::string>& entr
 
 TEST(FmuDescription, RefusesWhatItCannotPlay) {
   const std::string out = R"(<Unknown index="3"/>)";
-  EXPECT_NE(refusal(fmi2(kLagVariables, out, R"(fmiVersion="1.0")")).find("fmiVersion \"1.0\" is not supported"),
+  EXPECT_NE(refusal(fmi2(kLagVariables, out, R"(fmiVersion="1.0")"))
+                .find("fmiVersion \"1.0\" is not supported"),
             std::string::npos);
-  EXPECT_NE(refusal(fmi2(kLagVariables, out, R"(fmiVersion="2.0")", R"(<ModelExchange modelIdentifier="Lag"/>)"))
+  EXPECT_NE(refusal(fmi2(kLagVariables, out, R"(fmiVersion="2.0")",
+                         R"(<ModelExchange modelIdentifier="Lag"/>)"))
                 .find("no CoSimulation element"),
             std::string::npos);
   EXPECT_NE(refusal(fmi2(kLagVariables, out), {"modelDescription.xml", "binaries/win64/Lag.dll"})
-                .find("no binary for this platform (binaries/linux64/Lag.so); the FMU holds binaries/win64/Lag.dll"),
+                .find("no binary for this platform (binaries/linux64/Lag.so); the FMU holds "
+                      "binaries/win64/Lag.dll"),
             std::string::npos);
   const std::string text = refusal(fmi2(
-      kLagVariables + R"(<ScalarVariable name="label" valueReference="9" causality="input"><String start=""/></ScalarVariable>)",
+      kLagVariables +
+          R"(<ScalarVariable name="label" valueReference="9" causality="input"><String start=""/></ScalarVariable>)",
       out));
   EXPECT_NE(text.find("variable \"label\""), std::string::npos) << text;
   EXPECT_NE(text.find("is of type String, which is not supported"), std::string::npos) << text;
   EXPECT_NE(refusal("<fmiModelDescription").find("not well-formed XML"), std::string::npos);
-  EXPECT_NE(refusal(fmi2(kLagVariables + R"(<ScalarVariable name="y!" valueReference="8" causality="output"><Real/></ScalarVariable>)"
-                                         R"(<ScalarVariable name="y?" valueReference="9" causality="output"><Real/></ScalarVariable>)",
-                         out))
-                .find("both read as the port `y_`"),
-            std::string::npos);
-  EXPECT_NE(refusal(fmi2(R"(<ScalarVariable name="u" valueReference="0" causality="input"><Real/></ScalarVariable>)", ""))
-                .find("no variable of causality output"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(
+          fmi2(
+              kLagVariables +
+                  R"(<ScalarVariable name="y!" valueReference="8" causality="output"><Real/></ScalarVariable>)"
+                  R"(<ScalarVariable name="y?" valueReference="9" causality="output"><Real/></ScalarVariable>)",
+              out))
+          .find("both read as the port `y_`"),
+      std::string::npos);
+  EXPECT_NE(
+      refusal(
+          fmi2(
+              R"(<ScalarVariable name="u" valueReference="0" causality="input"><Real/></ScalarVariable>)",
+              ""))
+          .find("no variable of causality output"),
+      std::string::npos);
   // A local of an unsupported type is no port: it does not matter.
-  EXPECT_EQ(refusal(fmi2(kLagVariables + R"(<ScalarVariable name="note" valueReference="9"><String start=""/></ScalarVariable>)",
-                         out)),
-            "");
+  EXPECT_EQ(
+      refusal(fmi2(
+          kLagVariables +
+              R"(<ScalarVariable name="note" valueReference="9"><String start=""/></ScalarVariable>)",
+          out)),
+      "");
 }
 
 TEST(FmuDescription, NamesPortsAsRecordingColumns) {
