@@ -76,6 +76,13 @@ class Orchestrator {
             spdlog::warn("participant '{}' (role {}) is not part of this run; ignored", report.name,
                          report.role);
           return;
+        case StatusVerdict::stale:
+          if (strangers_.insert(report.origin).second)
+            spdlog::warn(
+                "participant {} (role {}) from {} refused: it reports step {} before the run has "
+                "started, so it belongs to an earlier run with run id {}",
+                report.name, report.role, report.origin, report.last_step, args_.host.run_id);
+          return;
         case StatusVerdict::refused:
           if (strangers_.insert(report.origin).second)
             spdlog::warn(

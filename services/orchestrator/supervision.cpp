@@ -24,6 +24,9 @@ StatusVerdict apply_status(Roster& roster, const std::string& run_id, const Stat
   Expected& e = it->second;
   // The first participant to claim a name holds it; a second claimant is refused and
   // everything it writes is ignored by everyone (START lists who was admitted).
+  // Nothing steps before START, and every participant is seen before START: a first
+  // report with steps done comes from an earlier run with this run id.
+  if (e.guid_prefix.empty() && report.last_step >= 0) return StatusVerdict::stale;
   if (e.guid_prefix.empty()) e.guid_prefix = report.origin;
   if (e.guid_prefix != report.origin) return StatusVerdict::refused;
   if (!e.seen || report.last_step != e.last_step) e.last_progress = now;

@@ -67,6 +67,9 @@ enum class StatusVerdict {
   other_run,  ///< of another run in this domain: ignored
   stranger,   ///< a name or role the run does not expect: ignored
   refused,    ///< the name is held by another participant (the first to claim it)
+  /// Its first report already has steps done: a participant of an earlier run with the
+  /// same run id (left over from a killed run), which may not claim the name.
+  stale,
 };
 
 /// Records `report` (received at `now`) into `roster` for the run `run_id`. The first

@@ -57,5 +57,36 @@ TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
             1);
 }
 
+TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
+  const std::string dir = fresh_dir("stale");
+  // A terrain left over from a killed run with run id "reused", still reporting its step
+  // 3800 (its status is durable: the orchestrator reads it as soon as it joins).
+  DdsParticipant stale(65, "terrain");
+  auto status = stale.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+  ParticipantStatus s;
+  s.run_id("reused");
+  s.name("terrain");
+  s.role("terrain");
+  s.state(static_cast<std::int32_t>(ParticipantState::running));
+  s.period_ns(200'000'000);
+  s.last_step(3800);
+  s.last_sim_time_ns(3800LL * 200'000'000);
+  status->write(s);
+  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
+                                     dir + "/out", "--domain", "65", "--run-id", "reused"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("participant terrain (role terrain) from " + stale.guid_prefix() +
+                       " refused: it reports step 3800 before the run has started"),
+            std::string::npos)
+      << r.err;
+  // The run's own terrain was admitted: the floor's tables as ever.
+  const std::string reference = fresh_dir("stale-reference");
+  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", reference, "--mode",
+                       "in-process"})
+                .exit_code,
+            0);
+  expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 50);
+}
+
 }  // namespace
 }  // namespace cosim::testing

@@ -64,9 +64,26 @@ TEST(Supervision, TheFirstToClaimANameHoldsItAndOthersAreRefusedOrIgnored) {
             StatusVerdict::stranger);
 }
 
+TEST(Supervision, AParticipantOfAnEarlierRunWithTheSameRunIdCannotClaimItsName) {
+  Roster roster = expected_participants(camera_cruise());
+  const auto now = Clock::now();
+  // Left over from a killed run with this run id: it reports step 3800 before START.
+  EXPECT_EQ(apply_status(roster, "run-1", report("terrain", "terrain", "OLD0", 3800), now),
+            StatusVerdict::stale);
+  EXPECT_TRUE(roster.at("terrain").guid_prefix.empty());
+  EXPECT_FALSE(roster.at("terrain").seen);
+  // The run's own terrain then claims the name, and the old one stays out.
+  EXPECT_EQ(apply_status(roster, "run-1", report("terrain", "terrain", "NEW0"), now),
+            StatusVerdict::taken);
+  EXPECT_EQ(apply_status(roster, "run-1", report("terrain", "terrain", "OLD0", 3801), now),
+            StatusVerdict::refused);
+  EXPECT_EQ(roster.at("terrain").guid_prefix, "NEW0");
+}
+
 TEST(Supervision, ProgressIsWhenTheLastStepChangesNotWhenAReportArrives) {
   Roster roster = expected_participants(camera_cruise());
   const auto t0 = Clock::now();
+  apply_status(roster, "run-1", report("camera", "position_sensor", "AAAA"), t0 - 1s);
   apply_status(roster, "run-1", report("camera", "position_sensor", "AAAA", 3), t0);
   apply_status(roster, "run-1", report("camera", "position_sensor", "AAAA", 3), t0 + 5s);
   EXPECT_EQ(roster.at("camera").last_progress, t0);
