@@ -401,6 +401,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
   }
   if (control_.aborted()) {
     spdlog::error("run aborted by the orchestrator: {}", control_.abort_reason());
+    // What was written is delivered before leaving: the logger keeps the completed steps.
+    flush_writers(std::chrono::milliseconds(300));
     return kExitAborted;
   }
   flush_writers();

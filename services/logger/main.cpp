@@ -73,20 +73,22 @@ class LoggerService {
       }
       if (control_.aborted()) {
         // What the stepped participants completed before the abort may still be on its
-        // way (the ABORT can overtake their samples, and a loaded machine delays them):
-        // take samples until the instant the ABORT names is complete and nothing more has
-        // come for a while, 2 s at most.
+        // way (the ABORT can overtake their samples, and a loaded machine delays them).
+        // Each participant leaves once what it wrote is acknowledged: take samples until
+        // every writer has left (or nothing more has come for a while once the instant the
+        // ABORT names is complete), 2 s at most.
         const auto patience = Clock::now() + std::chrono::seconds(2);
         auto last_sample = Clock::now();
         drain_all();
-        while (Clock::now() < patience &&
+        while (Clock::now() < patience && any_writer_matched() &&
                (complete_through_ns() < control_.abort_completed_ns() ||
-                Clock::now() - last_sample < std::chrono::milliseconds(100))) {
+                Clock::now() - last_sample < std::chrono::milliseconds(500))) {
           waitset_.wait(std::chrono::milliseconds(5));
           const std::size_t before = taken_;
           drain_all();
           if (taken_ != before) last_sample = Clock::now();
         }
+        drain_all();
         recorder_.finish(complete_through_ns(), "aborted: " + control_.abort_reason());
         return kExitAborted;
       }
@@ -156,6 +158,13 @@ class LoggerService {
     for (const auto& r : readers_) endpoints.emplace_back(r->topic(), r->matched_participants());
     endpoints.push_back(control_.command_matches());
     return matched_text(endpoints);
+  }
+
+  /// Whether a writer of a step topic is still there (a participant that has not left).
+  bool any_writer_matched() const {
+    for (const auto& r : readers_)
+      if (r->matched_writers() > 0) return true;
+    return false;
   }
 
   bool all_matched() const {
