@@ -1,6 +1,7 @@
 #include "cosim/recorder.hpp"
 
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -87,6 +88,13 @@ class SqliteStorage final : public StepStorage {
     exec("PRAGMA synchronous=NORMAL");
     exec("BEGIN");
     in_transaction_ = true;
+    // Which file it is, so that a recording deleted or replaced under it is noticed.
+    path_ = path;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0) {
+      device_ = st.st_dev;
+      inode_ = st.st_ino;
+    }
     exec("CREATE TABLE metadata (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL)");
   }
   ~SqliteStorage() override {
@@ -143,6 +151,13 @@ class SqliteStorage final : public StepStorage {
     if (!in_transaction_) return;
     exec("COMMIT");
     exec("BEGIN");
+    // A recording deleted (or replaced) while it is written would take every step with it
+    // when the run ends: fail now, naming it.
+    struct stat st {};
+    if (::stat(path_.c_str(), &st) != 0 || st.st_dev != device_ || st.st_ino != inode_)
+      throw RecorderError(path_ +
+                          ": the recording was deleted or replaced while the run was writing it; "
+                          "what it held is lost");
   }
   void drop_after(SimTimeNs time_ns) override {
     for (const std::string& table : tables_)
@@ -171,6 +186,9 @@ class SqliteStorage final : public StepStorage {
   std::vector<std::unique_ptr<RowInserter>> inserters_;  ///< one per topic
   std::vector<std::string> tables_;
   bool in_transaction_ = false;
+  std::string path_;
+  dev_t device_ = 0;
+  ino_t inode_ = 0;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <thread>
 
@@ -75,9 +76,11 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
   const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
                                      dir + "/out", "--domain", "65", "--run-id", "reused"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("participant terrain (role terrain) from " + stale.guid_prefix() +
-                       " refused: it reports step 3800 before the run has started"),
-            std::string::npos)
+  // Refused and named: as a leftover of an earlier run when its status is seen first, else
+  // because the run's own terrain already holds the role.
+  const std::string named = "participant terrain (role terrain) from " + stale.guid_prefix() + " refused: ";
+  EXPECT_TRUE(r.err.find(named + "it reports step 3800 before the run has started") != std::string::npos ||
+              r.err.find(named + "that role is already taken") != std::string::npos)
       << r.err;
   // The run's own terrain was admitted: the floor's tables as ever.
   const std::string reference = fresh_dir("stale-reference");
@@ -86,6 +89,34 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
                 .exit_code,
             0);
   expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 50);
+}
+
+}  // namespace
+}  // namespace cosim::testing
+
+namespace cosim::testing {
+namespace {
+
+TEST(DeletedRecording, FailsTheRunAtTheNextCommitNamingTheFile) {
+  const std::string dir = fresh_dir("deleted-recording");
+  const std::string scenario =
+      long_run_scenario(dir, "deleted", "logger: { commit_interval_s: 0.1 }\n");
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir + "/out", "--domain", "69"});
+  ASSERT_GT(wait_until_under_way(run, scenario, "cosim-logger", dir + "/out/run.db", 100), 0);
+  ASSERT_EQ(std::remove((dir + "/out/run.db").c_str()), 0);
+  const auto removed_at = std::chrono::steady_clock::now();
+  const ProcessResult r = run.wait();
+  const double after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - removed_at).count();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(dir + "/out/run.db: the recording was deleted or replaced while the run "
+                             "was writing it"),
+            std::string::npos)
+      << r.err;
+  // At once, not after the run's 600 s of simulated time.
+  EXPECT_LT(after_s, 5.0) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 
 }  // namespace
