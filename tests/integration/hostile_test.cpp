@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -20,9 +21,18 @@ namespace {
 
 TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
   const std::string dir = fresh_dir("outsider");
-  const std::string scenario = long_run_scenario(dir, "outsider-run");
+  // Every role at 10 ms for 100 s: long enough to be under way when the outsider speaks,
+  // short enough for a loaded machine (10 001 steps).
+  const std::string scenario = dir + "/outsider.yaml";
+  std::ofstream(scenario)
+      << "scenario: outsider-run\n"
+         "motor: { period_ms: 10, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }\n"
+         "vehicle: { period_ms: 10 }\nterrain: { period_ms: 10 }\ndrive: { cutoff_s: 80 }\n"
+         "end: { max_time_s: 100, stop_when_at_rest: false }\n";
+  // Paced at 20 x: it lasts 5 s on any machine, so the outsider speaks while it runs.
   BackgroundProcess run = start_process(COSIM_BINARY, {"run", scenario, "--out", dir + "/out",
-                                                       "--domain", "63", "--run-id", "besieged"});
+                                                       "--domain", "63", "--run-id", "besieged",
+                                                       "--realtime-factor", "20"});
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/out/run.db", 200), 0);
 
   DdsParticipant outsider(63, "outsider");
@@ -50,8 +60,8 @@ TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("ignored run commands from participant"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("forged by an outsider"), std::string::npos) << r.err;
-  // Every step of the 600 s at 10 ms is there, and the recording says it completed.
-  EXPECT_EQ(recorded_rows(dir + "/out/run.db", "vehicle_state"), 60001);
+  // Every step of the 100 s at 10 ms is there, and the recording says it completed.
+  EXPECT_EQ(recorded_rows(dir + "/out/run.db", "vehicle_state"), 10001);
   EXPECT_EQ(query_integer(
                 dir + "/out/run.db",
                 "SELECT COUNT(*) FROM metadata WHERE key = 'outcome' AND value = 'completed'", -1),
