@@ -48,19 +48,11 @@ std::string show(double value) {
   return out.str();
 }
 
-std::string ticked(const std::string& text) { return "`" + text + "`"; }
-
 /// "a list", "a map", "a scalar" or "nothing", for "expected X, got Y".
 std::string kind_of(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
   return node.IsScalar() ? "a scalar" : "nothing";
-}
-
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& word : words) out += (out.empty() ? "" : ", ") + word;
-  return out;
 }
 
 std::vector<std::string> concat(std::initializer_list<std::vector<std::string>> parts) {
@@ -184,11 +176,11 @@ class Value {
   int line_;
 };
 
-/// One YAML map with its allowed keys. Unknown and duplicate keys are rejected when it is
-/// built; values are then read by key, with a default for absent keys.
 /// The known keys of a map that takes any key (its reader checks them).
 const std::vector<std::string> kAnyKey{"*"};
 
+/// One YAML map with its allowed keys. Unknown and duplicate keys are rejected when it is
+/// built; values are then read by key, with a default for absent keys.
 class Section {
  public:
   /// `map` must be a map; an empty value (`motor:` with nothing after it) counts as empty.

@@ -56,4 +56,12 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   return best ? "; did you mean `" + *best + "`?" : "";
 }
 
+std::string ticked(const std::string& text) { return "`" + text + "`"; }
+
+std::string join(const std::vector<std::string>& words, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) out += (i > 0 ? separator : "") + words[i];
+  return out;
+}
+
 }  // namespace cosim

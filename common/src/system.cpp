@@ -13,14 +13,6 @@ namespace {
 /// The bound of SignalSample.values (idl/signals.idl).
 constexpr std::size_t kMaxTopicValues = 64;
 
-std::string ticked(const std::string& text) { return "`" + text + "`"; }
-
-std::string join(const std::vector<std::string>& words, const std::string& separator = ", ") {
-  std::string out;
-  for (const auto& word : words) out += (out.empty() ? "" : separator) + word;
-  return out;
-}
-
 [[noreturn]] void fail_at(const std::string& file, const SourceRef& at,
                           const std::string& problem) {
   fail_scenario(file, at.key.empty() ? "-" : at.key, problem, at.line);

@@ -14,6 +14,7 @@
 #include "cosim/dds.hpp"
 #include "cosim/discovery.hpp"
 #include "cosim/host.hpp"
+#include "cosim/scenario_error.hpp"
 
 namespace cosim {
 
@@ -86,12 +87,6 @@ void print_columns(std::ostream& out, const std::vector<std::vector<std::string>
     }
     out << line.substr(0, line.find_last_not_of(' ') + 1) << "\n";
   }
-}
-
-std::string join(const std::vector<std::string>& items, const std::string& separator) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? separator : "") + items[i];
-  return out;
 }
 
 // ---- cosim topics -------------------------------------------------------------------------

@@ -293,6 +293,7 @@ int collect_shards(const SweepOptions& options) {
   std::optional<Json> plan;
   SweepPlan merged;
   std::map<std::size_t, fs::path> runs;
+  std::map<std::size_t, RunResult> results;  // of the folder each run is taken from
   for (const std::string& dir : options.collect) {
     const fs::path file = fs::path(dir) / "sweep.json";
     std::error_code ec;
@@ -315,9 +316,11 @@ int collect_shards(const SweepOptions& options) {
       const fs::path run = fs::path(dir) / "runs" / std::to_string(i);
       const RunResult r = read_result(run);
       if (!r.present) continue;
-      const auto have = runs.find(i);
-      if (have == runs.end() || (read_result(have->second).exit_code != 0 && r.exit_code == 0))
+      const auto have = results.find(i);
+      if (have == results.end() || (have->second.exit_code != 0 && r.exit_code == 0)) {
         runs[i] = run;
+        results[i] = r;
+      }
     }
   }
   fs::create_directories(options.out_dir);
@@ -326,10 +329,10 @@ int collect_shards(const SweepOptions& options) {
   write_checked(fs::path(options.out_dir) / "sweep.csv", sweep_table(merged, runs));
   std::size_t failed = 0, missing = 0;
   for (std::size_t i = 0; i < merged.runs.size(); ++i) {
-    const auto have = runs.find(i);
-    if (have == runs.end())
+    const auto have = results.find(i);
+    if (have == results.end())
       ++missing;
-    else if (read_result(have->second).exit_code != 0)
+    else if (have->second.exit_code != 0)
       ++failed;
   }
   std::cout << "sweep " << merged.name << ": " << merged.runs.size() - failed - missing << " of "
@@ -523,7 +526,8 @@ int run_sweep(const SweepOptions& options) {
     if (i % shard.second != shard.first - 1) continue;
     const fs::path dir = out / "runs" / std::to_string(i);
     mine[i] = dir;
-    if (options.resume && read_result(dir).present && read_result(dir).exit_code == 0) {
+    const RunResult before = options.resume ? read_result(dir) : RunResult{};
+    if (before.present && before.exit_code == 0) {
       ++skipped;
       continue;
     }

@@ -97,12 +97,6 @@ SignalType signal_type(FmuType type) {
 }
 
 std::string show(double x) { return nlohmann::json(x).dump(); }
-std::string ticked(const std::string& text) { return "`" + text + "`"; }
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
 
 /// A parameter's value from `parameters:` (checked against its type and its min/max).
 double parameter_value(const Parameters& p, const std::string& key, const FmuVariable& v) {

@@ -24,14 +24,6 @@ std::vector<std::string> concat(std::initializer_list<std::vector<std::string>> 
   return out;
 }
 
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& word : words) out += (out.empty() ? "" : ", ") + word;
-  return out;
-}
-
-std::string ticked(const std::string& text) { return "`" + text + "`"; }
-
 /// The torque-speed line T = T_stall - K * omega, in the wheel or the shaft form.
 /// Returns the key of the slope, for errors about it.
 std::string read_line(const Parameters& p, const DrivetrainConfig& d, MotorConfig& m) {

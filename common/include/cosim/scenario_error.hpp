@@ -22,6 +22,12 @@ class ScenarioError : public std::runtime_error {
 [[noreturn]] void fail_scenario(const std::string& file, const std::string& key,
                                 const std::string& problem, int line);
 
+/// `text` in backticks, as messages quote keys and names.
+std::string ticked(const std::string& text);
+
+/// The words with `separator` between them ("a, b, c").
+std::string join(const std::vector<std::string>& words, const std::string& separator = ", ");
+
 /// "; did you mean `X`?" for the candidate closest to `word` (at most two edits away:
 /// insertions, deletions, substitutions, adjacent transpositions), else "".
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
