@@ -1,10 +1,15 @@
 #include "cosim/recorder.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
+#include <spdlog/fmt/fmt.h>
 
 #include "cosim/version.hpp"
 
@@ -13,6 +18,12 @@ namespace {
 
 std::string sqlite_message(sqlite3* db, const std::string& what) {
   return what + ": " + (db != nullptr ? sqlite3_errmsg(db) : "out of memory");
+}
+
+/// The file a connection writes, to begin its error messages with.
+std::string file_of(sqlite3* db) {
+  const char* name = db != nullptr ? sqlite3_db_filename(db, "main") : nullptr;
+  return name != nullptr ? name : "run.db";
 }
 
 std::string create_table_sql(const TopicInfo& t) {
@@ -35,7 +46,7 @@ class RowInserter final : public RowSink {
     }
     const std::string sql = "INSERT INTO " + table_ + " (" + names + ") VALUES (" + marks + ")";
     if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement_, nullptr) != SQLITE_OK) {
-      throw RecorderError(sqlite_message(db_, "prepare insert into " + table_));
+      throw RecorderError(file_of(db_) + ": " + sqlite_message(db_, "prepare insert into " + table_));
     }
   }
   ~RowInserter() override { sqlite3_finalize(statement_); }
@@ -59,7 +70,7 @@ class RowInserter final : public RowSink {
     next_index_ = 1;
     if (rc == SQLITE_DONE) return true;
     if (rc == SQLITE_CONSTRAINT) return false;
-    throw RecorderError(sqlite_message(db_, "insert into " + table_));
+    throw RecorderError(file_of(db_) + ": " + sqlite_message(db_, "insert into " + table_));
   }
 
  private:
@@ -69,13 +80,23 @@ class RowInserter final : public RowSink {
   int next_index_ = 1;
 };
 
+/// Space kept free beside the recording while it is written, given back when a write fails
+/// so that the failure itself can still be recorded (the outcome, in a full file system).
+constexpr off_t kReserveBytes = 64 * 1024;
+
 /// run.db: a table per topic, the `topics` and `columns` tables that describe them, the
-/// `metadata` table; one transaction open between commits (WAL, synchronous NORMAL).
+/// `metadata` table; one transaction open between commits.
+///
+/// The journal is a rollback journal kept between commits (PERSIST), not a WAL: a commit
+/// writes run.db itself, so whatever fails later (a full disk, a killed process) run.db
+/// alone holds every committed step. With a WAL the committed pages stayed in run.db-wal
+/// until a checkpoint, which a full disk prevents.
 class SqliteStorage final : public StepStorage {
  public:
-  explicit SqliteStorage(const std::string& path) {
+  explicit SqliteStorage(const std::string& path) : path_(path), reserve_path_(path + "-reserve") {
     std::remove(path.c_str());
-    for (const char* suffix : {"-wal", "-shm", "-journal"}) std::remove((path + suffix).c_str());
+    for (const char* suffix : {"-wal", "-shm", "-journal", "-reserve"})
+      std::remove((path + suffix).c_str());
     if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
       const std::string message = sqlite_message(db_, path);
       sqlite3_close(db_);
@@ -84,12 +105,12 @@ class SqliteStorage final : public StepStorage {
     // Someone reading the new file (`cosim info`, a test watching the run) may hold a lock
     // for a moment: wait for it rather than fail.
     sqlite3_busy_timeout(db_, 5000);
-    exec("PRAGMA journal_mode=WAL");
+    exec("PRAGMA journal_mode=PERSIST");
     exec("PRAGMA synchronous=NORMAL");
+    reserve();
     exec("BEGIN");
     in_transaction_ = true;
     // Which file it is, so that a recording deleted or replaced under it is noticed.
-    path_ = path;
     struct stat st {};
     if (::stat(path.c_str(), &st) == 0) {
       device_ = st.st_dev;
@@ -101,6 +122,7 @@ class SqliteStorage final : public StepStorage {
     inserters_.clear();
     if (in_transaction_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
     sqlite3_close(db_);
+    std::remove(reserve_path_.c_str());
   }
 
   void create(const std::vector<TopicInfo>& topics) override {
@@ -167,16 +189,65 @@ class SqliteStorage final : public StepStorage {
     if (!in_transaction_) return;
     exec("COMMIT");
     in_transaction_ = false;
-    // Back to a rollback journal: the WAL is checkpointed into run.db and removed, so a
-    // finished recording is one file, and readers of it make no -wal/-shm beside it.
-    exec("PRAGMA journal_mode=DELETE");
+  }
+  void tidy() override {
+    // The kept journal is removed, so that a finished recording is one file (a journal
+    // left behind holds nothing: PERSIST zeroes it at each commit).
+    sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
+    const std::string journal = path_ + "-journal";
+    if (::access(journal.c_str(), F_OK) == 0 && ::unlink(journal.c_str()) != 0)
+      throw RecorderError(journal + ": cannot remove: " + std::strerror(errno));
+    release_reserve();
+  }
+  std::string salvage(const std::string& outcome) override {
+    inserters_.clear();  // no statement may hold the transaction open
+    // What the failed transaction wrote is rolled back from the journal: run.db holds
+    // what the last commit made durable. The reserve makes room to write the outcome.
+    if (in_transaction_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    in_transaction_ = false;
+    try {
+      release_reserve();
+    } catch (const RecorderError&) {
+    }
+    try {
+      exec("BEGIN");
+      set_metadata("outcome", outcome);
+      exec("COMMIT");
+    } catch (const RecorderError& e) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      return e.what();
+    }
+    try {
+      tidy();
+    } catch (const RecorderError&) {
+      // what could not be removed holds nothing; the failure already ends the run
+    }
+    return {};
   }
 
  private:
+  /// Sets kReserveBytes aside in `run.db-reserve` (a file system too full for it fails
+  /// the run before it starts, naming the file).
+  void reserve() {
+    const int fd = ::open(reserve_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int error = fd < 0 ? errno : ::posix_fallocate(fd, 0, kReserveBytes);
+    if (fd >= 0) ::close(fd);
+    if (error != 0) {
+      std::remove(reserve_path_.c_str());
+      throw RecorderError(reserve_path_ + ": cannot set aside " +
+                          std::to_string(kReserveBytes / 1024) +
+                          " KiB beside the recording: " + std::strerror(error));
+    }
+  }
+  void release_reserve() {
+    if (::unlink(reserve_path_.c_str()) != 0 && errno != ENOENT)
+      throw RecorderError(reserve_path_ + ": cannot remove: " + std::strerror(errno));
+  }
+
   void exec(const std::string& sql) {
     char* error = nullptr;
     if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
-      const std::string message = sql.substr(0, 60) + ": " + (error ? error : "?");
+      const std::string message = path_ + ": " + sql.substr(0, 60) + ": " + (error ? error : "?");
       sqlite3_free(error);
       throw RecorderError(message);
     }
@@ -187,6 +258,7 @@ class SqliteStorage final : public StepStorage {
   std::vector<std::string> tables_;
   bool in_transaction_ = false;
   std::string path_;
+  std::string reserve_path_;
   dev_t device_ = 0;
   ino_t inode_ = 0;
 };
@@ -195,6 +267,41 @@ class SqliteStorage final : public StepStorage {
 
 std::unique_ptr<StepStorage> open_sqlite_storage(const std::string& path) {
   return std::make_unique<SqliteStorage>(path);
+}
+
+std::string settle_recording(const std::string& path, const std::string& unfinished_outcome) {
+  std::remove((path + "-reserve").c_str());
+  if (::access(path.c_str(), F_OK) != 0) return {};
+  sqlite3* db = nullptr;
+  std::string problem;
+  const auto run = [&](const std::string& sql) {
+    char* error = nullptr;
+    if (problem.empty() && sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK)
+      problem = path + ": " + (error != nullptr ? error : "?");
+    sqlite3_free(error);
+  };
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 5000);
+    // The first read rolls back what a writer killed during a commit left in the journal.
+    run("SELECT count(*) FROM sqlite_master");
+    // A recording whose writer never closed it says so instead of `running`.
+    sqlite3_stmt* update = nullptr;
+    if (problem.empty() &&
+        sqlite3_prepare_v2(db, "UPDATE metadata SET value = ? WHERE key = 'outcome' AND value = 'running'",
+                           -1, &update, nullptr) == SQLITE_OK) {
+      sqlite3_bind_text(update, 1, unfinished_outcome.c_str(), -1, SQLITE_TRANSIENT);
+      if (sqlite3_step(update) != SQLITE_DONE) problem = sqlite_message(db, path);
+    }
+    sqlite3_finalize(update);
+  } else {
+    problem = sqlite_message(db, path);
+  }
+  sqlite3_close(db);
+  // What is left of the journal now holds nothing (a writer's PERSIST journal, zeroed).
+  const std::string journal = path + "-journal";
+  if (problem.empty() && ::access(journal.c_str(), F_OK) == 0 && ::unlink(journal.c_str()) != 0)
+    problem = journal + ": cannot remove: " + std::strerror(errno);
+  return problem;
 }
 
 std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
@@ -270,7 +377,12 @@ Recorder::Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenari
 Recorder::~Recorder() = default;
 
 void Recorder::set_metadata(const std::string& key, const std::string& value) {
-  storage_->set_metadata(key, value);
+  if (finished_) return;
+  try {
+    storage_->set_metadata(key, value);
+  } catch (const RecorderError& e) {
+    fail(e.what());
+  }
 }
 
 void Recorder::note_pending(SimTimeNs time_ns) {
@@ -281,18 +393,47 @@ void Recorder::note_pending(SimTimeNs time_ns) {
 
 void Recorder::commit() {
   if (finished_) return;
-  storage_->commit();
+  try {
+    storage_->commit();
+  } catch (const RecorderError& e) {
+    fail(e.what());
+  }
   if (pending_latest_ns_ > committed_time_ns_) committed_time_ns_ = pending_latest_ns_;
   pending_since_ns_ = -1;
 }
 
 void Recorder::finish(SimTimeNs final_time_ns, const std::string& outcome) {
-  storage_->drop_after(final_time_ns);
-  set_metadata("final_time_ns", std::to_string(final_time_ns));
-  set_metadata("outcome", outcome);
-  commit();
-  storage_->close();
+  if (finished_) return;
+  try {
+    storage_->drop_after(final_time_ns);
+    storage_->set_metadata("final_time_ns", std::to_string(final_time_ns));
+    storage_->set_metadata("outcome", outcome);
+    storage_->commit();
+    storage_->close();
+  } catch (const RecorderError& e) {
+    fail(e.what());
+  }
   finished_ = true;
+  try {
+    storage_->tidy();
+  } catch (const RecorderError& e) {
+    throw RecorderError(std::string(e.what()) + "; the recording itself is complete (outcome \"" +
+                        outcome + "\")");
+  }
+}
+
+void Recorder::fail(const std::string& cause) {
+  finished_ = true;
+  const std::string problem = storage_->salvage("failed: " + cause);
+  const std::string kept =
+      committed_time_ns_ < 0
+          ? std::string("no step was committed")
+          : fmt::format("what was committed (samples up to t = {} s) is kept",
+                        to_seconds(committed_time_ns_));
+  throw RecorderError(cause + "; " + kept +
+                      (problem.empty() ? ", outcome marked failed"
+                                       : "; the outcome could not be marked failed (" + problem +
+                                             ")"));
 }
 
 }  // namespace cosim

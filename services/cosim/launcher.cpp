@@ -170,6 +170,32 @@ bool recorded_a_step(const std::string& db_path) {
   }
 }
 
+/// What the recording of a failed run holds, read from it: the instant up to which every
+/// topic has its rows, the last step, and the outcome it records.
+std::string recording_holds(const std::string& db_path) {
+  try {
+    const Recording recording(db_path);
+    long long through_ns = -1, last_step = -1;
+    bool any = false, every = true;
+    for (const TopicInfo& t : recording.topics()) {
+      const TableStats s = recording.stats(t.topic);
+      if (s.rows == 0) {
+        every = false;
+        continue;
+      }
+      through_ns = any ? std::min(through_ns, s.last_time_ns) : s.last_time_ns;
+      last_step = std::max(last_step, s.last_step);
+      any = true;
+    }
+    const std::string outcome = "outcome \"" + recording.metadata("outcome", "?") + "\"";
+    if (!any || !every) return "holds no complete step (" + outcome + ")";
+    return fmt::format("holds every topic up to t = {} s, last step {} ({})", to_seconds(through_ns),
+                       last_step, outcome);
+  } catch (const RecordingError& e) {
+    return std::string("cannot be read: ") + e.what();
+  }
+}
+
 /// How often a secured run whose admission failed is started again. Fast DDS 2.9 now and
 /// then never completes the DDS-Security handshake of one pair of participants (measured on
 /// a loaded 2-core machine: about one run in six; the pair waits forever, with any
@@ -491,8 +517,8 @@ static void warn_of_slopes_too_steep(const Scenario& scenario) {
 
 static void clear_earlier_run(const fs::path& out) {
   std::string removed;
-  for (const char* name : {"run.db", "run.db-wal", "run.db-shm", "run.db-journal", "summary.json",
-                           "report.md", "figures"}) {
+  for (const char* name : {"run.db", "run.db-wal", "run.db-shm", "run.db-journal",
+                           "run.db-reserve", "summary.json", "report.md", "figures"}) {
     std::error_code error;
     const fs::path path = out / name;
     if (!fs::exists(path, error)) continue;
@@ -560,6 +586,10 @@ int run_scenarios(const RunOptions& options) {
       for (int attempt = 1;; ++attempt) {
         attempts = attempt;
         exit_code = run_distributed(scenario, db_path, options, domain_of(i));
+        if (const std::string problem = settle_recording(
+                db_path, "failed: the logger ended without closing the recording");
+            !problem.empty())
+          spdlog::warn("{}: {}", scenario.name, problem);
         if (exit_code != kExitTimeout || !scenario.security.enabled() ||
             attempt == kSecureRunAttempts || recorded_a_step(db_path))
           break;
@@ -571,8 +601,8 @@ int run_scenarios(const RunOptions& options) {
     }
     if (exit_code != kExitOk) {
       if (fs::exists(db_path))
-        spdlog::error("{}: run failed ({}); the recording in {} holds the steps completed so far",
-                      scenario.name, exit_code, db_path);
+        spdlog::error("{}: run failed ({}); the recording {} {}", scenario.name, exit_code, db_path,
+                      recording_holds(db_path));
       else
         spdlog::error("{}: run failed ({}) before anything was recorded (no {})", scenario.name,
                       exit_code, db_path);

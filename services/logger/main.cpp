@@ -40,6 +40,20 @@ class LoggerService {
   }
 
   int run() {
+    try {
+      return record();
+    } catch (const RecorderError& e) {
+      // A write that failed (a full disk, a recording deleted under the run): the
+      // recording keeps what was committed and says `failed`; the run ends with the cause.
+      spdlog::error("{}", e.what());
+      control_.publish(ParticipantState::failed, -1, -1, e.what());
+      control_.flush();
+      return kExitFailed;
+    }
+  }
+
+ private:
+  int record() {
     control_.publish(ParticipantState::joining);
     const auto deadline = Clock::now() + 2 * std::chrono::nanoseconds(scenario_.join_timeout_ns) +
                           std::chrono::seconds(1);  // the orchestrator names who is missing
@@ -117,7 +131,6 @@ class LoggerService {
     return kExitOk;
   }
 
- private:
   /// Records T from its entry's topic, or from its batch topic with `network.samples:
   /// batched` (SignalSample travels per vehicle in either layout).
   template <class T>

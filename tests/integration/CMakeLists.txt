@@ -23,6 +23,7 @@ add_executable(cosim_integration_tests
   fmu_test.cpp
   sweep_test.cpp
   hostile_test.cpp
+  storage_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3

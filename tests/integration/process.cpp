@@ -182,6 +182,23 @@ long long query_integer(const std::string& db_path, const std::string& sql, long
   return value;
 }
 
+std::string recorded_metadata(const std::string& db_path, const std::string& key) {
+  sqlite3* db = nullptr;
+  std::string value;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT value FROM metadata WHERE key = ?", -1, &s, nullptr) ==
+        SQLITE_OK) {
+      sqlite3_bind_text(s, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+      if (sqlite3_step(s) == SQLITE_ROW)
+        value = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return value;
+}
+
 long long recorded_rows(const std::string& db_path, const std::string& table) {
   return query_integer(db_path, "SELECT COUNT(*) FROM " + table, 0);
 }

@@ -63,6 +63,9 @@ std::string source_path(const std::string& relative);
 /// Rows in `table` of a recording being written (0 while it cannot be read yet).
 long long recorded_rows(const std::string& db_path, const std::string& table = "vehicle_state");
 
+/// The recording's metadata value of `key` ("" when it has none or cannot be read).
+std::string recorded_metadata(const std::string& db_path, const std::string& key);
+
 /// The integer that `sql` (one row, one column) gives on `db_path`, or `fallback` when the
 /// database cannot be read or the value is NULL. Waits up to 1 s on a write lock.
 long long query_integer(const std::string& db_path, const std::string& sql, long long fallback);

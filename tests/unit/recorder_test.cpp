@@ -51,7 +51,10 @@ class MemoryStorage final : public StepStorage {
   void set_metadata(const std::string& key, const std::string& value) override {
     metadata[key] = value;
   }
-  void commit() override { ++commits; }
+  void commit() override {
+    if (commits == fail_at_commit) throw RecorderError("COMMIT: database or disk is full");
+    ++commits;
+  }
   void drop_after(SimTimeNs time_ns) override {
     for (Table& t : tables)
       t.rows.erase(std::remove_if(t.rows.begin(), t.rows.end(),
@@ -59,12 +62,18 @@ class MemoryStorage final : public StepStorage {
                    t.rows.end());
   }
   void close() override { closed = true; }
+  std::string salvage(const std::string& outcome) override {
+    metadata["outcome"] = outcome;
+    closed = true;
+    return {};
+  }
 
   std::vector<TopicInfo> created;
   std::vector<Table> tables;
   std::vector<std::unique_ptr<Rows>> sinks;
   std::map<std::string, std::string> metadata;
   int commits = 0;
+  int fail_at_commit = -1;  ///< the commit (counting from 0) that fails, as a full disk does
   bool closed = false;
 };
 
@@ -139,6 +148,32 @@ TEST(RecorderStorage, FinishingCutsTheRowsPastTheEndWritesTheOutcomeAndCloses) {
   EXPECT_EQ(memory.metadata.at("final_time_ns"), "6000000");
   EXPECT_EQ(memory.metadata.at("outcome"), "completed");
   EXPECT_TRUE(memory.closed);
+}
+
+TEST(RecorderStorage, AFailedCommitMarksTheOutcomeFailedAndSaysWhatIsKept) {
+  Scenario scenario = camera_cruise();
+  scenario.logger.commit_interval_ns = 10'000'000;  // 10 ms
+  auto storage = std::make_unique<MemoryStorage>();
+  MemoryStorage& memory = *storage;
+  memory.fail_at_commit = 2;  // the tables' commit and 0-10 ms succeed, 11-21 ms does not
+  Recorder recorder(std::move(storage), scenario, "test");
+  const std::size_t pack = recorder.table_of("pack_state");
+  std::string message;
+  try {
+    for (Step n = 0; n < 25; ++n) recorder.record(pack, pack_sample(n, 0.85));
+  } catch (const RecorderError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message,
+            "COMMIT: database or disk is full; what was committed (samples up to t = 0.01 s) is "
+            "kept, outcome marked failed");
+  EXPECT_EQ(memory.metadata.at("outcome"), "failed: COMMIT: database or disk is full");
+  EXPECT_EQ(recorder.committed_time_ns(), 10'000'000);
+  EXPECT_TRUE(memory.closed);
+  // Nothing more is taken, and finishing later changes nothing.
+  EXPECT_THROW(recorder.record(pack, pack_sample(30, 0.85)), RecorderError);
+  recorder.finish(30'000'000, "completed");
+  EXPECT_EQ(memory.metadata.at("outcome"), "failed: COMMIT: database or disk is full");
 }
 
 }  // namespace

@@ -61,10 +61,22 @@ class StepStorage {
   virtual void drop_after(SimTimeNs time_ns) = 0;
   /// Commits and closes; nothing is written after.
   virtual void close() = 0;
+  /// After close(): removes the files the storage worked with beside the recording.
+  virtual void tidy() {}
+  /// After a failed write: drops what was not committed, so that the storage holds
+  /// exactly what commit() made durable, records `outcome` and closes. Returns why the
+  /// outcome could not be recorded, or "".
+  virtual std::string salvage(const std::string& outcome) = 0;
 };
 
-/// run.db in SQLite: a table per topic keyed by (step, vehicle_id), WAL journal.
+/// run.db in SQLite: a table per topic keyed by (step, vehicle_id), a rollback journal.
 std::unique_ptr<StepStorage> open_sqlite_storage(const std::string& path);
+
+/// Leaves the recording at `path` one readable file after its writer ended, however it
+/// ended: a commit cut short by a killed writer is rolled back from the journal, the
+/// journal and the reserve are removed, and an outcome still `running` (a writer that
+/// never closed it) becomes `unfinished_outcome`. Returns what could not be done, or "".
+std::string settle_recording(const std::string& path, const std::string& unfinished_outcome);
 
 /// Column names of a topic, in IDL order.
 template <class T>
@@ -105,9 +117,15 @@ class Recorder {
   /// (SignalSample, a second motor's `<motor>_state`).
   template <class T>
   bool record(std::size_t table, const T& sample) {
-    RowSink& rows = storage_->rows(table);
-    visit_sample(sample, rows);
-    const bool inserted = rows.insert();
+    if (finished_) throw RecorderError("the recording is closed");
+    bool inserted = false;
+    try {
+      RowSink& rows = storage_->rows(table);
+      visit_sample(sample, rows);
+      inserted = rows.insert();
+    } catch (const RecorderError& e) {
+      fail(e.what());
+    }
     note_pending(static_cast<SimTimeNs>(sample.sim_time_ns()));
     return inserted;
   }
@@ -129,6 +147,9 @@ class Recorder {
   template <class T>
   static constexpr std::size_t index_of();
   void note_pending(SimTimeNs time_ns);
+  /// A write failed with `cause`: keeps what was committed, marks the outcome failed
+  /// (StepStorage::salvage) and throws RecorderError saying what the recording holds.
+  [[noreturn]] void fail(const std::string& cause);
 
   std::unique_ptr<StepStorage> storage_;
   std::vector<TopicInfo> topics_;
