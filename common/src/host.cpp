@@ -113,6 +113,17 @@ void ControlChannel::poll() {
         break;
     }
   });
+  // The orchestrator's death (a killed process, a host cut off) ends the run here too, once
+  // its lease expires, instead of at the step timeout. Its leaving after STOP is the end.
+  const int matched = commands_->matched_writers();
+  if (matched == matched_commanders_) return;
+  matched_commanders_ = matched;
+  if (!started_ || stop_ || abort_) return;
+  if (commands_->matched_participants().count(orchestrator_) == 0) {
+    abort_ = orchestrator_lost_ = true;
+    abort_reason_ = "the orchestrator (participant " + orchestrator_ +
+                    ") was lost: it left or stopped answering within its lease";
+  }
 }
 
 bool ControlChannel::admit(const std::string& topic, const SampleOrigin& origin) {
@@ -400,7 +411,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
     return kExitInterrupted;
   }
   if (control_.aborted()) {
-    spdlog::error("run aborted by the orchestrator: {}", control_.abort_reason());
+    spdlog::error("run aborted{}: {}", control_.orchestrator_lost() ? "" : " by the orchestrator",
+                  control_.abort_reason());
     // What was written is delivered before leaving: the logger keeps the completed steps.
     flush_writers(std::chrono::milliseconds(300));
     return kExitAborted;

@@ -4,6 +4,7 @@
 // participants take commands from the run's orchestrator only: the run completes with
 // every step recorded, and each participant says whose commands it ignored.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <fstream>
@@ -106,6 +107,34 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
 
 namespace cosim::testing {
 namespace {
+
+TEST(KilledOrchestrator, IsNoticedByAnExternalParticipantWithinItsLease) {
+  const std::string dir = fresh_dir("killed-orchestrator");
+  const std::string scenario =
+      long_run_scenario(dir, "orphaned", "", ", implementation: external");
+  BackgroundProcess terrain = start_process(
+      service_binary("cosim-terrain"),
+      {"--scenario", scenario, "--domain", "74", "--run-id", "orphaned"});
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir + "/out", "--domain", "74", "--run-id", "orphaned"});
+  const int orchestrator =
+      wait_until_under_way(run, scenario, "cosim-orchestrator", dir + "/out/run.db", 200);
+  ASSERT_GT(orchestrator, 0);
+  ASSERT_EQ(kill(orchestrator, SIGKILL), 0);
+  const auto killed_at = std::chrono::steady_clock::now();
+  const ProcessResult t = terrain.wait();
+  const double after_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  EXPECT_EQ(t.exit_code, 4) << t.err;  // aborted
+  EXPECT_NE(t.err.find("run aborted: the orchestrator (participant "), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find(") was lost: it left or stopped answering within its lease"),
+            std::string::npos)
+      << t.err;
+  // Its lease is 0.6 s; the step timeout it used to wait for is 21 s.
+  EXPECT_LT(after_s, 3.0) << t.err;
+  EXPECT_EQ(run.wait().exit_code, 1);
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
 
 TEST(DeletedRecording, FailsTheRunAtTheNextCommitNamingTheFile) {
   const std::string dir = fresh_dir("deleted-recording");

@@ -57,6 +57,8 @@ class ControlChannel {
                const std::string& matched = {});
   /// Takes the commands that arrived (of this run only, and once START is taken, from the
   /// participant that sent it only; a second START that changes who takes part is refused).
+  /// An orchestrator lost after START and before STOP (it left, or its DDS lease expired)
+  /// counts as an ABORT naming it.
   void poll();
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }
   /// The step period reported in every status from now on.
@@ -81,6 +83,8 @@ class ControlChannel {
   bool aborted() const { return abort_; }
   SimTimeNs final_time_ns() const { return final_time_ns_; }
   const std::string& abort_reason() const { return abort_reason_; }
+  /// Whether the abort is the orchestrator's loss rather than its ABORT.
+  bool orchestrator_lost() const { return orchestrator_lost_; }
   /// ABORT: the instant through which every stepped participant had reported its steps
   /// complete (-1: none, or an orchestrator that does not say): what the recording waits
   /// for before it closes.
@@ -98,6 +102,8 @@ class ControlChannel {
   SimTimeNs abort_completed_ns_ = -1;
   std::vector<std::string> admitted_;      ///< GUID prefixes from START
   std::string orchestrator_;               ///< whose START was taken: its commands only
+  int matched_commanders_ = -1;            ///< run_control writers matched at the last poll
+  bool orchestrator_lost_ = false;
   std::set<std::string> ignored_;          ///< participants whose commands were ignored
   bool restart_refused_ = false;           ///< a second START with other participants came
   std::set<std::string> refused_writers_;  ///< participants already reported as not admitted
