@@ -39,6 +39,16 @@ TEST(Hang, AParticipantThatStopsAnsweringIsNamedWithTheStepItIsStuckOn) {
                               std::to_string(rows),
                           -1),
             rows);
+  // The last line names what the recording holds (read from it), not the step the
+  // orchestrator saw stuck: the others may have recorded more.
+  long long last = -1;
+  for (const char* table : {"vehicle_state", "vehicle_kinematics", "motor_state", "terrain_state"})
+    last = std::max(last, query_integer(dir + "/run.db",
+                                        std::string("SELECT MAX(step) FROM ") + table, -1));
+  EXPECT_NE(r.err.find("holds every topic up to t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", last step " + std::to_string(last) + " (outcome \"aborted: "),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
