@@ -136,6 +136,42 @@ TEST(KilledOrchestrator, IsNoticedByAnExternalParticipantWithinItsLease) {
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 
+/// Busy loops, one per core, stopped when it goes out of scope.
+class BusyLoops {
+ public:
+  explicit BusyLoops(unsigned count) {
+    for (unsigned i = 0; i < count; ++i)
+      hogs_.push_back(start_process("/bin/sh", {"-c", "while :; do :; done"}));
+  }
+  ~BusyLoops() {
+    for (BackgroundProcess& h : hogs_) {
+      kill(h.pid, SIGKILL);
+      h.wait();
+    }
+  }
+  BusyLoops(const BusyLoops&) = delete;
+  BusyLoops& operator=(const BusyLoops&) = delete;
+
+ private:
+  std::vector<BackgroundProcess> hogs_;
+};
+
+TEST(CpuHog, APacedRunKeepsGoingAndStaysBitIdentical) {
+  const std::string dir = fresh_dir("cpu-hog");
+  const std::string scenario = source_path("configs/examples/flat_1ms.yaml");
+  const std::string reference = dir + "/reference";
+  ASSERT_EQ(run_cosim({"run", scenario, "--out", reference, "--mode", "in-process"}).exit_code, 0);
+  ProcessResult r;
+  {
+    // As many busy loops as cores, at the same priority as the run.
+    const BusyLoops hog(std::max(1u, std::thread::hardware_concurrency()));
+    r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "75", "--realtime-factor",
+                   "4"});
+  }
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 10000);
+}
+
 TEST(DeletedRecording, FailsTheRunAtTheNextCommitNamingTheFile) {
   const std::string dir = fresh_dir("deleted-recording");
   const std::string scenario =
