@@ -3,11 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <map>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -216,16 +218,44 @@ void route_fast_dds_log() {
 
 }  // namespace
 
+/// Counts the goodbyes of remote participants (discovery's REMOVED: a participant deleted,
+/// not one whose lease ran out), for DdsParticipant::goodbyes. Statuses of the participant's entities are not routed here
+/// (created with StatusMask::none(): every reader and writer has its own listener).
+class DdsParticipant::Listener final : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string prefix = hex(info.info.m_guid.guidPrefix.value, 12);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::REMOVED_PARTICIPANT) ++goodbyes_[prefix];
+  }
+  int goodbyes(const std::string& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = goodbyes_.find(prefix);
+    return it == goodbyes_.end() ? 0 : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, int> goodbyes_;
+};
+
+int DdsParticipant::goodbyes(const std::string& guid_prefix) const {
+  return listener_->goodbyes(guid_prefix);
+}
+
 DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network,
                                const JoinSecurity& security)
-    : network_(network) {
+    : network_(network), listener_(std::make_unique<Listener>()) {
   route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   apply_network(network_, qos);
   add_security_properties(qos, security);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos,
+                                             listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
   }

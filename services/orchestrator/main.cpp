@@ -121,6 +121,23 @@ class Orchestrator {
     return code;
   }
 
+  /// Names each participant (other than `failed_one`) still running that discovery saw
+  /// say goodbye: a participant copying its GUID prefix that left makes every peer drop
+  /// it, and what follows (lost samples, old ones sent again) fails the run elsewhere.
+  /// Logged in full; the ABORT's reason (256 characters) gets the first name.
+  std::string impostor_note(const std::string& failed_one) const {
+    std::string note;
+    for (const auto& [name, e] : expected_) {
+      if (name == failed_one || e.guid_prefix.empty() || dds_.goodbyes(e.guid_prefix) == 0) continue;
+      if (e.state == ParticipantState::failed || e.state == ParticipantState::exited) continue;
+      spdlog::error("discovery saw participant {} ({}) leave while it was running: another "
+                    "participant with its GUID prefix left the domain, and every peer dropped it",
+                    name, e.guid_prefix);
+      if (note.empty()) note = " (after " + name + "'s GUID prefix left the domain)";
+    }
+    return note;
+  }
+
   bool check_failures() {
     if (interrupt_requested()) {
       abort("interrupted", kExitInterrupted);
@@ -128,7 +145,8 @@ class Orchestrator {
     }
     if (const auto* f = failed()) {
       spdlog::error("participant {} ({}) failed: {}", f->first, f->second.role, f->second.message);
-      abort(f->first + " failed: " + f->second.message, kExitFailed);
+      const std::string note = impostor_note(f->first);
+      abort(f->first + " failed" + note + ": " + f->second.message, kExitFailed);
       return true;
     }
     return false;
@@ -153,11 +171,19 @@ class Orchestrator {
         continue;
       }
       if (now - e.absent_since < kLossConfirmation) continue;
-      const std::string reason = "participant " + name + " (role " + e.role +
-                                 ") was lost after step " + std::to_string(e.last_step) +
-                                 ": no sign of life for " +
-                                 fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
-                                 " (its process ended, froze, or lost the network)";
+      // A participant that said goodbye without a final state: its DDS participant was
+      // deleted (our hosts report `failed` or `exited` first), or another participant that
+      // copied its GUID prefix left, which makes every peer drop the real one too.
+      const std::string reason =
+          dds_.goodbyes(e.guid_prefix) > 0
+              ? "participant " + name + " (role " + e.role + ") was lost after step " +
+                    std::to_string(e.last_step) + ": its DDS participant " + e.guid_prefix +
+                    " said goodbye without reporting an end (its process ended, or another "
+                    "participant with its GUID prefix left the domain)"
+              : "participant " + name + " (role " + e.role + ") was lost after step " +
+                    std::to_string(e.last_step) + ": no sign of life for " +
+                    fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
+                    " (its process ended, froze, or lost the network)";
       spdlog::error("{}", reason);
       abort(reason, kExitFailed);
       return true;

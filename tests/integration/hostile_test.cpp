@@ -12,7 +12,11 @@
 #include <string>
 #include <thread>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
 #include "cosim/dds.hpp"
+#include "cosim/discovery.hpp"
 #include "cosim/host.hpp"
 #include "cosim/topics.hpp"
 #include "process.hpp"
@@ -170,6 +174,58 @@ TEST(CpuHog, APacedRunKeepsGoingAndStaysBitIdentical) {
   }
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 10000);
+}
+
+TEST(CopiedGuidPrefix, ThatLeavesIsNamedWhenThePeersDropTheRealParticipant) {
+  const std::string dir = fresh_dir("copied-prefix");
+  const std::string scenario = long_run_scenario(dir, "impostor");
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", scenario, "--out", dir + "/out", "--domain", "76", "--run-id", "copied"});
+  ASSERT_GT(wait_until_under_way(run, scenario, "cosim-terrain", dir + "/out/run.db", 200), 0);
+  // The terrain's GUID prefix, as anyone on the domain sees it.
+  std::string terrain;
+  {
+    const DomainObserver observer(76);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (terrain.empty() && std::chrono::steady_clock::now() < deadline) {
+      for (const ParticipantSeen& p : observer.participants())
+        if (p.name == "terrain") terrain = p.guid_prefix;
+      if (terrain.empty()) observer.wait_for_change(std::chrono::milliseconds(200));
+    }
+  }
+  ASSERT_EQ(terrain.size(), 24u) << "the terrain was never seen";
+  // A participant with the terrain's GUID prefix joins and leaves (its goodbye names the
+  // prefix, so every peer drops the real terrain).
+  {
+    namespace fdds = eprosima::fastdds::dds;
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+    qos.name("impostor");
+    for (int i = 0; i < 12; ++i)
+      qos.wire_protocol().prefix.value[i] =
+          static_cast<unsigned char>(std::stoi(terrain.substr(2 * i, 2), nullptr, 16));
+    fdds::DomainParticipant* impostor = factory->create_participant(76, qos);
+    ASSERT_NE(impostor, nullptr);
+    factory->delete_participant(impostor);
+  }
+  const ProcessResult r = run.wait();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // The peers drop the real terrain; what follows depends on timing (it is lost, or found
+  // again and its old samples sent again), but the failure names the copied prefix.
+  const bool lost = r.err.find("participant terrain (role terrain) was lost after step ") !=
+                        std::string::npos &&
+                    r.err.find(": its DDS participant " + terrain +
+                               " said goodbye without reporting an end (its process ended, or "
+                               "another participant with its GUID prefix left the domain)") !=
+                        std::string::npos;
+  const bool noted = r.err.find("discovery saw participant terrain (" + terrain +
+                                ") leave while it was running: another participant with its GUID "
+                                "prefix left the domain, and every peer dropped it") !=
+                         std::string::npos &&
+                     r.err.find(" failed (after terrain's GUID prefix left the domain): ") !=
+                         std::string::npos;
+  EXPECT_TRUE(lost || noted) << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 
 TEST(DeletedRecording, FailsTheRunAtTheNextCommitNamingTheFile) {

@@ -343,6 +343,11 @@ class DdsParticipant {
   /// This participant's GUID prefix as 24 hex digits (what SampleOrigin::participant gives).
   std::string guid_prefix() const;
 
+  /// How often a remote participant with this GUID prefix said goodbye (its DomainParticipant
+  /// was deleted; a lease that ran out is not a goodbye). It may have come back: another
+  /// participant that copied the prefix and left makes its real owner look gone.
+  int goodbyes(const std::string& guid_prefix) const;
+
   /// Compares the project's QoS with the profiles of configs/qos/cosim.xml (loaded from
   /// `xml_path`): "" when they agree, else the first difference.
   std::string compare_with_qos_profiles(const std::string& xml_path);
@@ -364,6 +369,8 @@ class DdsParticipant {
   fdds::Topic* topic(const std::string& name, TypeFactory make_type);
 
   NetworkConfig network_;
+  class Listener;
+  std::unique_ptr<Listener> listener_;  ///< goodbyes, from discovery
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
