@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -48,8 +49,8 @@ struct Options {
   std::vector<std::string> only;  ///< "" : everything
 };
 
-const std::vector<std::string> kParts{"round_trip",   "flat",  "in_process", "startup",
-                                      "participants", "fleet", "fmu",        "sweep"};
+const std::vector<std::string> kParts{"round_trip", "flat",  "in_process", "startup", "participants",
+                                      "fleet",      "fmu",   "sweep",      "flood"};
 
 /// The sizes --quick uses unless given explicitly: a smoke run in seconds.
 void apply_quick(Options& o, const CLI::App& app) {
@@ -193,6 +194,7 @@ class Bench {
     if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
     if (wanted("fmu")) attempt("fmu", [&] { fmu(); });
     if (wanted("sweep")) attempt("sweep", [&] { sweep(); });
+    if (wanted("flood")) attempt("flood", [&] { flood(); });
     results_["errors"] = errors_;
     results_["targets"] = targets(results_);
     return results_;
@@ -424,6 +426,59 @@ class Bench {
                        {"exported_fmus", combine(fmus)},
                        {"step_ratio", median_of(ratios)},
                        {"step_ratio_runs", ratios}};
+  }
+
+  /// The flat 1 ms floor, distributed with its logger, undisturbed and while an outsider on
+  /// its domain writes vehicle_kinematics samples as fast as it can (a reliable KEEP_LAST
+  /// writer, which never waits for its readers), alternately: what samples from a writer
+  /// that was never admitted cost the run.
+  void flood() {
+    Json calm = Json::array(), flooded = Json::array();
+    std::vector<double> ratios, rates;
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const CosimRun a = run_cosim(context_, flat(true), "distributed", false, "flood-calm");
+      std::atomic<bool> stop{false};
+      std::atomic<long long> written{0};
+      const int domain = context_.next_domain();
+      std::thread outsider([&] {
+        DdsParticipant dds(domain, "flooder");
+        auto writer = dds.writer<VehicleKinematics>(QosKind::status);
+        VehicleKinematics k;
+        k.vehicle_id("ev1");
+        for (std::uint64_t n = 0; !stop.load(); ++n) {
+          k.step(n);
+          k.sim_time_ns(static_cast<std::int64_t>(n) * 1'000'000);
+          writer->write(k);
+          written.fetch_add(1);
+        }
+      });
+      const auto started = std::chrono::steady_clock::now();
+      CosimRun b;
+      try {
+        b = run_cosim(context_, flat(true), "distributed", false, "flood-flooded");
+      } catch (...) {
+        stop = true;
+        outsider.join();
+        throw;
+      }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      stop = true;
+      outsider.join();
+      rates.push_back(static_cast<double>(written.load()) / seconds);
+      ratios.push_back(b.steps_per_s / a.steps_per_s);
+      note("flood", rep,
+           std::to_string(b.steps_per_s) + " steps/s flooded (" + std::to_string(rates.back()) +
+               " samples/s from the outsider), " + std::to_string(a.steps_per_s) +
+               " undisturbed: " + std::to_string(ratios.back()) + " x");
+      calm.push_back(cosim_run_json(a));
+      flooded.push_back(cosim_run_json(b));
+    }
+    results_["flood"] = {{"undisturbed", combine(calm)},
+                         {"flooded", combine(flooded)},
+                         {"outsider_samples_per_s", median_of(rates)},
+                         {"rate_ratio", median_of(ratios)},
+                         {"rate_ratio_runs", ratios}};
   }
 
   /// `cosim sweep` of configs/examples/sweep_mass_slope.yaml (24 runs of the paper's flat

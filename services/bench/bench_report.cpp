@@ -143,6 +143,15 @@ std::string markdown(const Json& r) {
             " × (median of alternating pairs)",
         nullptr);
   }
+  if (has(r, "flood")) {
+    const Json& f = r["flood"];
+    row("flat 1 ms, distributed, logger on, flooded by an outsider's vehicle_kinematics",
+        number(f["flooded"]["steps_per_s"]) + " steps/s against " +
+            number(f["undisturbed"]["steps_per_s"]) + " undisturbed (" +
+            number(f["rate_ratio"], 3) + " ×) while the outsider wrote " +
+            number(f["outsider_samples_per_s"]) + " samples/s",
+        nullptr);
+  }
   if (has(r, "sweep")) {
     const Json& w = r["sweep"];
     row("cosim sweep, 24 runs of the 200 ms flat floor",
