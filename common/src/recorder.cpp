@@ -269,7 +269,8 @@ std::unique_ptr<StepStorage> open_sqlite_storage(const std::string& path) {
   return std::make_unique<SqliteStorage>(path);
 }
 
-std::string settle_recording(const std::string& path, const std::string& unfinished_outcome) {
+std::string settle_recording(const std::string& path, const std::string& unfinished_outcome,
+                             const std::map<std::string, long long>& pids) {
   std::remove((path + "-reserve").c_str());
   if (::access(path.c_str(), F_OK) != 0) return {};
   sqlite3* db = nullptr;
@@ -293,6 +294,32 @@ std::string settle_recording(const std::string& path, const std::string& unfinis
       if (sqlite3_step(update) != SQLITE_DONE) problem = sqlite_message(db, path);
     }
     sqlite3_finalize(update);
+    // Who played each participant started on this machine: its process id.
+    sqlite3_stmt* read = nullptr;
+    std::string text;
+    if (problem.empty() && !pids.empty() &&
+        sqlite3_prepare_v2(db, "SELECT value FROM metadata WHERE key = 'participants'", -1, &read,
+                           nullptr) == SQLITE_OK &&
+        sqlite3_step(read) == SQLITE_ROW)
+      text = reinterpret_cast<const char*>(sqlite3_column_text(read, 0));
+    sqlite3_finalize(read);
+    if (!text.empty()) {
+      nlohmann::json participants = nlohmann::json::parse(text, nullptr, false);
+      if (participants.is_array()) {
+        for (auto& p : participants) {
+          const auto it = pids.find(p.value("name", ""));
+          if (it != pids.end()) p["pid"] = it->second;
+        }
+        sqlite3_stmt* write = nullptr;
+        const std::string json = participants.dump();
+        if (sqlite3_prepare_v2(db, "UPDATE metadata SET value = ? WHERE key = 'participants'", -1,
+                               &write, nullptr) == SQLITE_OK) {
+          sqlite3_bind_text(write, 1, json.c_str(), -1, SQLITE_TRANSIENT);
+          if (sqlite3_step(write) != SQLITE_DONE) problem = sqlite_message(db, path);
+        }
+        sqlite3_finalize(write);
+      }
+    }
   } else {
     problem = sqlite_message(db, path);
   }
@@ -367,7 +394,8 @@ Recorder::Recorder(std::unique_ptr<StepStorage> storage, const Scenario& scenari
   set_metadata("scenario_file", scenario.file);
   set_metadata("scenario_text", scenario.text);
   set_metadata("mode", mode);
-  set_metadata("participants", participants.dump());
+  participants_ = participants.dump();
+  set_metadata("participants", participants_);
   for (const ComponentConfig& c : scenario.components)
     for (const auto& [key, value] : c.setup->metadata) set_metadata(c.component + "." + key, value);
   set_metadata("outcome", "running");
@@ -383,6 +411,20 @@ void Recorder::set_metadata(const std::string& key, const std::string& value) {
   } catch (const RecorderError& e) {
     fail(e.what());
   }
+}
+
+void Recorder::note_participant(const std::string& name, const std::string& key,
+                                const std::string& value) {
+  nlohmann::json participants = nlohmann::json::parse(participants_);
+  bool changed = false;
+  for (auto& p : participants)
+    if (p.value("name", "") == name && p.value(key, "") != value) {
+      p[key] = value;
+      changed = true;
+    }
+  if (!changed) return;
+  participants_ = participants.dump();
+  set_metadata("participants", participants_);
 }
 
 void Recorder::note_pending(SimTimeNs time_ns) {

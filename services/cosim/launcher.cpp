@@ -320,7 +320,7 @@ void check_security_identities(const Scenario& scenario, int domain_id) {
 }
 
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
-                    int domain_id) {
+                    int domain_id, std::map<std::string, long long>* pids) {
   const std::string run_id = options.run_id.empty() ? make_run_id(scenario) : options.run_id;
   std::vector<std::string> common{"--scenario",        scenario.file,
                                   "--domain",          std::to_string(domain_id),
@@ -344,6 +344,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
     child.host = host;
     const std::vector<std::string> words = on_host(scenario, host, command);
     child.pid = spawn(words);
+    if (pids != nullptr && host.empty() && child.pid > 0) (*pids)[name] = child.pid;
     children.push_back(child);
     spdlog::debug("started {} as pid {}: {}", who(child), child.pid, joined(words));
   };
@@ -585,9 +586,10 @@ int run_scenarios(const RunOptions& options) {
     } else {
       for (int attempt = 1;; ++attempt) {
         attempts = attempt;
-        exit_code = run_distributed(scenario, db_path, options, domain_of(i));
+        std::map<std::string, long long> pids;
+        exit_code = run_distributed(scenario, db_path, options, domain_of(i), &pids);
         if (const std::string problem = settle_recording(
-                db_path, "failed: the logger ended without closing the recording");
+                db_path, "failed: the logger ended without closing the recording", pids);
             !problem.empty())
           spdlog::warn("{}: {}", scenario.name, problem);
         if (exit_code != kExitTimeout || !scenario.security.enabled() ||

@@ -1,5 +1,6 @@
 #pragma once
 // `cosim run`: starts a scenario's processes, supervises them, and collects the results.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,9 @@ int run_scenarios(const RunOptions& options);
 /// `scenario` in `domain_id`, and its own (cosim-launcher); throws SecurityError.
 void check_security_identities(const Scenario& scenario, int domain_id);
 
+/// Runs `scenario` as supervised processes; `pids` (if given) gets the process id of each
+/// participant started on this machine, by participant name.
 int run_distributed(const Scenario& scenario, const std::string& db_path, const RunOptions& options,
-                    int domain_id);
+                    int domain_id, std::map<std::string, long long>* pids = nullptr);
 
 }  // namespace cosim

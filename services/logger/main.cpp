@@ -31,7 +31,8 @@ class LoggerService {
              JoinSecurity{args.host.security, scenario.logger.name}),
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed"),
-        ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids) {
+        ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids),
+        statuses_(dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)) {
     control_.attach(waitset_);
     for (LedgerEntry& entry : ledger_.entries()) {
       const auto typed = [&](auto sample) { add_topic<decltype(sample)>(entry); };
@@ -81,6 +82,7 @@ class LoggerService {
         for (auto& drain : drains_) drain();
       }
       control_.poll();
+      note_players();
       if (!control_.started() && matched_now() != matched_sent) {
         matched_sent = matched_now();  // the orchestrator checks who is matched before START
         control_.publish(ParticipantState::ready, -1, -1, {}, {}, matched_sent);
@@ -129,6 +131,18 @@ class LoggerService {
     if (!control_.flush())
       spdlog::warn("the orchestrator did not acknowledge the committed state within 5 s");
     return kExitOk;
+  }
+
+  /// Who actually plays each participant: the GUID prefix its status comes from, once START
+  /// admitted it (the recording's `participants` metadata).
+  void note_players() {
+    statuses_->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
+      if (s.run_id() == args_.host.run_id) players_[s.name().to_string()] = origin.participant();
+    });
+    if (!control_.started()) return;
+    for (const auto& [name, prefix] : players_)
+      if (control_.admitted_self(prefix)) recorder_.note_participant(name, "guid_prefix", prefix);
+    players_.clear();
   }
 
   /// Records T from its entry's topic, or from its batch topic with `network.samples:
@@ -220,6 +234,8 @@ class LoggerService {
   std::size_t rejected_ = 0;
   std::size_t taken_ = 0;  ///< samples of admitted writers taken so far
   bool reported_running_ = false;
+  std::unique_ptr<DdsReader<ParticipantStatus>> statuses_;
+  std::map<std::string, std::string> players_;  ///< participant name -> GUID prefix, not yet noted
 };
 
 }  // namespace

@@ -143,6 +143,20 @@ TEST(ExternalParticipant, ThatJoinsIsAdmittedAndGivesTheBuiltInResult) {
   EXPECT_EQ(t.exit_code, 0) << t.err;
   EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
             table_bits(builtin_reference(), "vehicle_state"));
+  // The recording says who played each participant: every one's GUID prefix, and the
+  // process id of those the launcher started (not of the external terrain).
+  const auto participants =
+      nlohmann::json::parse(recorded_metadata(dir + "/run.db", "participants"));
+  ASSERT_EQ(participants.size(), 4u) << participants.dump();
+  for (const auto& p : participants) {
+    EXPECT_EQ(p.value("guid_prefix", "").size(), 24u) << p.dump();
+    if (p["name"] == "terrain") {
+      EXPECT_EQ(p["implementation"], "external") << p.dump();
+      EXPECT_FALSE(p.contains("pid")) << p.dump();
+    } else {
+      EXPECT_GT(p.value("pid", 0), 0) << p.dump();
+    }
+  }
 }
 
 TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {

@@ -4,6 +4,7 @@
 // (step, vehicle_id) so that a table's content does not depend on arrival order.
 // docs/recording.md describes the schema.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -75,8 +76,10 @@ std::unique_ptr<StepStorage> open_sqlite_storage(const std::string& path);
 /// Leaves the recording at `path` one readable file after its writer ended, however it
 /// ended: a commit cut short by a killed writer is rolled back from the journal, the
 /// journal and the reserve are removed, and an outcome still `running` (a writer that
-/// never closed it) becomes `unfinished_outcome`. Returns what could not be done, or "".
-std::string settle_recording(const std::string& path, const std::string& unfinished_outcome);
+/// never closed it) becomes `unfinished_outcome`; each participant named in `pids` gets its
+/// process id in the `participants` metadata. Returns what could not be done, or "".
+std::string settle_recording(const std::string& path, const std::string& unfinished_outcome,
+                             const std::map<std::string, long long>& pids = {});
 
 /// Column names of a topic, in IDL order.
 template <class T>
@@ -139,6 +142,9 @@ class Recorder {
   /// Sim time of the latest sample committed so far (-1 before the first commit).
   SimTimeNs committed_time_ns() const { return committed_time_ns_; }
   void set_metadata(const std::string& key, const std::string& value);
+  /// Adds `key: value` to the `participants` metadata entry of participant `name` (who
+  /// actually played it: its GUID prefix, its process id).
+  void note_participant(const std::string& name, const std::string& key, const std::string& value);
 
   /// Every step topic of the scenario's structure, with its columns and their units.
   static std::vector<TopicInfo> topics_of(const Scenario& scenario);
@@ -159,6 +165,7 @@ class Recorder {
   SimTimeNs pending_since_ns_ = -1;
   SimTimeNs pending_latest_ns_ = -1;
   SimTimeNs committed_time_ns_ = -1;
+  std::string participants_;  ///< the `participants` metadata, as JSON text
   bool finished_ = false;
 };
 
