@@ -283,6 +283,9 @@ std::string settle_recording(const std::string& path, const std::string& unfinis
   };
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK) {
     sqlite3_busy_timeout(db, 5000);
+    // A kept journal (PERSIST): its commits need no file created or removed, so that a
+    // folder made read-only still gets them (removing the journal after is what may fail).
+    run("PRAGMA journal_mode=PERSIST");
     // The first read rolls back what a writer killed during a commit left in the journal.
     run("SELECT count(*) FROM sqlite_master");
     // A recording whose writer never closed it says so instead of `running`.

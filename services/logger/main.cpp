@@ -32,7 +32,11 @@ class LoggerService {
         control_(dds_, args.host.run_id, "logger", scenario.logger.name),
         recorder_(args.db_path, scenario, "distributed"),
         ledger_(Recorder::topics_of(scenario), recorder_, scenario.vehicle_ids),
-        statuses_(dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)) {
+        // The logger's DDS-Security permissions do not include reading statuses: a
+        // secured run records no GUID prefixes.
+        statuses_(args.host.security.enabled()
+                      ? nullptr
+                      : dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)) {
     control_.attach(waitset_);
     for (LedgerEntry& entry : ledger_.entries()) {
       const auto typed = [&](auto sample) { add_topic<decltype(sample)>(entry); };
@@ -136,6 +140,7 @@ class LoggerService {
   /// Who actually plays each participant: the GUID prefix its status comes from, once START
   /// admitted it (the recording's `participants` metadata).
   void note_players() {
+    if (!statuses_) return;
     statuses_->take_all([&](const ParticipantStatus& s, const SampleOrigin& origin) {
       if (s.run_id() == args_.host.run_id) players_[s.name().to_string()] = origin.participant();
     });
