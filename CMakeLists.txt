@@ -25,6 +25,13 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 # Warnings for the project's own code only; generated code is built apart.
 set(COSIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# -DCOSIM_ASAN=ON: everything built with AddressSanitizer (deploy/run-asan.sh).
+option(COSIM_ASAN "Build with AddressSanitizer" OFF)
+if(COSIM_ASAN)
+  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
+
 include(cmake/idl.cmake)
 include(cmake/fmu.cmake)
 add_subdirectory(common)

@@ -13,6 +13,14 @@ target_compile_definitions(cosim_unit_tests PRIVATE
 add_dependencies(cosim_unit_tests cosim_fmu_vehicle cosim_fmu_motor cosim_fmu_terrain)
 gtest_discover_tests(cosim_unit_tests DISCOVERY_TIMEOUT 60)
 
+# A host destroyed while samples arrive: run here, and under AddressSanitizer by
+# deploy/run-asan.sh (a build with -DCOSIM_ASAN=ON of this target only).
+add_executable(cosim_host_teardown_tests teardown/host_teardown_test.cpp)
+target_link_libraries(cosim_host_teardown_tests PRIVATE cosim_dds GTest::gtest_main)
+target_compile_options(cosim_host_teardown_tests PRIVATE ${COSIM_WARNINGS})
+target_compile_definitions(cosim_host_teardown_tests PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(cosim_host_teardown_tests DISCOVERY_TIMEOUT 60)
+
 # The test FMUs (FMI 2.0 and 3.0), before the tests that load them; interop before the
 # integration tests, which include the Cyclone DDS test when it is built.
 add_subdirectory(fmus)

@@ -156,7 +156,12 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, 
   control_.attach(waitset_);
 }
 
-ParticipantHost::~ParticipantHost() = default;
+ParticipantHost::~ParticipantHost() {
+  // No data callback may run once destruction begins: it calls into the stepper and the
+  // inputs, members destroyed before the readers. Replacing a reader's callback waits
+  // for a call in progress to return (ReaderBase::on_data_available).
+  for (auto& reader : readers_) reader->on_data_available({});
+}
 
 void ParticipantHost::reject(const std::string& topic, const SampleOrigin& origin,
                              const std::string& why) {
