@@ -10,4 +10,8 @@ cmake -S "$root" -B "$root/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInf
   -DCOSIM_ASAN=ON >/dev/null
 cmake --build "$root/build-asan" -j "$jobs" --target cosim_host_teardown_tests
 # detect_leaks=0: Fast DDS keeps process-wide singletons until exit.
-ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "$root/build-asan/tests/cosim_host_teardown_tests"
+# new_delete_type_mismatch=0: Debian's Fast DDS 2.9 itself deletes an RTPSReader member
+# through a type of another size (~RTPSReader, reported on every reader deleted); it is
+# not built with ASan, so this is the only report of its own that reaches us.
+ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0:abort_on_error=1 \
+  "$root/build-asan/tests/cosim_host_teardown_tests"
