@@ -21,6 +21,7 @@
 #include "cosim/host.hpp"
 #include "cosim/topics.hpp"
 #include "process.hpp"
+#include "support/flooder.hpp"
 
 namespace cosim::testing {
 namespace {
@@ -234,32 +235,20 @@ TEST(Flood, OfForeignSamplesLeavesTheRunBitIdentical) {
   const std::string scenario = source_path("configs/paper/flat.yaml");
   const std::string reference = dir + "/reference";
   ASSERT_EQ(run_cosim({"run", scenario, "--out", reference, "--mode", "in-process"}).exit_code, 0);
-  // An outsider writing vehicle_kinematics for ev1, at about 10 000 samples/s (a reliable
-  // KEEP_LAST writer: it never waits for the readers), for the whole run.
-  DdsParticipant outsider(78, "flooder");
-  auto writer = outsider.writer<VehicleKinematics>(QosKind::status);
-  std::atomic<bool> stop{false};
-  std::atomic<long long> written{0};
-  std::thread flood([&] {
-    VehicleKinematics k;
-    k.vehicle_id("ev1");
-    k.velocity_mps(1e6);
-    for (std::uint64_t n = 0; !stop.load(); ++n) {
-      k.step(n % 100);
-      k.sim_time_ns(static_cast<std::int64_t>(n % 100) * 200'000'000);
-      writer->write(k);
-      written.fetch_add(1);
-      if (n % 10 == 9) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the rate
-    }
-  });
-  const ProcessResult r =
-      run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "78"});
-  stop = true;
-  flood.join();
+  // An outsider writing vehicle_kinematics for ev1, at about 10 000 samples/s, for the
+  // whole run.
+  ProcessResult r;
+  long long written = 0;
+  std::string prefix;
+  {
+    const Flooder outsider(78, /*pause_every=*/10);
+    prefix = outsider.guid_prefix();
+    r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "78"});
+    written = outsider.written();
+  }
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(written.load(), 1000);
+  EXPECT_GT(written, 1000);
   // Each reader names the outsider once, and refuses all it sent.
-  const std::string prefix = outsider.guid_prefix();
   EXPECT_NE(r.err.find("rejected samples on vehicle_kinematics from writer " + prefix.substr(0, 8) +
                        "." + prefix.substr(8, 8) + "." + prefix.substr(16, 8) + "|"),
             std::string::npos)

@@ -17,6 +17,7 @@
 #include "cosim/lockstep.hpp"
 #include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
+#include "support/flooder.hpp"
 
 namespace cosim {
 namespace {
@@ -31,21 +32,9 @@ TEST(HostTeardown, DestroyingAHostWhileSamplesArriveIsSafe) {
   eprosima::fastrtps::LibrarySettingsAttributes library;
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
-  // An outsider that never waits for its readers (KEEP_LAST), writing as fast as it can.
-  DdsParticipant outsider(kDomain, "flooder");
-  auto writer = outsider.writer<VehicleKinematics>(QosKind::status);
-  std::atomic<bool> stop{false};
-  std::atomic<long long> written{0};
-  std::thread flood([&] {
-    VehicleKinematics k;
-    k.vehicle_id("ev1");
-    for (std::uint64_t n = 0; !stop.load(); ++n) {
-      k.step(n % 1000);
-      k.sim_time_ns(static_cast<std::int64_t>(n % 1000) * 200'000'000);
-      writer->write(k);
-      written.fetch_add(1);
-    }
-  });
+  // An outsider that never waits for its readers, writing as fast as it can.
+  testing::Flooder outsider(kDomain);
+  auto* writer = &outsider.writer();
   for (int round = 0; round < 20; ++round) {
     // The port outlives the host, as in every participant.
     InputPort<VehicleKinematics> port("vehicle_kinematics", 200'000'000, scenario.vehicle_ids);
@@ -65,13 +54,11 @@ TEST(HostTeardown, DestroyingAHostWhileSamplesArriveIsSafe) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (!matched_new() && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
     ASSERT_TRUE(matched_new()) << "round " << round;
-    const long long at = written.load();
-    while (written.load() < at + 100) std::this_thread::yield();  // samples are in flight
+    const long long at = outsider.written();
+    while (outsider.written() < at + 100) std::this_thread::yield();  // samples are in flight
     host.reset();
   }
-  stop = true;
-  flood.join();
-  EXPECT_GT(written.load(), 2000);
+  EXPECT_GT(outsider.written(), 2000);
 }
 
 }  // namespace
