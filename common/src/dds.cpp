@@ -212,7 +212,11 @@ void route_fast_dds_log() {
     using Log = eprosima::fastdds::dds::Log;
     Log::ClearConsumers();
     Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
-    Log::SetVerbosity(Log::Kind::Error);  // its warnings (SHM buffer reuse) are routine
+    // Its warnings (SHM buffer reuse) are routine: errors only, unless the process logs
+    // at debug level (--log-level debug), which also shows Fast DDS's warnings and, where
+    // the library was built with them, its info lines (the DDS-Security handshake's).
+    const bool debug = spdlog::default_logger_raw()->level() <= spdlog::level::debug;
+    Log::SetVerbosity(debug ? Log::Kind::Info : Log::Kind::Error);
   });
 }
 
