@@ -56,7 +56,7 @@ target_compile_options(cosim_fit_solver PRIVATE ${COSIM_WARNINGS})
 
 add_executable(cosim cosim/main.cpp cosim/launcher.cpp cosim/in_process.cpp cosim/results.cpp
   cosim/inspect.cpp cosim/progress.cpp cosim/plot.cpp cosim/report.cpp cosim/live.cpp
-  cosim/fit.cpp cosim/check.cpp cosim/sweep.cpp)
+  cosim/fit.cpp cosim/check.cpp cosim/sweep.cpp cosim/spawn.cpp)
 target_include_directories(cosim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim PRIVATE cosim_participants cosim_dds cosim_fit_solver)
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})

@@ -26,6 +26,7 @@
 #include "cosim/recording.hpp"
 #include "cosim/report.hpp"
 #include "cosim/results.hpp"
+#include "cosim/spawn.hpp"
 #include "motor/motor_kind.hpp"
 #include "motor/motor_model.hpp"
 #include "terrain/terrain_kind.hpp"
@@ -68,24 +69,6 @@ const ComponentConfig& progress_component(const Scenario& scenario) {
 
 fs::path service_binary(const std::string& role) {
   return fs::read_symlink("/proc/self/exe").parent_path() / ("cosim-" + role);
-}
-
-/// Starts `words` (a program and its arguments, the program looked up in PATH).
-pid_t spawn(const std::vector<std::string>& words) {
-  std::vector<char*> argv;
-  for (const auto& word : words) argv.push_back(const_cast<char*>(word.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    // The child dies with the launcher, so a killed launcher leaves no process behind.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
 }
 
 std::string describe(int status) {

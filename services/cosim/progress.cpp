@@ -8,11 +8,13 @@
 
 namespace cosim {
 
-ProgressDisplay::ProgressDisplay(std::string label, SimTimeNs end_ns, SimTimeNs step_ns)
-    : label_(std::move(label)), end_ns_(end_ns), step_ns_(step_ns) {
+bool stderr_is_terminal() {
   const char* term = std::getenv("TERM");
-  enabled_ = isatty(STDERR_FILENO) == 1 && (term == nullptr || std::strcmp(term, "dumb") != 0);
+  return isatty(STDERR_FILENO) == 1 && (term == nullptr || std::strcmp(term, "dumb") != 0);
 }
+
+ProgressDisplay::ProgressDisplay(std::string label, SimTimeNs end_ns, SimTimeNs step_ns)
+    : label_(std::move(label)), end_ns_(end_ns), step_ns_(step_ns), enabled_(stderr_is_terminal()) {}
 
 ProgressDisplay::~ProgressDisplay() { finish(); }
 

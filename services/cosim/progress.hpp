@@ -9,6 +9,9 @@
 
 namespace cosim {
 
+/// Whether stderr is a terminal that draws progress lines (not TERM=dumb).
+bool stderr_is_terminal();
+
 class ProgressDisplay {
  public:
   /// `end_ns`: the latest the run can end (it may end earlier, e.g. at rest).

@@ -30,7 +30,9 @@
 #include "cosim/host.hpp"
 #include "cosim/plot.hpp"
 #include "cosim/report.hpp"
+#include "cosim/progress.hpp"
 #include "cosim/scenario_error.hpp"
+#include "cosim/spawn.hpp"
 
 namespace cosim {
 
@@ -218,32 +220,11 @@ struct RunningChild {
   Clock::time_point started;
 };
 
-pid_t start_run(const std::vector<std::string>& words, const fs::path& log) {
-  std::vector<char*> argv;
-  for (const auto& w : words) argv.push_back(const_cast<char*>(w.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep leaves no run behind
-    if (getppid() != parent) _exit(127);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) _exit(126);
-    dup2(fd, STDOUT_FILENO);
-    dup2(fd, STDERR_FILENO);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 /// The progress line, on a terminal only.
 class SweepProgress {
  public:
   SweepProgress(std::string name, std::size_t total) : name_(std::move(name)), total_(total) {
-    const char* term = std::getenv("TERM");
-    enabled_ = isatty(STDERR_FILENO) == 1 && (term == nullptr || std::string(term) != "dumb");
+    enabled_ = stderr_is_terminal();
   }
   ~SweepProgress() { finish(); }
   void update(std::size_t done, std::size_t failed, std::size_t running) {
@@ -580,7 +561,7 @@ int run_sweep(const SweepOptions& options) {
         words.push_back("--domain");
         words.push_back(std::to_string((base_domain + static_cast<int>(slot)) % 233));
       }
-      running.push_back({index, slot, start_run(words, dir / "log.txt"), Clock::now()});
+      running.push_back({index, slot, spawn(words, (dir / "log.txt").string()), Clock::now()});
     }
     progress.update(done, failed, running.size());
     int status = 0;
