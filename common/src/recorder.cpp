@@ -26,6 +26,25 @@ std::string file_of(sqlite3* db) {
   return name != nullptr ? name : "run.db";
 }
 
+/// Removes `file` if it is there: "" when it is gone, else why it is not.
+std::string remove_if_present(const std::string& file) {
+  if (::unlink(file.c_str()) == 0 || errno == ENOENT) return {};
+  return file + ": cannot remove: " + std::strerror(errno);
+}
+
+/// Sets `key` to `value` in the entry of participant `name` of the `participants`
+/// metadata (a JSON list); false when nothing changed.
+bool set_in_participants(nlohmann::json& participants, const std::string& name,
+                         const std::string& key, const nlohmann::json& value) {
+  bool changed = false;
+  for (auto& p : participants)
+    if (p.value("name", "") == name && (!p.contains(key) || p[key] != value)) {
+      p[key] = value;
+      changed = true;
+    }
+  return changed;
+}
+
 std::string create_table_sql(const TopicInfo& t) {
   std::string sql = "CREATE TABLE " + t.topic +
                     " (step INTEGER NOT NULL, sim_time_ns INTEGER NOT NULL, vehicle_id TEXT NOT "
@@ -194,9 +213,8 @@ class SqliteStorage final : public StepStorage {
     // The kept journal is removed, so that a finished recording is one file (a journal
     // left behind holds nothing: PERSIST zeroes it at each commit).
     sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
-    const std::string journal = path_ + "-journal";
-    if (::access(journal.c_str(), F_OK) == 0 && ::unlink(journal.c_str()) != 0)
-      throw RecorderError(journal + ": cannot remove: " + std::strerror(errno));
+    if (const std::string problem = remove_if_present(path_ + "-journal"); !problem.empty())
+      throw RecorderError(problem);
     release_reserve();
   }
   std::string salvage(const std::string& outcome) override {
@@ -240,8 +258,8 @@ class SqliteStorage final : public StepStorage {
     }
   }
   void release_reserve() {
-    if (::unlink(reserve_path_.c_str()) != 0 && errno != ENOENT)
-      throw RecorderError(reserve_path_ + ": cannot remove: " + std::strerror(errno));
+    if (const std::string problem = remove_if_present(reserve_path_); !problem.empty())
+      throw RecorderError(problem);
   }
 
   void exec(const std::string& sql) {
@@ -281,6 +299,19 @@ std::string settle_recording(const std::string& path, const std::string& unfinis
       problem = path + ": " + (error != nullptr ? error : "?");
     sqlite3_free(error);
   };
+  // `sql` with `text` bound to its one parameter; its first row's first column, if any.
+  const auto run_with = [&](const char* sql, const std::string& text) {
+    std::string value;
+    sqlite3_stmt* statement = nullptr;
+    if (problem.empty() && sqlite3_prepare_v2(db, sql, -1, &statement, nullptr) == SQLITE_OK) {
+      sqlite3_bind_text(statement, 1, text.c_str(), -1, SQLITE_TRANSIENT);
+      const int rc = sqlite3_step(statement);
+      if (rc == SQLITE_ROW) value = reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
+      else if (rc != SQLITE_DONE) problem = sqlite_message(db, path);
+    }
+    sqlite3_finalize(statement);
+    return value;
+  };
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK) {
     sqlite3_busy_timeout(db, 5000);
     // A kept journal (PERSIST): its commits need no file created or removed, so that a
@@ -289,48 +320,25 @@ std::string settle_recording(const std::string& path, const std::string& unfinis
     // The first read rolls back what a writer killed during a commit left in the journal.
     run("SELECT count(*) FROM sqlite_master");
     // A recording whose writer never closed it says so instead of `running`.
-    sqlite3_stmt* update = nullptr;
-    if (problem.empty() &&
-        sqlite3_prepare_v2(db, "UPDATE metadata SET value = ? WHERE key = 'outcome' AND value = 'running'",
-                           -1, &update, nullptr) == SQLITE_OK) {
-      sqlite3_bind_text(update, 1, unfinished_outcome.c_str(), -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(update) != SQLITE_DONE) problem = sqlite_message(db, path);
-    }
-    sqlite3_finalize(update);
+    run_with("UPDATE metadata SET value = ? WHERE key = 'outcome' AND value = 'running'",
+             unfinished_outcome);
     // Who played each participant started on this machine: its process id.
-    sqlite3_stmt* read = nullptr;
-    std::string text;
-    if (problem.empty() && !pids.empty() &&
-        sqlite3_prepare_v2(db, "SELECT value FROM metadata WHERE key = 'participants'", -1, &read,
-                           nullptr) == SQLITE_OK &&
-        sqlite3_step(read) == SQLITE_ROW)
-      text = reinterpret_cast<const char*>(sqlite3_column_text(read, 0));
-    sqlite3_finalize(read);
-    if (!text.empty()) {
-      nlohmann::json participants = nlohmann::json::parse(text, nullptr, false);
-      if (participants.is_array()) {
-        for (auto& p : participants) {
-          const auto it = pids.find(p.value("name", ""));
-          if (it != pids.end()) p["pid"] = it->second;
-        }
-        sqlite3_stmt* write = nullptr;
-        const std::string json = participants.dump();
-        if (sqlite3_prepare_v2(db, "UPDATE metadata SET value = ? WHERE key = 'participants'", -1,
-                               &write, nullptr) == SQLITE_OK) {
-          sqlite3_bind_text(write, 1, json.c_str(), -1, SQLITE_TRANSIENT);
-          if (sqlite3_step(write) != SQLITE_DONE) problem = sqlite_message(db, path);
-        }
-        sqlite3_finalize(write);
-      }
+    if (!pids.empty()) {
+      nlohmann::json participants = nlohmann::json::parse(
+          run_with("SELECT value FROM metadata WHERE key = ?", "participants"), nullptr, false);
+      bool changed = false;
+      if (participants.is_array())
+        for (const auto& [name, pid] : pids)
+          changed = set_in_participants(participants, name, "pid", pid) || changed;
+      if (changed)
+        run_with("UPDATE metadata SET value = ? WHERE key = 'participants'", participants.dump());
     }
   } else {
     problem = sqlite_message(db, path);
   }
   sqlite3_close(db);
   // What is left of the journal now holds nothing (a writer's PERSIST journal, zeroed).
-  const std::string journal = path + "-journal";
-  if (problem.empty() && ::access(journal.c_str(), F_OK) == 0 && ::unlink(journal.c_str()) != 0)
-    problem = journal + ": cannot remove: " + std::strerror(errno);
+  if (problem.empty()) problem = remove_if_present(path + "-journal");
   return problem;
 }
 
@@ -419,13 +427,7 @@ void Recorder::set_metadata(const std::string& key, const std::string& value) {
 void Recorder::note_participant(const std::string& name, const std::string& key,
                                 const std::string& value) {
   nlohmann::json participants = nlohmann::json::parse(participants_);
-  bool changed = false;
-  for (auto& p : participants)
-    if (p.value("name", "") == name && p.value(key, "") != value) {
-      p[key] = value;
-      changed = true;
-    }
-  if (!changed) return;
+  if (!set_in_participants(participants, name, key, value)) return;
   participants_ = participants.dump();
   set_metadata("participants", participants_);
 }
