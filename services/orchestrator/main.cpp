@@ -175,15 +175,14 @@ class Orchestrator {
       // deleted (our hosts report `failed` or `exited` first), or another participant that
       // copied its GUID prefix left, which makes every peer drop the real one too.
       const std::string reason =
-          dds_.goodbyes(e.guid_prefix) > 0
-              ? "participant " + name + " (role " + e.role + ") was lost after step " +
-                    std::to_string(e.last_step) + ": its DDS participant " + e.guid_prefix +
-                    " said goodbye without reporting an end (its process ended, or another "
-                    "participant with its GUID prefix left the domain)"
-              : "participant " + name + " (role " + e.role + ") was lost after step " +
-                    std::to_string(e.last_step) + ": no sign of life for " +
-                    fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
-                    " (its process ended, froze, or lost the network)";
+          "participant " + name + " (role " + e.role + ") was lost after step " +
+          std::to_string(e.last_step) + ": " +
+          (dds_.goodbyes(e.guid_prefix) > 0
+               ? "its DDS participant " + e.guid_prefix +
+                     " said goodbye without reporting an end (its process ended, or another "
+                     "participant with its GUID prefix left the domain)"
+               : "no sign of life for " + fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
+                     " (its process ended, froze, or lost the network)");
       spdlog::error("{}", reason);
       abort(reason, kExitFailed);
       return true;
