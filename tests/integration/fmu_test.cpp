@@ -32,20 +32,6 @@ std::string write_scenario(const std::string& dir, const std::string& name,
   return path;
 }
 
-std::string metadata(const std::string& db_path, const std::string& key) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(db, "SELECT value FROM metadata WHERE key = ?", -1, &s, nullptr);
-  sqlite3_bind_text(s, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  std::string value;
-  if (sqlite3_step(s) == SQLITE_ROW)
-    value = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return value;
-}
-
 /// FMUs alone, no vehicle: a first-order lag decaying from y0 (FMI 2.0), a gain reading it
 /// in the same step (direct feedthrough), and the FMI 3.0 lag driven by the gain.
 std::string fmus_alone() {
@@ -111,7 +97,7 @@ TEST(Fmu, FmusAloneRunDistributedBitIdenticalToInProcess) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_tables_identical(dir + "/out/run.db", alone_in_process() + "/run.db", 50, kAloneTables);
   // Each FMU was its own cosim-fmu process.
-  const std::string participants = metadata(dir + "/out/run.db", "participants");
+  const std::string participants = recorded_metadata(dir + "/out/run.db", "participants");
   EXPECT_NE(participants.find("\"role\":\"fmu\""), std::string::npos) << participants;
 }
 
@@ -172,14 +158,14 @@ TEST(Fmu, TheRowOfStepNHoldsTheOutputsAtNTimesThePeriod) {
 
 TEST(Fmu, TheRecordingNamesEachFmuAndTheSummaryHasNoVehicle) {
   const std::string db = alone_in_process() + "/run.db";
-  EXPECT_EQ(metadata(db, "lag.model_name"), "FirstOrderLag");
-  EXPECT_EQ(metadata(db, "lag.fmi_version"), "2.0");
-  EXPECT_EQ(metadata(db, "lag.guid"), "{3f1c9a62-5b7e-4d28-9a41-0c6e2b8d7f01}");
-  EXPECT_EQ(metadata(db, "lag.generation_tool"), "cosim tests");
-  EXPECT_EQ(metadata(db, "lag3.fmi_version"), "3.0");
-  EXPECT_FALSE(metadata(db, "lag3.instantiation_token").empty());
-  EXPECT_EQ(metadata(db, "lag.fmu"), fmu("FirstOrderLag"));
-  EXPECT_EQ(metadata(db, "outcome"), "completed");
+  EXPECT_EQ(recorded_metadata(db, "lag.model_name"), "FirstOrderLag");
+  EXPECT_EQ(recorded_metadata(db, "lag.fmi_version"), "2.0");
+  EXPECT_EQ(recorded_metadata(db, "lag.guid"), "{3f1c9a62-5b7e-4d28-9a41-0c6e2b8d7f01}");
+  EXPECT_EQ(recorded_metadata(db, "lag.generation_tool"), "cosim tests");
+  EXPECT_EQ(recorded_metadata(db, "lag3.fmi_version"), "3.0");
+  EXPECT_FALSE(recorded_metadata(db, "lag3.instantiation_token").empty());
+  EXPECT_EQ(recorded_metadata(db, "lag.fmu"), fmu("FirstOrderLag"));
+  EXPECT_EQ(recorded_metadata(db, "outcome"), "completed");
   std::ifstream in(alone_in_process() + "/summary.json");
   std::stringstream text;
   text << in.rdbuf();
@@ -361,9 +347,9 @@ TEST(Fmu, AnFmuReturningErrorEndsTheRunNamingItsStepAndLastMessage) {
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_GE(rows[0][0], 41.0) << mode;
     EXPECT_EQ(rows[0][1], rows[0][0] + 1) << mode;
-    EXPECT_NE(metadata(out + "/run.db", "outcome").find("failing on purpose at step 42"),
+    EXPECT_NE(recorded_metadata(out + "/run.db", "outcome").find("failing on purpose at step 42"),
               std::string::npos)
-        << mode << metadata(out + "/run.db", "outcome");
+        << mode << recorded_metadata(out + "/run.db", "outcome");
   }
 }
 

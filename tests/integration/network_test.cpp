@@ -17,15 +17,8 @@
 #include "netns.hpp"
 #include "process.hpp"
 
-/// Without network namespaces (not root, no `ip`) these tests skip, unless
-/// COSIM_REQUIRE_NETNS is set (.ci/run sets it: CI runs as root, so a skip there would hide
-/// a lost capability).
-#define SKIP_OR_FAIL_WITHOUT_NETNS()                                                 \
-  if (const std::string why = netns_unavailable(); !why.empty()) {                   \
-    if (std::getenv("COSIM_REQUIRE_NETNS") != nullptr)                               \
-      FAIL() << why << " (COSIM_REQUIRE_NETNS is set: these tests must run here)"; \
-    GTEST_SKIP() << why;                                                             \
-  }
+/// Without network namespaces (not root, no `ip`) these tests skip (SKIP_OR_FAIL_IF_MISSING).
+#define SKIP_OR_FAIL_WITHOUT_NETNS() SKIP_OR_FAIL_IF_MISSING(netns_unavailable())
 
 namespace cosim::testing {
 namespace {

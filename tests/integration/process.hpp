@@ -1,9 +1,21 @@
 #pragma once
 // Running the cosim binary from a test, and reading what it recorded.
+#include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+/// In a TEST body: `why` (a string, "" when the capability is there) names what the test
+/// needs and this machine lacks (root, network or mount or user namespaces). The test then
+/// skips, unless COSIM_REQUIRE_NETNS is set (.ci/run sets it: CI runs as root, so a skip
+/// there would hide a lost capability), where it fails.
+#define SKIP_OR_FAIL_IF_MISSING(why_expression)                                      \
+  if (const std::string why = (why_expression); !why.empty()) {                      \
+    if (std::getenv("COSIM_REQUIRE_NETNS") != nullptr)                               \
+      FAIL() << why << " (COSIM_REQUIRE_NETNS is set: these tests must run here)"; \
+    GTEST_SKIP() << why;                                                             \
+  }
 
 namespace cosim::testing {
 

@@ -26,14 +26,6 @@ std::vector<std::string> files_in(const std::string& dir) {
 
 std::string outcome_of(const std::string& db) { return recorded_metadata(db, "outcome"); }
 
-/// A needed capability that is missing fails the test where CI runs (COSIM_REQUIRE_NETNS:
-/// as root), and skips it elsewhere.
-#define REQUIRE_OR_SKIP(condition, why)                                                    \
-  if (!(condition)) {                                                                      \
-    if (std::getenv("COSIM_REQUIRE_NETNS") != nullptr) FAIL() << why;                      \
-    GTEST_SKIP() << why;                                                                   \
-  }
-
 /// Every recorded row of `table` in `db` is the same, bit for bit, as that row of the
 /// undisturbed `reference`, and there are more than `at_least` of them, from step 0 on.
 void expect_prefix_of(const std::string& db, const std::string& reference, const std::string& table,
@@ -70,8 +62,12 @@ ProcessResult run_on_a_full_disk(const std::string& dir, const std::string& mode
   return run_program({"unshare", "--mount", "sh", "-c", script});
 }
 
+/// Why run_on_a_full_disk could not make its file system ("" when it could).
+std::string tmpfs_missing(const ProcessResult& r) {
+  return r.exit_code == 99 ? "cannot mount a tmpfs in a private mount namespace: " + r.err : "";
+}
+
 void expect_full_disk_handled(const std::string& dir, const ProcessResult& r) {
-  REQUIRE_OR_SKIP(r.exit_code != 99, "cannot mount a tmpfs in a private mount namespace: " + r.err);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const std::string db = dir + "/kept/run.db";
   EXPECT_NE(r.err.find(dir + "/small/run.db: COMMIT: database or disk is full"), std::string::npos)
@@ -88,6 +84,7 @@ void expect_full_disk_handled(const std::string& dir, const ProcessResult& r) {
 TEST(FullDisk, DistributedRunKeepsEveryCommittedStepInRunDbAloneAndSaysFailed) {
   const std::string dir = fresh_dir("full-disk-distributed");
   const ProcessResult r = run_on_a_full_disk(dir, "distributed", "70");
+  SKIP_OR_FAIL_IF_MISSING(tmpfs_missing(r));
   expect_full_disk_handled(dir, r);
   // The last line says what the recording holds, read from it.
   EXPECT_NE(r.err.find("run failed (1); the recording " + dir + "/small/run.db holds every topic "
@@ -99,7 +96,9 @@ TEST(FullDisk, DistributedRunKeepsEveryCommittedStepInRunDbAloneAndSaysFailed) {
 
 TEST(FullDisk, InProcessRunKeepsEveryCommittedStepInRunDbAloneAndSaysFailed) {
   const std::string dir = fresh_dir("full-disk-in-process");
-  expect_full_disk_handled(dir, run_on_a_full_disk(dir, "in-process", "71"));
+  const ProcessResult r = run_on_a_full_disk(dir, "in-process", "71");
+  SKIP_OR_FAIL_IF_MISSING(tmpfs_missing(r));
+  expect_full_disk_handled(dir, r);
 }
 
 TEST(ReadOnlyOut, AnOutputFolderMadeReadOnlyMidRunIsAnErrorAndTheRecordingStaysWhole) {
@@ -108,9 +107,11 @@ TEST(ReadOnlyOut, AnOutputFolderMadeReadOnlyMidRunIsAnErrorAndTheRecordingStaysW
   fs::create_directories(out);
   // Not root: a user namespace whose user 1000 is this user without its capabilities, so
   // that the folder's permissions hold for it (root would write anyway).
-  REQUIRE_OR_SKIP(run_program({"unshare", "--user", "--map-user=1000", "--map-group=1000", "true"})
-                          .exit_code == 0,
-                  "cannot make a user namespace (unshare --user)");
+  SKIP_OR_FAIL_IF_MISSING(
+      run_program({"unshare", "--user", "--map-user=1000", "--map-group=1000", "true"}).exit_code ==
+              0
+          ? ""
+          : "cannot make a user namespace (unshare --user)");
   const std::string scenario = source_path("configs/examples/flat_1ms.yaml");
   // Paced at 4 x: 2.5 s, so that the folder turns read-only while the run writes.
   BackgroundProcess run = start_process(
