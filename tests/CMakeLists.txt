@@ -19,7 +19,7 @@ add_executable(cosim_host_teardown_tests teardown/host_teardown_test.cpp)
 target_link_libraries(cosim_host_teardown_tests PRIVATE cosim_dds GTest::gtest_main)
 target_compile_options(cosim_host_teardown_tests PRIVATE ${COSIM_WARNINGS})
 target_compile_definitions(cosim_host_teardown_tests PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(cosim_host_teardown_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(cosim_host_teardown_tests PRIVATE ${PROJECT_SOURCE_DIR}/services)
 gtest_discover_tests(cosim_host_teardown_tests DISCOVERY_TIMEOUT 60)
 
 # The test FMUs (FMI 2.0 and 3.0), before the tests that load them; interop before the

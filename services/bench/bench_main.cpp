@@ -8,7 +8,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -19,6 +18,7 @@
 
 #include "bench/bench_measures.hpp"
 #include "bench/bench_report.hpp"
+#include "bench/flooder.hpp"
 #include "cosim/host.hpp"
 
 namespace cosim::bench {
@@ -437,35 +437,17 @@ class Bench {
     std::vector<double> ratios, rates;
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
       const CosimRun a = run_cosim(context_, flat(true), "distributed", false, "flood-calm");
-      std::atomic<bool> stop{false};
-      std::atomic<long long> written{0};
-      const int domain = context_.next_domain();
-      std::thread outsider([&] {
-        DdsParticipant dds(domain, "flooder");
-        auto writer = dds.writer<VehicleKinematics>(QosKind::status);
-        VehicleKinematics k;
-        k.vehicle_id("ev1");
-        for (std::uint64_t n = 0; !stop.load(); ++n) {
-          k.step(n);
-          k.sim_time_ns(static_cast<std::int64_t>(n) * 1'000'000);
-          writer->write(k);
-          written.fetch_add(1);
-        }
-      });
-      const auto started = std::chrono::steady_clock::now();
+      long long written = 0;
+      double seconds = 0.0;
       CosimRun b;
-      try {
+      {
+        const Flooder outsider(context_.next_domain());  // the domain run_cosim takes next
+        const auto started = std::chrono::steady_clock::now();
         b = run_cosim(context_, flat(true), "distributed", false, "flood-flooded");
-      } catch (...) {
-        stop = true;
-        outsider.join();
-        throw;
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        written = outsider.written();
       }
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      stop = true;
-      outsider.join();
-      rates.push_back(static_cast<double>(written.load()) / seconds);
+      rates.push_back(static_cast<double>(written) / seconds);
       ratios.push_back(b.steps_per_s / a.steps_per_s);
       note("flood", rep,
            std::to_string(b.steps_per_s) + " steps/s flooded (" + std::to_string(rates.back()) +

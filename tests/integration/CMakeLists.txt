@@ -29,7 +29,7 @@ add_executable(cosim_integration_tests
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3
   GTest::gtest_main)
 target_compile_options(cosim_integration_tests PRIVATE ${COSIM_WARNINGS})
-target_include_directories(cosim_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(cosim_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/services)
 target_compile_definitions(cosim_integration_tests PRIVATE
   COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COSIM_BINARY="$<TARGET_FILE:cosim>"

@@ -21,7 +21,7 @@
 #include "cosim/host.hpp"
 #include "cosim/topics.hpp"
 #include "process.hpp"
-#include "support/flooder.hpp"
+#include "bench/flooder.hpp"
 
 namespace cosim::testing {
 namespace {

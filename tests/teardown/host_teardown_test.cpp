@@ -17,7 +17,7 @@
 #include "cosim/lockstep.hpp"
 #include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
-#include "support/flooder.hpp"
+#include "bench/flooder.hpp"
 
 namespace cosim {
 namespace {
@@ -33,7 +33,7 @@ TEST(HostTeardown, DestroyingAHostWhileSamplesArriveIsSafe) {
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   // An outsider that never waits for its readers, writing as fast as it can.
-  testing::Flooder outsider(kDomain);
+  Flooder outsider(kDomain);
   auto* writer = &outsider.writer();
   for (int round = 0; round < 20; ++round) {
     // The port outlives the host, as in every participant.

@@ -1,7 +1,8 @@
 #pragma once
 // An outsider on a DDS domain that floods vehicle_kinematics for vehicle ev1 from a thread
 // of its own, with a reliable KEEP_LAST writer (it never waits for its readers), until it
-// is destroyed. Samples for steps 0 .. 99 of a 200 ms producer, over and over.
+// is destroyed. Samples for steps 0 .. 99 of a 200 ms producer, over and over. Used by
+// cosim-bench's flood part and by the tests of a flooded run and of a host's teardown.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -12,7 +13,7 @@
 #include "cosim/dds.hpp"
 #include "cosim/topics.hpp"
 
-namespace cosim::testing {
+namespace cosim {
 
 class Flooder {
  public:
@@ -53,4 +54,4 @@ class Flooder {
   std::thread thread_;
 };
 
-}  // namespace cosim::testing
+}  // namespace cosim
