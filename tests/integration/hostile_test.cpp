@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <cstdio>
@@ -107,12 +106,6 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
             0);
   expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 50);
 }
-
-}  // namespace
-}  // namespace cosim::testing
-
-namespace cosim::testing {
-namespace {
 
 TEST(KilledOrchestrator, IsNoticedByAnExternalParticipantWithinItsLease) {
   const std::string dir = fresh_dir("killed-orchestrator");
