@@ -194,11 +194,13 @@ class SqliteStorage final : public StepStorage {
     exec("BEGIN");
     // A recording deleted (or replaced) while it is written would take every step with it
     // when the run ends: fail now, naming it.
+    if (std::string gone = lost(); !gone.empty()) throw RecorderError(gone);
+  }
+  std::string lost() const override {
     struct stat st {};
-    if (::stat(path_.c_str(), &st) != 0 || st.st_dev != device_ || st.st_ino != inode_)
-      throw RecorderError(path_ +
-                          ": the recording was deleted or replaced while the run was writing it; "
-                          "what it held is lost");
+    if (::stat(path_.c_str(), &st) == 0 && st.st_dev == device_ && st.st_ino == inode_) return {};
+    return path_ + ": the recording was deleted or replaced while the run was writing it; what it "
+                   "held is lost";
   }
   void drop_after(SimTimeNs time_ns) override {
     for (const std::string& table : tables_)
@@ -226,6 +228,12 @@ class SqliteStorage final : public StepStorage {
     try {
       release_reserve();
     } catch (const RecorderError&) {
+    }
+    if (!lost().empty()) {
+      // Nowhere to write the outcome. A journal whose recording is gone holds nothing
+      // anyone can use: it goes too.
+      if (::access(path_.c_str(), F_OK) != 0) std::remove((path_ + "-journal").c_str());
+      return {};
     }
     try {
       exec("BEGIN");
@@ -471,6 +479,12 @@ void Recorder::finish(SimTimeNs final_time_ns, const std::string& outcome) {
 
 void Recorder::fail(const std::string& cause) {
   finished_ = true;
+  // A write fails once the file is gone (SQLite cannot open the journal of a deleted
+  // database: "disk I/O error"); that is the cause worth naming, and nothing is kept.
+  if (std::string gone = storage_->lost(); !gone.empty()) {
+    storage_->salvage("failed: " + gone);
+    throw RecorderError(gone);
+  }
   const std::string problem = storage_->salvage("failed: " + cause);
   const std::string kept =
       committed_time_ns_ < 0

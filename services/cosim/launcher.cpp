@@ -589,7 +589,8 @@ int run_scenarios(const RunOptions& options) {
         spdlog::error("{}: run failed ({}); the recording {} {}", scenario.name, exit_code, db_path,
                       recording_holds(db_path));
       else
-        spdlog::error("{}: run failed ({}) before anything was recorded (no {})", scenario.name,
+        // before anything was recorded, or the recording was deleted while it was written
+        spdlog::error("{}: run failed ({}); there is no recording (no {})", scenario.name,
                       exit_code, db_path);
       break;
     }

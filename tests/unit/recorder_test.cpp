@@ -1,13 +1,17 @@
 // The recorder behind its storage interface (cosim/recorder.hpp): what it hands the storage
 // (tables from the structure's ports, metadata, rows, commits, the cut at the run's end),
 // checked against a storage that keeps everything in memory. The SQLite storage itself is
-// exercised by every run that writes run.db (integration tests, baseline checksums).
+// exercised by every run that writes run.db (integration tests, baseline checksums), and
+// here where a file system event must be met at an exact write.
 #include "cosim/recorder.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <map>
+#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -174,6 +178,33 @@ TEST(RecorderStorage, AFailedCommitMarksTheOutcomeFailedAndSaysWhatIsKept) {
   EXPECT_THROW(recorder.record(pack, pack_sample(30, 0.85)), RecorderError);
   recorder.finish(30'000'000, "completed");
   EXPECT_EQ(memory.metadata.at("outcome"), "failed: COMMIT: database or disk is full");
+}
+
+// A run.db deleted mid-run makes SQLite's next write fail ("disk I/O error": it cannot open
+// the journal of a file that is gone), usually before the next commit looks at the file:
+// whichever comes first, the error names the deletion, not the write.
+TEST(RecorderSqlite, ADeletedRecordingIsNamedAsDeletedWhicheverWriteNoticesIt) {
+  char folder[] = "/tmp/cosim-recorder-XXXXXX";
+  ASSERT_NE(::mkdtemp(folder), nullptr);
+  const std::string path = std::string(folder) + "/run.db";
+  Scenario scenario = camera_cruise();
+  scenario.logger.commit_interval_ns = 10'000'000;  // 10 ms
+  Recorder recorder(path, scenario, "test");
+  const std::size_t pack = recorder.table_of("pack_state");
+  for (Step n = 0; n < 15; ++n) recorder.record(pack, pack_sample(n, 0.85));  // one commit
+  ASSERT_GE(recorder.committed_time_ns(), 0);
+  ASSERT_EQ(std::remove(path.c_str()), 0);
+  std::string message;
+  try {
+    for (Step n = 15; n < 40; ++n) recorder.record(pack, pack_sample(n, 0.85));
+  } catch (const RecorderError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, path +
+                         ": the recording was deleted or replaced while the run was writing it; "
+                         "what it held is lost");
+  // What was left beside it goes too: the folder is empty again.
+  EXPECT_EQ(::rmdir(folder), 0);
 }
 
 }  // namespace

@@ -68,6 +68,9 @@ class StepStorage {
   /// exactly what commit() made durable, records `outcome` and closes. Returns why the
   /// outcome could not be recorded, or "".
   virtual std::string salvage(const std::string& outcome) = 0;
+  /// Why the recording itself is gone (deleted or replaced under the storage), or "": a
+  /// write that fails then fails for that reason, and salvage() only clears up after it.
+  virtual std::string lost() const { return {}; }
 };
 
 /// run.db in SQLite: a table per topic keyed by (step, vehicle_id), a rollback journal.
