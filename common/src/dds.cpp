@@ -249,8 +249,24 @@ int DdsParticipant::goodbyes(const std::string& guid_prefix) const {
   return listener_->goodbyes(guid_prefix);
 }
 
+std::vector<std::string> run_partitions(const std::string& run_id, bool default_partition) {
+  if (default_partition) return {};
+  return {run_id};
+}
+
+std::vector<std::string> every_partition() { return {"*", ""}; }
+
+std::string partition_name_problem(const std::string& run_id) {
+  if (run_id.empty()) return "a run id cannot be empty";
+  if (run_id.find_first_of("*?[]\\") != std::string::npos)
+    return "a run id cannot hold any of * ? [ ] \\ (it names the run's DDS partition, where "
+           "they are wildcards)";
+  return {};
+}
+
 DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network,
-                               const JoinSecurity& security)
+                               const JoinSecurity& security,
+                               const std::vector<std::string>& partitions)
     : network_(network), listener_(std::make_unique<Listener>()) {
   route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -263,8 +279,14 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const Net
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
   }
-  publisher_ = participant_->create_publisher(participant_->get_default_publisher_qos());
-  subscriber_ = participant_->create_subscriber(participant_->get_default_subscriber_qos());
+  fdds::PublisherQos publisher_qos = participant_->get_default_publisher_qos();
+  fdds::SubscriberQos subscriber_qos = participant_->get_default_subscriber_qos();
+  for (const std::string& partition : partitions) {
+    publisher_qos.partition().push_back(partition.c_str());
+    subscriber_qos.partition().push_back(partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw DdsError("cannot create a DDS publisher/subscriber");
   }

@@ -59,6 +59,7 @@ class DiscoveryState {
     seen.type_name = data.typeName().to_string();
     seen.guid = guid_text(data.guid());
     seen.participant_guid_prefix = prefix_text(data.guid().guidPrefix);
+    seen.partitions = data.m_qos.m_partition.names();
     std::lock_guard<std::mutex> lock(mutex_);
     if (removed) {
       endpoints_.erase(seen.guid);

@@ -151,7 +151,8 @@ ParticipantHost::ParticipantHost(const Scenario& scenario, HostOptions options, 
       options_(std::move(options)),
       role_(std::move(role)),
       name_(std::move(name)),
-      dds_(options_.domain_id, name_, scenario_.network, JoinSecurity{options_.security, name_}),
+      dds_(options_.domain_id, name_, scenario_.network, JoinSecurity{options_.security, name_},
+           run_partitions(options_.run_id, options_.default_partition)),
       control_(dds_, options_.run_id, role_, name_) {
   control_.attach(waitset_);
 }

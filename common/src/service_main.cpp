@@ -1,13 +1,14 @@
 #include "cosim/service_main.hpp"
 
-#include "cosim/component_participant.hpp"
-#include "cosim/components.hpp"
-#include "cosim/step_times.hpp"
-
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+
+#include "cosim/component_participant.hpp"
+#include "cosim/components.hpp"
+#include "cosim/dds.hpp"
+#include "cosim/step_times.hpp"
 
 namespace cosim {
 
@@ -18,7 +19,13 @@ int run_service(int argc, char** argv, const std::string& role,
   ServiceArgs args;
   app.add_option("--scenario", args.scenario_path, "scenario file")->required();
   app.add_option("--domain", args.host.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--run-id", args.host.run_id, "identifier of the run")->required();
+  app.add_option("--run-id", args.host.run_id,
+                 "identifier of the run (and the name of its DDS partition)")
+      ->required()
+      ->check([](const std::string& id) { return partition_name_problem(id); });
+  app.add_flag("--default-partition", args.host.default_partition,
+               "meet the run in DDS's default partition, not in the run id's (a run started "
+               "with `cosim run --default-partition`)");
   app.add_option("--log-level", args.log_level, kLogLevels);
   app.add_option("--realtime-factor", args.host.realtime_factor,
                  "pace against the wall clock (0: as fast as possible)")

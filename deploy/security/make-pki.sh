@@ -287,8 +287,10 @@ EOF
     if [ -n "$publish$subscribe" ]; then
       echo "      <allow_rule>"
       echo "        <domains><id_range><min>$domain_min</min><max>$domain_max</max></id_range></domains>"
-      [ -z "$publish" ] || printf '        <publish>\n          <topics>\n%s\n          </topics>\n        </publish>\n' "$publish"
-      [ -z "$subscribe" ] || printf '        <subscribe>\n          <topics>\n%s\n          </topics>\n        </subscribe>\n' "$subscribe"
+      # In any run's partition (its run id) and in the default one (--default-partition).
+      partitions='          <partitions><partition>*</partition></partitions>'
+      [ -z "$publish" ] || printf '        <publish>\n          <topics>\n%s\n          </topics>\n%s\n        </publish>\n' "$publish" "$partitions"
+      [ -z "$subscribe" ] || printf '        <subscribe>\n          <topics>\n%s\n          </topics>\n%s\n        </subscribe>\n' "$subscribe" "$partitions"
       echo "      </allow_rule>"
     fi
     cat <<EOF

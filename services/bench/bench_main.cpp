@@ -441,7 +441,9 @@ class Bench {
       double seconds = 0.0;
       CosimRun b;
       {
-        const Flooder outsider(context_.next_domain());  // the domain run_cosim takes next
+        // In the domain run_cosim takes next, and in its run's partition.
+        const int domain = context_.next_domain();
+        const Flooder outsider(domain, 0, run_partitions(bench_run_id(domain), false));
         const auto started = std::chrono::steady_clock::now();
         b = run_cosim(context_, flat(true), "distributed", false, "flood-flooded");
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -264,7 +264,7 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
   fs::remove(times_path);
   Process cosim({context.cosim_binary,
                  {"run", scenario, "--out", out_dir, "--mode", mode, "--domain",
-                  std::to_string(domain), "--log-level", "warn"},
+                  std::to_string(domain), "--run-id", bench_run_id(domain), "--log-level", "warn"},
                  context.env({{StepTimes::kEnvironmentVariable, times_path}}),
                  log_path});
   MemorySampler sampler(cosim.pid());

@@ -67,8 +67,11 @@ struct CosimRun {
   double recorded_rows_per_s = 0.0;         ///< rows / (last write to run.db - step 0 began)
   std::map<std::string, MemoryUse> memory;  ///< when sampled
 };
+/// A `cosim run` of `flat` in the context's next domain, with the run id bench_run_id of it.
 CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::string& mode,
                    bool sample_memory, const std::string& tag);
+/// The run id (and DDS partition) of the run_cosim run in `domain`.
+inline std::string bench_run_id(int domain) { return "bench-" + std::to_string(domain); }
 
 /// The benchmark federation (federation_participants.hpp): a hub and participants - 1
 /// spokes as separate cosim-bench-node processes, admitted and started by this process.

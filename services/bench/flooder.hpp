@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cosim/dds.hpp"
 #include "cosim/topics.hpp"
@@ -18,9 +19,10 @@ namespace cosim {
 class Flooder {
  public:
   /// `pause_every`: after that many samples it sleeps 1 ms, which caps its rate (0: as
-  /// fast as it can).
-  Flooder(int domain, int pause_every = 0)
-      : dds_(domain, "flooder"), writer_(dds_.writer<VehicleKinematics>(QosKind::status)) {
+  /// fast as it can); `partitions`: where it writes (a run's: run_partitions).
+  Flooder(int domain, int pause_every = 0, const std::vector<std::string>& partitions = {})
+      : dds_(domain, "flooder", {}, {}, partitions),
+        writer_(dds_.writer<VehicleKinematics>(QosKind::status)) {
     thread_ = std::thread([this, pause_every] {
       VehicleKinematics k;
       k.vehicle_id("ev1");

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "cosim/dds.hpp"
@@ -189,7 +190,11 @@ constexpr int kSecureRunAttempts = 3;
 
 std::string make_run_id(const Scenario& scenario) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  return scenario.name.substr(0, 32) + "-" + std::to_string(getpid()) + "-" +
+  std::string name = scenario.name.substr(0, 32);
+  // It names the run's DDS partition, where these are wildcards.
+  for (char& c : name)
+    if (std::string_view("*?[]\\").find(c) != std::string_view::npos) c = '_';
+  return name + "-" + std::to_string(getpid()) + "-" +
          std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(now).count() %
                         1000000000);
 }
@@ -310,6 +315,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                                   "--run-id",          run_id,
                                   "--log-level",       options.service_log_level,
                                   "--realtime-factor", std::to_string(options.realtime_factor)};
+  if (options.default_partition) common.push_back("--default-partition");
+  const std::vector<std::string> partitions = run_partitions(run_id, options.default_partition);
   // Where to look at it live (cosim topics/participants/echo --domain N) and what an
   // external participant must join with.
   spdlog::info("{}: DDS domain {}, run id {}", scenario.name, domain_id, run_id);
@@ -365,8 +372,10 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                         SimTimeNs period_ns, const std::string& params_json = "{}",
                         const std::vector<std::string>& extra = {}) {
     if (config.implementation == Implementation::external) {
-      spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}{}",
+      spdlog::info("waiting for external participant {} (role {}): --domain {} --run-id {}{}{}",
                    config.name, role, domain_id, run_id,
+                   options.default_partition ? " --default-partition (DDS's default partition)"
+                                             : " (DDS partition \"" + run_id + "\")",
                    params_json == "{}" ? "" : "; its parameters: " + params_json);
       return;
     }
@@ -423,7 +432,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
   std::unique_ptr<DdsReader<ParticipantStatus>> statuses;
   if (progress.enabled()) {
     watcher = std::make_unique<DdsParticipant>(domain_id, "cosim-launcher", scenario.network,
-                                               JoinSecurity{scenario.security, "cosim-launcher"});
+                                               JoinSecurity{scenario.security, "cosim-launcher"},
+                                               partitions);
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
   while (any_running(children)) {

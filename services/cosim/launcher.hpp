@@ -18,6 +18,10 @@ struct RunOptions {
   std::string log_level = "info";
   std::string service_log_level = "warn";
   std::string run_id;  ///< "" : generated; external participants must be told it
+  /// The run's participants meet in DDS's default partition instead of the run id's (for
+  /// participants written before runs had partitions; such a run must have its domain to
+  /// itself).
+  bool default_partition = false;
   std::string
       secure_dir;  ///< `--secure DIR`: DDS-Security for every participant ("" : the scenario's)
 };

@@ -89,6 +89,11 @@ void print_columns(std::ostream& out, const std::vector<std::vector<std::string>
   }
 }
 
+/// The partitions a command that looks into `run_id` (every run: "") subscribes to.
+std::vector<std::string> partitions_to_watch(const std::string& run_id) {
+  return run_id.empty() ? every_partition() : run_partitions(run_id, false);
+}
+
 // ---- cosim topics -------------------------------------------------------------------------
 
 /// A participant as printed: its name, or its GUID prefix when it gave none.
@@ -102,10 +107,18 @@ struct TopicRow {
   std::set<std::string> writer_names, reader_names;
 };
 
-std::map<std::string, TopicRow> topic_rows(const std::vector<EndpointSeen>& endpoints) {
-  std::map<std::string, TopicRow> rows;
+/// The run an endpoint belongs to, as printed: its partitions ("-": DDS's default one, where
+/// runs started with --default-partition and participants unaware of partitions meet).
+std::string run_cell(const EndpointSeen& e) {
+  return e.partitions.empty() ? "-" : join(e.partitions, ",");
+}
+
+/// Rows by topic, then run: a topic that several runs use has a row for each.
+std::map<std::pair<std::string, std::string>, TopicRow> topic_rows(
+    const std::vector<EndpointSeen>& endpoints) {
+  std::map<std::pair<std::string, std::string>, TopicRow> rows;
   for (const EndpointSeen& e : endpoints) {
-    TopicRow& row = rows[e.topic];
+    TopicRow& row = rows[{e.topic, run_cell(e)}];
     row.types.insert(e.type_name);
     const std::string who = display_name(e.participant_name, e.participant_guid_prefix);
     const bool writer = e.kind == EndpointSeen::Kind::writer;
@@ -130,11 +143,11 @@ void print_topics(std::ostream& out, int domain, const std::vector<ParticipantSe
       << (names.empty() ? "" : " (" + join(names, ", ") + ")") << ", " << rows.size()
       << " topic(s)\n";
   if (rows.empty()) return;
-  std::vector<std::vector<std::string>> table{{"topic", "type", "writers", "readers"}};
-  for (const auto& [topic, row] : rows) {
-    table.push_back({topic, join({row.types.begin(), row.types.end()}, " | "),
+  std::vector<std::vector<std::string>> table{{"topic", "type", "writers", "readers", "run"}};
+  for (const auto& [key, row] : rows) {
+    table.push_back({key.first, join({row.types.begin(), row.types.end()}, " | "),
                      endpoint_cell(row.writers, row.writer_names),
-                     endpoint_cell(row.readers, row.reader_names)});
+                     endpoint_cell(row.readers, row.reader_names), key.second});
   }
   out << "\n";
   print_columns(out, table);
@@ -333,14 +346,32 @@ const std::vector<std::string>& echo_topics() {
   return topics;
 }
 
-int list_topics(int domain, double seconds, const NetworkConfig& network,
+int list_topics(int domain, double seconds, const std::string& run_id, const NetworkConfig& network,
                 const JoinSecurity& security) {
   return guarded([&] {
     check_seconds("topics", seconds);
     const DomainObserver observer(domain, "cosim-topics", network, security);
     const Deadline deadline(seconds);
     while (!deadline.over()) observer.wait_for_change(deadline.slice());
-    print_topics(std::cout, domain, observer.participants(), observer.endpoints());
+    std::vector<EndpointSeen> endpoints = observer.endpoints();
+    std::vector<ParticipantSeen> participants = observer.participants();
+    if (!run_id.empty()) {
+      // That run's endpoints, and the participants that have one.
+      endpoints.erase(std::remove_if(endpoints.begin(), endpoints.end(),
+                                     [&](const EndpointSeen& e) {
+                                       return std::find(e.partitions.begin(), e.partitions.end(),
+                                                        run_id) == e.partitions.end();
+                                     }),
+                      endpoints.end());
+      std::set<std::string> in_run;
+      for (const EndpointSeen& e : endpoints) in_run.insert(e.participant_guid_prefix);
+      participants.erase(std::remove_if(participants.begin(), participants.end(),
+                                        [&](const ParticipantSeen& p) {
+                                          return in_run.count(p.guid_prefix) == 0;
+                                        }),
+                         participants.end());
+    }
+    print_topics(std::cout, domain, participants, endpoints);
     return kExitOk;
   });
 }
@@ -349,7 +380,8 @@ int list_participants(int domain, double seconds, const std::string& run_id,
                       const NetworkConfig& network, const JoinSecurity& security) {
   return guarded([&] {
     check_seconds("participants", seconds);
-    DdsParticipant dds(domain, "cosim-participants", network, security);
+    DdsParticipant dds(domain, "cosim-participants", network, security,
+                       partitions_to_watch(run_id));
     const DiscoveryNudge nudge(domain, "cosim-participants/nudge", network);  // see discovery.hpp
     auto reader = dds.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     WaitSet waitset;
@@ -368,8 +400,8 @@ int list_participants(int domain, double seconds, const std::string& run_id,
   });
 }
 
-int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network, const Scenario* scenario,
+int echo_topic(const std::string& topic, int domain, const std::string& run_id, long long count,
+               double seconds, const NetworkConfig& network, const Scenario* scenario,
                const JoinSecurity& security) {
   return guarded([&] {
     // A component of a registered kind: its topic and its outputs' names from the scenario.
@@ -400,7 +432,7 @@ int echo_topic(const std::string& topic, int domain, long long count, double sec
     }
     if (count < 0) throw std::invalid_argument("echo: --count must be >= 0");
     check_seconds("echo", seconds);
-    DdsParticipant dds(domain, "cosim-echo", network, security);
+    DdsParticipant dds(domain, "cosim-echo", network, security, partitions_to_watch(run_id));
     const DiscoveryNudge nudge(domain, "cosim-echo/nudge", network);  // see discovery.hpp
     if (is_signal) {
       return echo_samples<SignalSample>(

@@ -17,11 +17,13 @@ namespace cosim {
 const std::vector<std::string>& echo_topics();
 
 /// Watches discovery in `domain` for `seconds`, then prints a table: topic, type, writers
-/// and readers (count and participant names), sorted by topic. Every command here joins
-/// with the transports and discovery of `network` (a scenario's `network:` section), and
-/// under DDS-Security as `security` when it is enabled.
-int list_topics(int domain, double seconds, const NetworkConfig& network = {},
-                const JoinSecurity& security = {});
+/// and readers (count and participant names), and the run (its DDS partition; "-": the
+/// default partition), sorted by topic and run. Every command here joins with the transports
+/// and discovery of `network` (a scenario's `network:` section), and under DDS-Security as
+/// `security` when it is enabled; with a non-empty `run_id` each looks into that run only,
+/// else into every run of the domain.
+int list_topics(int domain, double seconds, const std::string& run_id = "",
+                const NetworkConfig& network = {}, const JoinSecurity& security = {});
 
 /// Reads participant_status in `domain` for `seconds` (its last state per participant
 /// arrives on joining), then prints one line per participant, sorted by run and name:
@@ -35,8 +37,8 @@ int list_participants(int domain, double seconds, const std::string& run_id,
 /// have passed. With `scenario`, the topics of its components of registered kinds too,
 /// each value under its output's name. An unknown topic is one line naming the known ones
 /// and exit code 2.
-int echo_topic(const std::string& topic, int domain, long long count, double seconds,
-               const NetworkConfig& network = {}, const Scenario* scenario = nullptr,
-               const JoinSecurity& security = {});
+int echo_topic(const std::string& topic, int domain, const std::string& run_id, long long count,
+               double seconds, const NetworkConfig& network = {},
+               const Scenario* scenario = nullptr, const JoinSecurity& security = {});
 
 }  // namespace cosim

@@ -41,8 +41,15 @@ int main(int argc, char** argv) {
                    "pace against the wall clock: 1 = real time (default: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--log-level", run.log_level, kLogLevels);
-  run_cmd->add_option("--run-id", run.run_id,
-                      "identifier of the run, for external participants (default: generated)");
+  run_cmd
+      ->add_option("--run-id", run.run_id,
+                   "identifier of the run, for external participants, and the name of its DDS "
+                   "partition (default: generated)")
+      ->check([](const std::string& id) { return partition_name_problem(id); });
+  run_cmd->add_flag("--default-partition", run.default_partition,
+                    "the participants meet in DDS's default partition, as before runs had "
+                    "partitions of their own (for participants written then; the run must have "
+                    "its domain to itself)");
   run_cmd->add_option("--service-log-level", run.service_log_level,
                       std::string("log level of the participant processes: ") + kLogLevels);
   run_cmd->add_option("--secure", run.secure_dir,
@@ -130,6 +137,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   std::string live_run_id;
+  topics_cmd->add_option("--run-id", live_run_id, "only this run's topics (its DDS partition)");
   CLI::App* participants_cmd = app.add_subcommand(
       "participants", "list the participants of the runs in a live DDS domain and their state");
   participants_cmd->add_option("--domain", live_domain, "DDS domain id (default 0)")
@@ -151,6 +159,8 @@ int main(int argc, char** argv) {
   std::string echo_scenario;
   echo_cmd->add_option("--scenario", echo_scenario,
                        "the run's scenario: its components' topics (NAME_state) by port name");
+  echo_cmd->add_option("--run-id", live_run_id,
+                       "only this run's samples (default: every run on the domain)");
   echo_cmd->add_option("--count", echo_count, "stop after this many samples (default 0: no limit)")
       ->check(CLI::NonNegativeNumber);
   echo_cmd->add_option("--seconds", echo_seconds, "stop after this long (default 0: until ^C)")
@@ -276,13 +286,13 @@ int main(int argc, char** argv) {
     }
     if (*report_cmd) return write_report(report_dirs, report_out_file);
     const JoinSecurity live_join = secure(live_security, live_identity, live_domain);
-    if (*topics_cmd) return list_topics(live_domain, live_seconds, network, live_join);
+    if (*topics_cmd) return list_topics(live_domain, live_seconds, live_run_id, network, live_join);
     if (*participants_cmd)
       return list_participants(live_domain, live_seconds, live_run_id, network, live_join);
     if (*echo_cmd) {
       const Scenario scenario = echo_scenario.empty() ? Scenario{} : load_scenario(echo_scenario);
-      return echo_topic(echo_topic_name, live_domain, echo_count, echo_seconds, network,
-                        echo_scenario.empty() ? nullptr : &scenario, live_join);
+      return echo_topic(echo_topic_name, live_domain, live_run_id, echo_count, echo_seconds,
+                        network, echo_scenario.empty() ? nullptr : &scenario, live_join);
     }
     return *run_cmd ? run_scenarios(run) : kExitOk;
   });

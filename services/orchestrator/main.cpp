@@ -30,7 +30,8 @@ class Orchestrator {
       : scenario_(scenario),
         args_(args),
         dds_(args.host.domain_id, "orchestrator", scenario.network,
-             JoinSecurity{args.host.security, "orchestrator"}) {
+             JoinSecurity{args.host.security, "orchestrator"},
+             run_partitions(args.host.run_id, args.host.default_partition)) {
     control_ = dds_.writer<RunControl>(QosKind::status, kRunControlTopic);
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);

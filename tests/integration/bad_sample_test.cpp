@@ -74,11 +74,12 @@ TEST(BadSample, AWriterThatWasNotAdmittedIsIgnoredAndTheRunIsUndisturbed) {
             0);
   // An intruder in the run's domain floods terrain_state with NaN, unknown vehicles and
   // stamps from the future before and during the run.
-  DdsParticipant intruder(142, "intruder");
+  // It knows the run id, so it is in the run's partition.
+  DdsParticipant intruder(142, "intruder", {}, {}, run_partitions("intruded", false));
   auto writer = intruder.writer<TerrainState>(QosKind::step_data);
-  BackgroundProcess run =
-      start_process(COSIM_BINARY, {"run", source_path("configs/paper/flat.yaml"), "--out", dir,
-                                   "--domain", "142", "--service-log-level", "warn"});
+  BackgroundProcess run = start_process(
+      COSIM_BINARY, {"run", source_path("configs/paper/flat.yaml"), "--out", dir, "--domain", "142",
+                     "--run-id", "intruded", "--service-log-level", "warn"});
   TerrainState bad;
   for (int i = 0; i < 400 && writer->matched_readers() < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));  // wait for readers, bounded

@@ -41,7 +41,8 @@ TEST(Outsider, ForgedRunCommandsAreIgnoredAndNoRecordedStepIsLost) {
                                                        "--realtime-factor", "20"});
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", dir + "/out/run.db", 200), 0);
 
-  DdsParticipant outsider(63, "outsider");
+  // In the run's partition (its run id): an outsider that knows which run to attack.
+  DdsParticipant outsider(63, "outsider", {}, {}, run_partitions("besieged", false));
   auto commands = outsider.writer<RunControl>(QosKind::status, kRunControlTopic);
   // Until every participant's command reader has matched it (bounded: discovery).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -78,7 +79,7 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
   const std::string dir = fresh_dir("stale");
   // A terrain left over from a killed run with run id "reused", still reporting its step
   // 3800 (its status is durable: the orchestrator reads it as soon as it joins).
-  DdsParticipant stale(65, "terrain");
+  DdsParticipant stale(65, "terrain", {}, {}, run_partitions("reused", false));
   auto status = stale.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   ParticipantStatus s;
   s.run_id("reused");
@@ -234,9 +235,10 @@ TEST(Flood, OfForeignSamplesLeavesTheRunBitIdentical) {
   long long written = 0;
   std::string prefix;
   {
-    const Flooder outsider(78, /*pause_every=*/10);
+    const Flooder outsider(78, /*pause_every=*/10, run_partitions("flooded", false));
     prefix = outsider.guid_prefix();
-    r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "78"});
+    r = run_cosim(
+        {"run", scenario, "--out", dir + "/out", "--domain", "78", "--run-id", "flooded"});
     written = outsider.written();
   }
   ASSERT_EQ(r.exit_code, 0) << r.err;

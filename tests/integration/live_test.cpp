@@ -128,11 +128,12 @@ using Names = std::set<std::string>;
 
 void expect_topic(const std::map<std::string, std::vector<std::string>>& rows,
                   const std::string& topic, const std::string& type, const Names& writers,
-                  const Names& readers) {
+                  const Names& readers, const std::string& run_id) {
   const auto row = rows.find(topic);
   ASSERT_NE(row, rows.end()) << topic;
-  ASSERT_EQ(row->second.size(), 4u) << topic;
+  ASSERT_EQ(row->second.size(), 5u) << topic;
   EXPECT_EQ(row->second[1], type) << topic;
+  EXPECT_EQ(row->second[4], run_id) << topic;  // the run's partition
   const auto [writer_count, writer_names] = endpoint_cell(row->second[2]);
   EXPECT_EQ(writer_names, writers) << topic;
   EXPECT_EQ(writer_count, static_cast<int>(writers.size())) << topic;
@@ -143,18 +144,20 @@ void expect_topic(const std::map<std::string, std::vector<std::string>>& rows,
   EXPECT_GE(reader_count, static_cast<int>(readers.size())) << topic;
 }
 
-void check_topics(const ProcessResult& r) {
+void check_topics(const ProcessResult& r, const std::string& run_id) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   SCOPED_TRACE(r.out);
   const auto rows = rows_by(r.out, 0);
   const Names stepped{"logger", "motor", "terrain", "vehicle"};
   expect_topic(rows, "vehicle_kinematics", "cosim::VehicleKinematics", {"vehicle"},
-               {"motor", "terrain", "logger"});
-  expect_topic(rows, "motor_state", "cosim::MotorState", {"motor"}, {"vehicle", "logger"});
-  expect_topic(rows, "terrain_state", "cosim::TerrainState", {"terrain"}, {"vehicle", "logger"});
-  expect_topic(rows, "vehicle_state", "cosim::VehicleState", {"vehicle"}, {"logger"});
-  expect_topic(rows, "participant_status", "cosim::ParticipantStatus", stepped, {"orchestrator"});
-  expect_topic(rows, "run_control", "cosim::RunControl", {"orchestrator"}, stepped);
+               {"motor", "terrain", "logger"}, run_id);
+  expect_topic(rows, "motor_state", "cosim::MotorState", {"motor"}, {"vehicle", "logger"}, run_id);
+  expect_topic(rows, "terrain_state", "cosim::TerrainState", {"terrain"}, {"vehicle", "logger"},
+               run_id);
+  expect_topic(rows, "vehicle_state", "cosim::VehicleState", {"vehicle"}, {"logger"}, run_id);
+  expect_topic(rows, "participant_status", "cosim::ParticipantStatus", stepped, {"orchestrator"},
+               run_id);
+  expect_topic(rows, "run_control", "cosim::RunControl", {"orchestrator"}, stepped, run_id);
 }
 
 void check_participants(const ProcessResult& r, const std::string& run_id) {
@@ -235,7 +238,7 @@ TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
   check_participants(participants_once_stepping(150), run.run_id());
   // One command at a time: Fast DDS 2.9 discovers slowly (seconds) when many participants
   // join a domain at the same instant, and each of these joins with two (discovery.hpp).
-  check_topics(run_cosim({"topics", "--domain", "150", "--seconds", "2"}));
+  check_topics(run_cosim({"topics", "--domain", "150", "--seconds", "2"}), run.run_id());
   const ProcessResult echoed =
       run_cosim({"echo", "vehicle_state", "--domain", "150", "--count", "5", "--seconds", "30"});
   check_echo(echoed);

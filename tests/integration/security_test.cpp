@@ -78,9 +78,10 @@ TEST(SecureRun, AParticipantWithoutACertificateSeesNoTopicsAndItsSamplesNeverArr
                 .exit_code,
             0);
   // Plain participants in the run's domain, there before the run and all through it: one
-  // watching discovery, one reading the run's topics and flooding terrain_state.
+  // watching discovery, one reading the run's topics and flooding terrain_state, in the
+  // run's partition (else the partition alone would keep them apart).
   const DomainObserver plain_observer(182, "no-certificate-observer");
-  DdsParticipant intruder(182, "intruder");
+  DdsParticipant intruder(182, "intruder", {}, {}, {"secure-intruder"});
   auto forged = intruder.writer<TerrainState>(QosKind::step_data);
   auto vehicle_states = intruder.reader<VehicleState>(QosKind::step_data);
   auto statuses = intruder.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
@@ -88,8 +89,9 @@ TEST(SecureRun, AParticipantWithoutACertificateSeesNoTopicsAndItsSamplesNeverArr
   // The scenario's own security section turns security on (paced so the run lasts ~3.6 s).
   const std::string out = dir + "/secure";
   const std::string scenario = secure_flat_scenario(dir, dir + "/pki");
-  BackgroundProcess run = start_process(
-      COSIM_BINARY, {"run", scenario, "--out", out, "--domain", "182", "--realtime-factor", "3"});
+  BackgroundProcess run =
+      start_process(COSIM_BINARY, {"run", scenario, "--out", out, "--domain", "182",
+                                   "--realtime-factor", "3", "--run-id", "secure-intruder"});
   ASSERT_GT(wait_until_under_way(run, scenario, "cosim-vehicle", out + "/run.db", 1), 0);
 
   // The control: an authenticated participant (cosim-cli) does see the run's endpoints.

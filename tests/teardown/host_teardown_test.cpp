@@ -32,7 +32,7 @@ TEST(HostTeardown, DestroyingAHostWhileSamplesArriveIsSafe) {
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   // An outsider that never waits for its readers, writing as fast as it can.
-  Flooder outsider(kDomain);
+  Flooder outsider(kDomain, 0, run_partitions("teardown", false));
   auto* writer = &outsider.writer();
   for (int round = 0; round < 20; ++round) {
     // The port outlives the host, as in every participant.

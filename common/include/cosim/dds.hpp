@@ -329,13 +329,27 @@ class WaitSet {
   std::atomic<bool> pending_{false};  ///< a wake not yet consumed by a wait()
 };
 
+/// The DDS partitions of a run's participants: the run id, so that runs sharing a domain
+/// never see each other; none (DDS's default partition) with `default_partition`, for
+/// participants written before runs had partitions (docs/participants.md).
+std::vector<std::string> run_partitions(const std::string& run_id, bool default_partition);
+/// What a reader that looks into every run of a domain subscribes to: every named
+/// partition and the default one.
+std::vector<std::string> every_partition();
+/// Why `run_id` cannot name a run's partition (empty, or a wildcard character of DDS
+/// partition names: `*?[]\`), or "".
+std::string partition_name_problem(const std::string& run_id);
+
 /// A domain participant and the topics it uses. Deleting it deletes every entity.
 class DdsParticipant {
  public:
   /// `network`: transports and discovery (the scenario's `network:`; default: Fast DDS's own);
-  /// `security`: the DDS-Security identity it joins as (default: none).
+  /// `security`: the DDS-Security identity it joins as (default: none); `partitions`: the
+  /// DDS partitions of all its readers and writers (a run's: its run id, run_partitions;
+  /// default: DDS's default partition). Readers and writers meet only within a partition.
   DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network = {},
-                 const JoinSecurity& security = {});
+                 const JoinSecurity& security = {},
+                 const std::vector<std::string>& partitions = {});
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;

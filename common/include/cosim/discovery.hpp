@@ -28,6 +28,8 @@ struct EndpointSeen {
   std::string guid;  ///< the endpoint's GUID as 32 hex digits
   std::string participant_guid_prefix;
   std::string participant_name;  ///< "" while its participant has not been seen
+  /// Its DDS partitions (a run's: its run id); none: the default partition.
+  std::vector<std::string> partitions;
 };
 
 /// Makes the participants already in `domain` announce themselves again, at once, by joining

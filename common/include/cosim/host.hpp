@@ -30,6 +30,9 @@ struct HostOptions {
   double realtime_factor = 0.0;  ///< 0: as fast as possible; 1: one sim second per second
   /// The DDS-Security folder it joins with, under its participant name (disabled: none).
   SecurityConfig security;
+  /// Meet the run in DDS's default partition instead of the one named by the run id
+  /// (`--default-partition`: the run keeps participants written before partitions).
+  bool default_partition = false;
 };
 
 /// Exit codes shared by the services and the launcher.

@@ -102,6 +102,7 @@ static void parse_vehicles(const char *text, host_options *o) {
 enum {
   O_DOMAIN = HOST_OPTION_BASE,
   O_RUN_ID,
+  O_DEFAULT_PARTITION,
   O_NAME,
   O_PERIOD,
   O_MAXTIME,
@@ -116,6 +117,7 @@ enum {
 static const struct option common_options[] = {
     {"domain", required_argument, NULL, O_DOMAIN},
     {"run-id", required_argument, NULL, O_RUN_ID},
+    {"default-partition", no_argument, NULL, O_DEFAULT_PARTITION},
     {"name", required_argument, NULL, O_NAME},
     {"period-ns", required_argument, NULL, O_PERIOD},
     {"max-time-ns", required_argument, NULL, O_MAXTIME},
@@ -152,6 +154,9 @@ void host_parse_command_line(int argc, char **argv, host_options *o, const host_
         if (*optarg == '\0' || strlen(optarg) > 64)
           host_usage_error("--run-id: give 1 to 64 characters");
         o->run_id = optarg;
+        break;
+      case O_DEFAULT_PARTITION:
+        o->default_partition = true;
         break;
       case O_NAME:
         if (*optarg == '\0' || strlen(optarg) > 64)
@@ -259,7 +264,7 @@ typedef struct endpoint {
 struct host {
   const host_options *opt;
   const char *role;
-  dds_entity_t participant, waitset;
+  dds_entity_t participant, publisher, subscriber, waitset;
   dds_entity_t control_reader, control_condition, status_writer;
   endpoint *readers, *writers; /* the step endpoints, in creation order */
   size_t reader_count, writer_count;
@@ -345,6 +350,15 @@ host *host_create(const host_options *o, const char *role) {
   host_check(dds_get_guid(h->participant, &guid), "participant GUID");
   guid_prefix_hex(&guid, h->own_prefix);
 
+  /* The run's partition: its run id. Partitions belong to publishers and subscribers. */
+  dds_qos_t *partition = dds_create_qos();
+  if (!o->default_partition) dds_qset_partition1(partition, o->run_id);
+  h->publisher = dds_create_publisher(h->participant, partition, NULL);
+  host_check(h->publisher, "create publisher");
+  h->subscriber = dds_create_subscriber(h->participant, partition, NULL);
+  host_check(h->subscriber, "create subscriber");
+  dds_delete_qos(partition);
+
   dds_entity_t status_topic = dds_create_topic(h->participant, &cosim_ParticipantStatus_desc,
                                                "participant_status", NULL, NULL);
   host_check(status_topic, "create topic participant_status");
@@ -355,9 +369,9 @@ host *host_create(const host_options *o, const char *role) {
   /* Leaving unregisters our status instance but does not dispose it: the key is the name,
    * which a refused second claimant shares with the admitted one. */
   dds_qset_writer_data_lifecycle(control_w, false);
-  h->status_writer = dds_create_writer(h->participant, status_topic, control_w, NULL);
+  h->status_writer = dds_create_writer(h->publisher, status_topic, control_w, NULL);
   host_check(h->status_writer, "create writer participant_status");
-  h->control_reader = dds_create_reader(h->participant, control_topic, control_r, NULL);
+  h->control_reader = dds_create_reader(h->subscriber, control_topic, control_r, NULL);
   host_check(h->control_reader, "create reader run_control");
   dds_delete_qos(control_w);
   dds_delete_qos(control_r);
@@ -381,7 +395,7 @@ static void add_endpoint(endpoint **list, size_t *count, dds_entity_t entity,
 
 dds_entity_t host_step_reader(host *h, dds_entity_t topic, const char *topic_name) {
   dds_qos_t *q = step_qos();
-  dds_entity_t reader = dds_create_reader(h->participant, topic, q, NULL);
+  dds_entity_t reader = dds_create_reader(h->subscriber, topic, q, NULL);
   dds_delete_qos(q);
   char what[128];
   snprintf(what, sizeof what, "create reader %s", topic_name);
@@ -397,7 +411,7 @@ dds_entity_t host_step_reader(host *h, dds_entity_t topic, const char *topic_nam
 
 dds_entity_t host_step_writer(host *h, dds_entity_t topic, const char *topic_name) {
   dds_qos_t *q = step_qos();
-  dds_entity_t writer = dds_create_writer(h->participant, topic, q, NULL);
+  dds_entity_t writer = dds_create_writer(h->publisher, topic, q, NULL);
   dds_delete_qos(q);
   char what[128];
   snprintf(what, sizeof what, "create writer %s", topic_name);

@@ -10,6 +10,8 @@
  *   waiting_topic / waiting_step -> FINISHED -> STOP (steps up to its final time completed
  *   first) or ABORT -> every sample acknowledged -> EXITED.
  *
+ * Every reader and writer is in the DDS partition named by the run id (section 3), or in
+ * the default partition with --default-partition (a run started with that flag).  *
  * Exit codes: 0 stopped, 1 a DDS error, 2 bad command line (one line "PROGRAM: problem"),
  * 3 no START, or a step's input missing, within the timeouts, 4 aborted, 5 refused (the
  * name is taken), 130 interrupted (SIGINT, SIGTERM). */
@@ -52,6 +54,7 @@ void *host_realloc(void *pointer, size_t size);
 typedef struct host_options {
   int domain;
   const char *run_id;
+  bool default_partition; /* --default-partition: meet the run in DDS's default partition */
   const char *name;
   int64_t period_ns;
   int64_t max_time_ns;

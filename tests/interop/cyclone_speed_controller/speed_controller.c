@@ -89,7 +89,7 @@ static void parse_options(int argc, char **argv, host_options *common, controlle
   o->input_period_ns = -1;
   const host_command_line command_line = {
       own, handle_option, o,
-      "--domain D --run-id ID --name NAME --period-ns P\n"
+      "--domain D --run-id ID [--default-partition] --name NAME --period-ns P\n"
       "         --max-time-ns T --vehicles ev1[,ev2...] [--readers K (2)]\n"
       "         --input-topic TOPIC --input-field I --input-period-ns P_IN\n"
       "         [--input-values N] [--output-topic TOPIC (NAME_state)]\n"

@@ -69,7 +69,7 @@ static void parse_options(int argc, char **argv, host_options *common, terrain_o
   o->vehicle_period_ns = -1;
   const host_command_line command_line = {
       own, handle_option, o,
-      "--domain D --run-id ID --name NAME --period-ns P\n"
+      "--domain D --run-id ID [--default-partition] --name NAME --period-ns P\n"
       "         --vehicle-period-ns PV --max-time-ns T --vehicles ev1[,ev2...]\n"
       "         [--readers K (2)] --segment START_M:SLOPE_RAD:MU [--segment ...]\n"
       "         [--join-timeout-ns N (30 s)] [--step-timeout-ns N (30 s)] [--verbose]\n"};
