@@ -36,6 +36,20 @@ class Orchestrator {
     status_ = dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
     waitset_.attach(*status_);
     expected_ = expected_participants(scenario);
+    // Someone else's program that never joins may have been written before runs had
+    // partitions: a participant in the default partition, to be named if it announces
+    // itself for this run there (not under DDS-Security, whose permissions it would need).
+    const bool others_play = std::any_of(scenario.components.begin(), scenario.components.end(),
+                                         [](const ComponentConfig& c) {
+                                           return c.implementation == Implementation::external ||
+                                                  c.implementation == Implementation::exec;
+                                         });
+    if (others_play && !args.host.default_partition && !args.host.security.enabled()) {
+      outside_dds_ = std::make_unique<DdsParticipant>(
+          args.host.domain_id, "orchestrator/default-partition", scenario.network);
+      outside_status_ =
+          outside_dds_->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+    }
   }
 
   int run() {
@@ -92,6 +106,23 @@ class Orchestrator {
           return;
       }
     });
+  }
+
+  /// Why `name` may have never joined: it announced itself for this run in DDS's default
+  /// partition (a participant written before runs had partitions); else "".
+  std::string outside_partition_hint(const std::string& name) {
+    if (!outside_status_) return {};
+    bool there = false;
+    outside_status_->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
+      there = there || (s.run_id() == args_.host.run_id && s.name() == name);
+    });
+    if (!there) return {};
+    return " (a participant " + name +
+           " announced itself for this run in DDS's default partition: it must join the "
+           "run's partition \"" +
+           args_.host.run_id +
+           "\", docs/participants.md section 3, or the run be started with "
+           "--default-partition)";
   }
 
   /// The first expected participant for which `pred` is false, or nullptr.
@@ -216,7 +247,8 @@ class Orchestrator {
       }
       if (Clock::now() > deadline) {
         const Expected& e = missing->second;
-        const std::string why = e.seen ? "joined but never matched its peers" : "never joined";
+        const std::string why = e.seen ? "joined but never matched its peers"
+                                       : "never joined" + outside_partition_hint(missing->first);
         const std::string where = e.host.empty() ? "" : ", host " + e.host;
         spdlog::error("participant {} (role {}{}) {} within {} s", missing->first, e.role, where,
                       why, to_seconds(scenario_.join_timeout_ns));
@@ -307,6 +339,9 @@ class Orchestrator {
   WaitSet waitset_;
   std::unique_ptr<DdsWriter<RunControl>> control_;
   std::unique_ptr<DdsReader<ParticipantStatus>> status_;
+  /// In DDS's default partition, when others play components: outside_partition_hint.
+  std::unique_ptr<DdsParticipant> outside_dds_;
+  std::unique_ptr<DdsReader<ParticipantStatus>> outside_status_;
   Roster expected_;
   std::set<std::string> strangers_;  ///< participants already reported as refused or unknown
   int exit_code_ = kExitFailed;

@@ -23,6 +23,7 @@ add_executable(cosim_integration_tests
   fmu_test.cpp
   sweep_test.cpp
   hostile_test.cpp
+  isolation_test.cpp
   storage_test.cpp
   process.cpp
 )

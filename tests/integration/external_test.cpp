@@ -16,21 +16,6 @@
 namespace cosim::testing {
 namespace {
 
-/// The paper's flat floor in the role form (tests/fixtures/role_form) with `terrain_keys` added to
-/// the terrain section and `extra` appended.
-std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
-                              const std::string& extra = "") {
-  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
-  const std::string section = "terrain:\n";
-  scenario.replace(scenario.find(section), section.size(), section + terrain_keys);
-  const std::string path = dir + "/scenario.yaml";
-  std::ofstream(path) << scenario << extra;
-  return path;
-}
-
 const std::string& builtin_reference() {
   static const std::string db = [] {
     const std::string dir = fresh_dir("external-reference");

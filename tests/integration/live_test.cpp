@@ -265,6 +265,46 @@ TEST(LiveCommands, TopicsParticipantsAndEchoLookIntoARunningRun) {
   }
 }
 
+TEST(LiveCommands, TwoRunsOnOneDomainAreListedApartAndEachCanBePicked) {
+  // Two runs on one domain, told apart by their vehicles: run B drives ev7 alone.
+  LiveRun a("live-run-a", 83);
+  LiveRun b("live-run-b", 83, "vehicles: [ev7]\n");
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  // Each run's participants under its run id, both in one listing.
+  std::set<std::string> runs;
+  while (runs.size() < 2 && Clock::now() < deadline) {
+    runs.clear();
+    const ProcessResult all = run_cosim({"participants", "--domain", "83", "--seconds", "1"});
+    ASSERT_EQ(all.exit_code, 0) << all.err;
+    for (const std::string& line : lines_of(all.out)) {
+      const std::vector<std::string> cells = cells_of(line);
+      if (cells.size() > kRole && cells[kName] == "vehicle") runs.insert(cells[kRun]);
+    }
+  }
+  EXPECT_EQ(runs, (std::set<std::string>{a.run_id(), b.run_id()}));
+  // `topics` has a row per topic and run; with --run-id, that run's rows only.
+  const ProcessResult topics = run_cosim({"topics", "--domain", "83", "--seconds", "2"});
+  ASSERT_EQ(topics.exit_code, 0) << topics.err;
+  std::set<std::string> state_runs;
+  for (const std::string& line : lines_of(topics.out)) {
+    const std::vector<std::string> cells = cells_of(line);
+    if (cells.size() == 5 && cells[0] == "vehicle_state") state_runs.insert(cells[4]);
+  }
+  EXPECT_EQ(state_runs, (std::set<std::string>{a.run_id(), b.run_id()})) << topics.out;
+  const ProcessResult only_b =
+      run_cosim({"topics", "--domain", "83", "--seconds", "2", "--run-id", b.run_id()});
+  ASSERT_EQ(only_b.exit_code, 0) << only_b.err;
+  check_topics(only_b, b.run_id());
+  EXPECT_EQ(only_b.out.find(a.run_id()), std::string::npos) << only_b.out;
+  // echo --run-id: that run's samples only.
+  const ProcessResult echoed = run_cosim({"echo", "vehicle_state", "--domain", "83", "--run-id",
+                                          b.run_id(), "--count", "20", "--seconds", "30"});
+  ASSERT_EQ(echoed.exit_code, 0) << echoed.err;
+  const auto rows = echoed_rows(echoed);
+  ASSERT_EQ(rows.size(), 20u) << echoed.out;
+  for (const auto& row : rows) EXPECT_EQ(row[2], "ev7") << echoed.out;
+}
+
 TEST(LiveCommands, EchoOfABatchedTopicPrintsItsSamplesOneByOne) {
   LiveRun run("live-batched", 106, "network: { samples: batched }\n");
   const ProcessResult echoed = run_cosim(

@@ -219,6 +219,19 @@ void expect_tables_identical(const std::string& db, const std::string& reference
   }
 }
 
+std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
+                              const std::string& extra) {
+  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  const std::string section = "terrain:\n";
+  scenario.replace(scenario.find(section), section.size(), section + terrain_keys);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream(path) << scenario << extra;
+  return path;
+}
+
 std::string long_run_scenario(const std::string& dir, const std::string& name,
                               const std::string& extra, const std::string& terrain_keys) {
   const std::string path = dir + "/long.yaml";

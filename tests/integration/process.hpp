@@ -82,6 +82,12 @@ std::string recorded_metadata(const std::string& db_path, const std::string& key
 /// database cannot be read or the value is NULL. Waits up to 1 s on a write lock.
 long long query_integer(const std::string& db_path, const std::string& sql, long long fallback);
 
+/// The role-form flat floor (tests/fixtures/role_form/flat.yaml) with `terrain_keys` (whole
+/// lines) added to its terrain section and `extra` after the rest, written to
+/// DIR/scenario.yaml; its path.
+std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
+                              const std::string& extra = "");
+
 /// A long run written to DIR/long.yaml and its path: every role at 10 ms, power on for
 /// 500 s, up to 600 s, no stop at rest. `terrain_keys` (", key: value") go into the terrain
 /// section, `extra` (whole lines) after the rest.
