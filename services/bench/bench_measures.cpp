@@ -298,7 +298,7 @@ namespace {
 class FederationControl {
  public:
   FederationControl(int domain, std::string run_id)
-      : dds_(domain, "bench-controller"),
+      : dds_(domain, "bench-controller", {}, {}, run_partitions(run_id, false)),  // the run's
         run_id_(std::move(run_id)),
         status_(dds_.reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic)),
         control_(dds_.writer<RunControl>(QosKind::status, kRunControlTopic)) {
