@@ -52,6 +52,9 @@ constexpr int32_t kStepDataMaxSamplesPerInstance = 256;
 // when the writer's heartbeat asks (every 50 ms on one machine): 1024 lasts those 50 ms up
 // to 20 000 steps/s, so a writer waits only for a reader that is really behind.
 constexpr int32_t kStepWriterMaxSamplesPerInstance = 1024;
+// The logger's blocks (each up to kBatchItems samples, 64 steps of a vehicle): 32 bound a
+// writer's memory, and a logger that stops taking holds the run back after 2048 steps.
+constexpr int32_t kRecordWriterMaxBlocks = 32;
 // Status topics are keyed by participant name: Fast DDS's default of 10 instances would
 // hide the eleventh participant of a domain from the orchestrator and the tools.
 constexpr int32_t kStatusMaxInstances = 1024;
@@ -78,14 +81,15 @@ void apply_common(Qos& qos, QosKind kind) {
     qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     // Per vehicle, a history of each vehicle's samples; batched, one instance (the topics
     // have no key), and as a batch is one step of every vehicle, the depth counts steps too.
-    const int32_t depth = std::is_same_v<Qos, fdds::DataWriterQos>
-                              ? kStepWriterMaxSamplesPerInstance
-                              : kStepDataMaxSamplesPerInstance;
-    const int32_t instances = kind == QosKind::step_batch ? 1 : kStepDataMaxInstances;
+    const bool batches = kind == QosKind::step_batch || kind == QosKind::step_record;
+    const int32_t depth = !std::is_same_v<Qos, fdds::DataWriterQos> ? kStepDataMaxSamplesPerInstance
+                          : kind == QosKind::step_record            ? kRecordWriterMaxBlocks
+                                                         : kStepWriterMaxSamplesPerInstance;
+    const int32_t instances = batches ? 1 : kStepDataMaxInstances;
     qos.resource_limits().max_instances = instances;
     qos.resource_limits().max_samples_per_instance = depth;
     qos.resource_limits().max_samples = instances * depth;
-    if (kind == QosKind::step_batch) apply_batch_memory(qos);
+    if (batches) apply_batch_memory(qos);
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;

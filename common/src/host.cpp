@@ -313,7 +313,7 @@ void ParticipantHost::flush_writers(std::chrono::milliseconds timeout) {
     }
   }
   for (auto& w : writers_) {
-    if (!w->base().wait_for_acknowledgments(left())) {
+    if (!w->wait_for_acknowledgments(left())) {
       spdlog::warn("{}: not every sample was acknowledged before leaving", w->base().topic());
     }
   }
@@ -376,6 +376,9 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       return kExitFailed;
     }
     const auto now = Clock::now();
+    // What a writer holds back for the logger goes out once it has waited long enough, and
+    // all of it once the last step is done.
+    for (auto& w : writers_) w->send_due(runner.done() ? now + std::chrono::hours(1) : now);
     if (runner.done() && !reported_done) {
       const Step last = runner.last_completed_step();
       control_.publish(

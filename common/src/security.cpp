@@ -25,6 +25,7 @@
 
 #include "cosim/scenario.hpp"
 #include "cosim/topics.hpp"
+#include "cosim/topology.hpp"
 
 namespace cosim {
 namespace {
@@ -430,6 +431,12 @@ std::vector<ParticipantAccess> scenario_access(const Scenario& s) {
         batched && !plan.type_name.empty() ? batch_topic_name(plan.topic) : plan.topic;
     all.push_back(wire);
     of_participant[participant(plan.writer)].publish.push_back(wire);
+    // The logger's copy in blocks, from a participant of ours (recorded_in_blocks).
+    if (recorded_in_blocks(s, plan)) {
+      const std::string blocks = record_topic_name(plan.topic);
+      all.push_back(blocks);
+      of_participant[participant(plan.writer)].publish.push_back(blocks);
+    }
     for (const std::string& reader : plan.readers) {
       auto& subscribed = of_participant[participant(reader)].subscribe;
       if (std::find(subscribed.begin(), subscribed.end(), wire) == subscribed.end())

@@ -19,10 +19,27 @@ std::vector<TopicLink> topology(const Scenario& s) {
     TopicLink link{
         in_batches ? batch_topic_name(plan.topic) : plan.topic, participant(plan.writer), {}};
     for (const std::string& reader : plan.readers) link.readers.push_back(participant(reader));
-    if (s.logger.enabled) link.readers.push_back(s.logger.name);
+    if (recorded_in_blocks(s, plan)) {
+      links.push_back({record_topic_name(plan.topic), link.writer, {s.logger.name}});
+    } else if (s.logger.enabled) {
+      link.readers.push_back(s.logger.name);
+    }
     links.push_back(std::move(link));
   }
   return links;
+}
+
+bool recorded_in_blocks(const Scenario& s, const TopicPlan& plan) {
+  if (!s.logger.enabled || s.network.batched() || plan.type_name.empty()) return false;
+  const ComponentDecl* writer = s.structure.find(plan.writer);
+  return writer != nullptr && (writer->implementation == Implementation::builtin ||
+                               writer->implementation == Implementation::replay);
+}
+
+bool recorded_in_blocks(const Scenario& s, const std::string& topic) {
+  for (const TopicPlan& plan : s.structure.topics())
+    if (plan.topic == topic) return recorded_in_blocks(s, plan);
+  return false;
 }
 
 std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic) {

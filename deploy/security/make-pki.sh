@@ -240,12 +240,15 @@ else
   until=$(date -u -d "+$days days" +%Y%m%d%H%M%SZ)
 fi
 
-topics_xml() {  # INDENT TOPIC...: one <topic> element per topic; a step topic also batched
-  local indent=$1
+topics_xml() {  # INDENT TOPIC...: one <topic> element per topic; a step topic also batched,
+  local indent=$1 # and in the logger's blocks (<topic>_record, docs/recording.md)
   shift
   for t in "$@"; do
     printf '%s<topic>%s</topic>\n' "$indent" "$t"
-    case " $step_topics " in *" $t "*) printf '%s<topic>%s_batch</topic>\n' "$indent" "$t" ;; esac
+    case " $step_topics " in *" $t "*)
+      printf '%s<topic>%s_batch</topic>\n' "$indent" "$t"
+      printf '%s<topic>%s_record</topic>\n' "$indent" "$t" ;;
+    esac
   done
 }
 

@@ -168,6 +168,12 @@ class LoggerService {
         add_reader<typename TopicTraits<T>::Batch>(record, batch_topic_name(entry.topic));
         return;
       }
+      // A participant of ours sends its samples in blocks (RecordingWriter).
+      if (recorded_in_blocks(scenario_, entry.topic)) {
+        add_reader<typename TopicTraits<T>::Batch>(record, record_topic_name(entry.topic),
+                                                   QosKind::step_record);
+        return;
+      }
     }
     add_reader<T>(record, entry.topic);
   }
@@ -175,8 +181,9 @@ class LoggerService {
   /// A reader of W (step samples, or their batches) on `topic` (default: W's own) whose
   /// step samples go to `on_sample`.
   template <class W, class OnSample>
-  void add_reader(OnSample on_sample, const std::string& topic = TopicTraits<W>::topic) {
-    auto reader = dds_.reader<W>(step_kind<W>, topic);
+  void add_reader(OnSample on_sample, const std::string& topic = TopicTraits<W>::topic,
+                  QosKind kind = step_kind<W>) {
+    auto reader = dds_.reader<W>(kind, topic);
     DdsReader<W>* raw = reader.get();
     waitset_.attach(*reader);
     drains_.push_back([raw, on_sample] {

@@ -67,11 +67,7 @@ TEST(BadSample, IgnoredBadStampsLeaveTheRunWaitingUntilTheOrchestratorNamesTheWr
 
 TEST(BadSample, AWriterThatWasNotAdmittedIsIgnoredAndTheRunIsUndisturbed) {
   const std::string dir = fresh_dir("intruder");
-  const std::string reference = fresh_dir("intruder-reference");
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", reference, "--mode",
-                       "in-process"})
-                .exit_code,
-            0);
+  const std::string reference = flat_reference_db();
   // An intruder in the run's domain floods terrain_state with NaN, unknown vehicles and
   // stamps from the future before and during the run.
   // It knows the run id, so it is in the run's partition.
@@ -94,10 +90,8 @@ TEST(BadSample, AWriterThatWasNotAdmittedIsIgnoredAndTheRunIsUndisturbed) {
   }
   const ProcessResult r = run.wait();
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
-            table_bits(reference + "/run.db", "vehicle_state"));
-  EXPECT_EQ(table_bits(dir + "/run.db", "terrain_state"),
-            table_bits(reference + "/run.db", "terrain_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"), table_bits(reference, "vehicle_state"));
+  EXPECT_EQ(table_bits(dir + "/run.db", "terrain_state"), table_bits(reference, "terrain_state"));
   if (writer->matched_readers() >= 2) {
     EXPECT_NE(r.err.find("from writer"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("not an admitted participant"), std::string::npos) << r.err;

@@ -16,18 +16,6 @@
 namespace cosim::testing {
 namespace {
 
-const std::string& builtin_reference() {
-  static const std::string db = [] {
-    const std::string dir = fresh_dir("external-reference");
-    EXPECT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", dir, "--mode",
-                         "in-process"})
-                  .exit_code,
-              0);
-    return dir + "/run.db";
-  }();
-  return db;
-}
-
 std::vector<std::string> terrain_args(int domain, const std::string& run_id,
                                       const std::string& scenario) {
   return {"--scenario", scenario, "--domain", std::to_string(domain), "--run-id", run_id};
@@ -42,7 +30,7 @@ TEST(ExecParticipant, ACommandLineStartedBySupervisedLauncherPlaysTheRole) {
   const ProcessResult r = run_cosim({"run", scenario, "--out", dir, "--domain", "124"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
-            table_bits(builtin_reference(), "vehicle_state"));
+            table_bits(flat_reference_db(), "vehicle_state"));
 }
 
 TEST(ExecParticipant, ACommandThatCannotStartFailsTheRunNamingIt) {
@@ -127,7 +115,7 @@ TEST(ExternalParticipant, ThatJoinsIsAdmittedAndGivesTheBuiltInResult) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(t.exit_code, 0) << t.err;
   EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
-            table_bits(builtin_reference(), "vehicle_state"));
+            table_bits(flat_reference_db(), "vehicle_state"));
   // The recording says who played each participant: every one's GUID prefix, and the
   // process id of those the launcher started (not of the external terrain).
   const auto participants =
@@ -167,7 +155,7 @@ TEST(ExternalParticipant, ASecondClaimantOfATakenRoleIsRefusedAndTheRunGoesOn) {
             std::string::npos)
       << refused.err;
   EXPECT_EQ(table_bits(dir + "/run.db", "vehicle_state"),
-            table_bits(builtin_reference(), "vehicle_state"));
+            table_bits(flat_reference_db(), "vehicle_state"));
 }
 
 }  // namespace
@@ -213,7 +201,7 @@ TEST(BuiltinProgram, RefusesAMotorLeftToAnotherProgramWithoutItsModel) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(table_bits(dir + "/out/run.db", "vehicle_state"),
-            table_bits(builtin_reference(), "vehicle_state"));
+            table_bits(flat_reference_db(), "vehicle_state"));
 }
 
 }  // namespace

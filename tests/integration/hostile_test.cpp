@@ -100,12 +100,7 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
               r.err.find(named + "that role is already taken") != std::string::npos)
       << r.err;
   // The run's own terrain was admitted: the floor's tables as ever.
-  const std::string reference = fresh_dir("stale-reference");
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", reference, "--mode",
-                       "in-process"})
-                .exit_code,
-            0);
-  expect_tables_identical(dir + "/out/run.db", reference + "/run.db", 50);
+  expect_tables_identical(dir + "/out/run.db", flat_reference_db(), 50);
 }
 
 TEST(KilledOrchestrator, IsNoticedByAnExternalParticipantWithinItsLease) {

@@ -138,12 +138,7 @@ TEST(Isolation, ARunWithDefaultPartitionKeepsParticipantsWrittenBeforePartitions
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("--default-partition (DDS's default partition)"), std::string::npos)
       << r.err;
-  const std::string alone = dir + "/alone";
-  ASSERT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", alone, "--mode",
-                       "in-process"})
-                .exit_code,
-            0);
-  expect_tables_identical(dir + "/out/run.db", alone + "/run.db", 10);
+  expect_tables_identical(dir + "/out/run.db", flat_reference_db(), 10);
 }
 
 TEST(Isolation, ARunIdWithAPartitionWildcardIsRefusedNamingTheOption) {

@@ -150,11 +150,18 @@ void check_topics(const ProcessResult& r, const std::string& run_id) {
   const auto rows = rows_by(r.out, 0);
   const Names stepped{"logger", "motor", "terrain", "vehicle"};
   expect_topic(rows, "vehicle_kinematics", "cosim::VehicleKinematics", {"vehicle"},
-               {"motor", "terrain", "logger"}, run_id);
-  expect_topic(rows, "motor_state", "cosim::MotorState", {"motor"}, {"vehicle", "logger"}, run_id);
-  expect_topic(rows, "terrain_state", "cosim::TerrainState", {"terrain"}, {"vehicle", "logger"},
+               {"motor", "terrain"}, run_id);
+  expect_topic(rows, "motor_state", "cosim::MotorState", {"motor"}, {"vehicle"}, run_id);
+  expect_topic(rows, "terrain_state", "cosim::TerrainState", {"terrain"}, {"vehicle"}, run_id);
+  expect_topic(rows, "vehicle_state", "cosim::VehicleState", {"vehicle"}, {}, run_id);
+  // The logger takes the built-in participants' samples in blocks (docs/recording.md).
+  expect_topic(rows, "vehicle_kinematics_record", "cosim::VehicleKinematicsBatch", {"vehicle"},
+               {"logger"}, run_id);
+  expect_topic(rows, "motor_state_record", "cosim::MotorStateBatch", {"motor"}, {"logger"}, run_id);
+  expect_topic(rows, "terrain_state_record", "cosim::TerrainStateBatch", {"terrain"}, {"logger"},
                run_id);
-  expect_topic(rows, "vehicle_state", "cosim::VehicleState", {"vehicle"}, {"logger"}, run_id);
+  expect_topic(rows, "vehicle_state_record", "cosim::VehicleStateBatch", {"vehicle"}, {"logger"},
+               run_id);
   expect_topic(rows, "participant_status", "cosim::ParticipantStatus", stepped, {"orchestrator"},
                run_id);
   expect_topic(rows, "run_control", "cosim::RunControl", {"orchestrator"}, stepped, run_id);

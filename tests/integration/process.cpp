@@ -219,6 +219,18 @@ void expect_tables_identical(const std::string& db, const std::string& reference
   }
 }
 
+const std::string& flat_reference_db() {
+  static const std::string db = [] {
+    const std::string dir = fresh_dir("flat-reference");
+    EXPECT_EQ(run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", dir, "--mode",
+                         "in-process"})
+                  .exit_code,
+              0);
+    return dir + "/run.db";
+  }();
+  return db;
+}
+
 std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
                               const std::string& extra) {
   std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));

@@ -82,6 +82,10 @@ std::string recorded_metadata(const std::string& db_path, const std::string& key
 /// database cannot be read or the value is NULL. Waits up to 1 s on a write lock.
 long long query_integer(const std::string& db_path, const std::string& sql, long long fallback);
 
+/// The run.db of the paper's flat floor (configs/paper/flat.yaml) run in-process, made once
+/// per test program: what a distributed run of that floor must give bit for bit.
+const std::string& flat_reference_db();
+
 /// The role-form flat floor (tests/fixtures/role_form/flat.yaml) with `terrain_keys` (whole
 /// lines) added to its terrain section and `extra` after the rest, written to
 /// DIR/scenario.yaml; its path.

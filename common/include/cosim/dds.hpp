@@ -2,6 +2,7 @@
 // The project's one wrapper around Fast DDS: RAII participant, typed writers and readers
 // with the project's QoS, and a wait set. Nothing outside this header and dds.cpp names a
 // Fast DDS type, so the rest of the code base stays transport-agnostic.
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -38,9 +39,10 @@ namespace fdds = eprosima::fastdds::dds;
 /// QoS families of the project (docs/participants.md; configs/qos/cosim.xml holds them
 /// for external participants).
 enum class QosKind {
-  step_data,   ///< RELIABLE, KEEP_ALL, VOLATILE: every step sample, with back-pressure
-  step_batch,  ///< step_data for the unkeyed `<topic>_batch` topics (`network.samples: batched`)
-  status,      ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
+  step_data,    ///< RELIABLE, KEEP_ALL, VOLATILE: every step sample, with back-pressure
+  step_batch,   ///< step_data for the unkeyed `<topic>_batch` topics (`network.samples: batched`)
+  step_record,  ///< step_batch for the logger's blocks (`<topic>_record`), a shorter writer history
+  status,       ///< RELIABLE, KEEP_LAST 1 per key, TRANSIENT_LOCAL: latest state for late joiners
 };
 inline bool is_step(QosKind kind) { return kind != QosKind::status; }
 /// The QoS family of a step-data type W: a batch type's, or a per-vehicle sample's.
@@ -181,6 +183,14 @@ class DeferringBase {
   /// Ends a group of writes (what a participant wrote in one advance): a batching writer
   /// sends what it collected. Never waits.
   virtual void seal() {}
+  /// Sends what it holds back for a while (RecordingWriter's block) if that has waited
+  /// long enough. Never waits.
+  virtual void send_due(std::chrono::steady_clock::time_point /*now*/) {}
+  /// Waits until every matched reader has acknowledged every sample written (of each of its
+  /// DDS writers).
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    return base().wait_for_acknowledgments(timeout);
+  }
 };
 
 template <class T>
@@ -266,6 +276,68 @@ class HeldWriter final : public DeferringBase, public Sink<T> {
  private:
   std::unique_ptr<Inner> inner_;
   std::vector<T> held_;
+};
+
+/// A step-data writer of T (per vehicle) whose samples also go to the logger, in blocks of
+/// many steps, on `<topic>_record` (recorded_in_blocks, cosim/topology.hpp): the logger is
+/// no reader of `<topic>`, so no step waits for a delivery to it, and it gets one DDS sample
+/// per block instead of one per sample. A block goes out after kRecordAdvances advances, at
+/// kBatchItems samples, once it has waited kRecordDelay (send_due, from a thread that looks
+/// in regularly), and on flush(); what a participant that crashes had not sent is lost to
+/// the recording (at most a block per topic). Not thread-safe, as DeferringWriter.
+template <class T>
+class RecordingWriter final : public DeferringBase, public Sink<T> {
+ public:
+  using Batch = typename TopicTraits<T>::Batch;
+  static constexpr int kRecordAdvances = 64;
+  static constexpr std::chrono::milliseconds kRecordDelay{20};
+  RecordingWriter(std::unique_ptr<DdsWriter<T>> samples, std::unique_ptr<DdsWriter<Batch>> blocks)
+      : samples_(std::move(samples)), blocks_(std::move(blocks)) {}
+  void write(const T& sample) override {
+    samples_.write(sample);
+    if (block_.items().empty()) opened_ = std::chrono::steady_clock::now();
+    block_.items().push_back(sample);
+    if (block_.items().size() == kBatchItems) send();
+  }
+  void seal() override {
+    samples_.seal();
+    if (!block_.items().empty() && ++advances_ >= kRecordAdvances) send();
+  }
+  void send_due(std::chrono::steady_clock::time_point now) override {
+    if (!block_.items().empty() && now - opened_ >= kRecordDelay) send();
+  }
+  WriterBase& base() override { return samples_.base(); }
+  WriterBase& block_base() { return blocks_.base(); }
+  std::size_t pending() const override { return samples_.pending() + blocks_.pending(); }
+  bool flush(std::chrono::milliseconds limit = WriterBase::kBlockLimit) override {
+    send();
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    const bool sent = samples_.flush(limit);
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    return blocks_.flush(std::max(left, std::chrono::milliseconds(0))) && sent;
+  }
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const bool samples = samples_.base().wait_for_acknowledgments(timeout);
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    return blocks_.base().wait_for_acknowledgments(std::max(left, std::chrono::milliseconds(0))) &&
+           samples;
+  }
+
+ private:
+  void send() {
+    advances_ = 0;
+    if (block_.items().empty()) return;
+    blocks_.write(block_);
+    block_.items().clear();
+  }
+  DeferringWriter<T> samples_;
+  DeferringWriter<Batch> blocks_;
+  Batch block_;
+  int advances_ = 0;
+  std::chrono::steady_clock::time_point opened_;
 };
 
 /// Runs a piece of work asked for from several threads, one call at a time, and never makes

@@ -121,7 +121,8 @@ class ParticipantHost {
 
   /// A step-data writer for T, counted against the readers the topology expects; on the
   /// batched topic with `network.samples: batched`. An output only the logger reads is held
-  /// until the step's other outputs are out (HeldWriter).
+  /// until the step's other outputs are out (HeldWriter); one the logger records in blocks
+  /// (recorded_in_blocks) also goes to `<topic>_record` (RecordingWriter).
   template <class T>
   Sink<T>& output() {
     return output<T>(TopicTraits<T>::topic);
@@ -133,6 +134,17 @@ class ParticipantHost {
       return add_output<T>(
           std::make_unique<BatchingWriter<T>>(dds_.writer<typename TopicTraits<T>::Batch>(
               QosKind::step_batch, batch_topic_name(topic))));
+    }
+    if constexpr (has_batch_v<T>) {
+      if (recorded_in_blocks(scenario_, topic)) {
+        const std::string blocks = record_topic_name(topic);
+        auto writer = std::make_unique<RecordingWriter<T>>(
+            dds_.writer<T>(QosKind::step_data, topic),
+            dds_.writer<typename TopicTraits<T>::Batch>(QosKind::step_record, blocks));
+        expected_.push_back({&writer->block_base(), nullptr,
+                             static_cast<int>(topology_readers(scenario_, blocks).size())});
+        return add_output<T>(std::move(writer));
+      }
     }
     return add_output<T>(
         std::make_unique<DeferringWriter<T>>(dds_.writer<T>(QosKind::step_data, topic)));

@@ -160,6 +160,10 @@ void for_each_item(const W& sample, F&& each) {
 /// The topic that carries the batches of `topic`'s samples (`network.samples: batched`).
 inline std::string batch_topic_name(const std::string& topic) { return topic + "_batch"; }
 
+/// The topic that carries `topic`'s samples to the logger in blocks of many steps, from a
+/// built-in participant (recorded_in_blocks, cosim/topology.hpp); of `topic`'s batch type.
+inline std::string record_topic_name(const std::string& topic) { return topic + "_record"; }
+
 /// The topic step samples of T travel under: its own, or its batch topic when batched.
 template <class T>
 const char* wire_topic(bool batched) {

@@ -21,6 +21,16 @@ struct TopicLink {
 };
 std::vector<TopicLink> topology(const Scenario& scenario);
 
+/// Whether the logger takes `plan`'s samples in blocks of many steps from
+/// `<topic>_record` (record_topic_name) instead of one delivery per sample: for a topic of
+/// the paper's IDL types, sent one sample per vehicle, written by a participant of the
+/// project's own (builtin or replay), in a recorded run. The logger is then no reader of
+/// `<topic>` itself, so it is on nobody's critical path. Someone else's participant
+/// (external, exec) is recorded from `<topic>` as it writes it.
+bool recorded_in_blocks(const Scenario& scenario, const TopicPlan& plan);
+/// The same by topic name (false for a topic the scenario does not have).
+bool recorded_in_blocks(const Scenario& scenario, const std::string& topic);
+
 /// The readers of a step topic in the scenario's topology (participant names; none for a
 /// topic it does not have).
 std::vector<std::string> topology_readers(const Scenario& scenario, const std::string& topic);
