@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -76,6 +77,22 @@ TEST_P(Crash, AKilledParticipantIsNamedAndTheRecordingStaysComplete) {
   EXPECT_EQ(integrity_check(dir + "/run.db"), "ok");
   expect_gap_free(dir + "/run.db");
   EXPECT_GE(recorded_rows(dir + "/run.db"), victim.role == "logger" ? 1 : at_step);
+  // What a crash may cost the recording: the block of its samples the killed participant
+  // had not sent to the logger yet (docs/recording.md), at most 64 steps. The survivors,
+  // stopped by the launcher, say how far they got ("interrupted at step N"); in lockstep
+  // the victim had computed to within a step of them, and the recording holds every topic
+  // up to at most a block and a step before that.
+  if (victim.role == "motor" || victim.role == "vehicle" || victim.role == "terrain") {
+    long long reached = -1;
+    const std::string said = " interrupted at step ";
+    for (std::size_t at = r.err.find(said); at != std::string::npos; at = r.err.find(said, at + 1))
+      reached = std::max(reached, std::atoll(r.err.c_str() + at + said.size()));
+    ASSERT_GE(reached, at_step) << "no survivor said how far it got:\n" << r.err;
+    EXPECT_GE(recorded_rows(dir + "/run.db"), reached - 64 - 2)
+        << "the recording lost more than the killed participant's last block";
+    std::cout << "survivors reached step " << reached << "; recorded "
+              << recorded_rows(dir + "/run.db") << " steps\n";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Services, Crash,
