@@ -133,6 +133,8 @@ Json cosim_run_json(const CosimRun& run) {
   Json j = step_json(run.steps, run.steps_per_s, run.step_us);
   j["to_first_step_s"] = run.to_first_step_s;
   j["command_s"] = run.command_s;
+  j["cpu_s"] = run.cpu_s;
+  j["cpu_us_per_step"] = run.cpu_us_per_step;
   if (run.recorded_rows > 0) {
     j["recorded_rows"] = run.recorded_rows;
     j["recorded_rows_per_s"] = run.recorded_rows_per_s;
@@ -231,6 +233,7 @@ class Bench {
           measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
       Json j = distribution_json(heard.round_trip_us, "us");
       j["round_trips"] = static_cast<long long>(heard.round_trip_us.count);
+      j["cpu_us_per_round_trip"] = heard.cpu_us_per_round_trip;
       j["wait_set"] = distribution_json(waited.round_trip_us, "us");
       note("round trip", rep,
            std::to_string(heard.round_trip_us.median) + " us median with listeners, " +
@@ -267,6 +270,8 @@ class Bench {
                " x the round trip just before");
       on.push_back(cosim_run_json(with));
       on.back()["round_trip_before_us"] = limit.round_trip_us.median;
+      on.back()["round_trip_cpu_before_us"] = limit.cpu_us_per_round_trip;
+      on.back()["cpu_to_round_trip_cpu"] = with.cpu_us_per_step / limit.cpu_us_per_round_trip;
       on.back()["step_to_round_trip"] = with.step_us.median / limit.round_trip_us.median;
       for (const auto& [process, use] : with.memory) memory[process].push_back(use);
       const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");

@@ -162,6 +162,9 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, Rt
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(round_trips));
   const auto measured = static_cast<std::size_t>(round_trips);
+  // The CPU of the measured round trips: this process's and the echo's, every thread.
+  const std::int64_t own_before = own_cpu_ns();
+  const std::int64_t echo_before = process_cpu_ns(echo.pid());
   if (listener) {
     // Each answer sends the next ping from the receive thread that delivered it, as the
     // participants' hosts step: no other thread wakes, unless a ping finds no room.
@@ -206,10 +209,16 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, Rt
       rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
     }
   }
+  const std::int64_t echo_cpu = process_cpu_ns(echo.pid()) - echo_before;
+  const std::int64_t own_cpu = own_cpu_ns() - own_before;
   echo.terminate();
   if (echo.wait(std::chrono::seconds(10)) != 0)
     throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
-  return {distribution(std::move(rtt_us))};
+  const std::size_t trips = rtt_us.size();
+  return {distribution(std::move(rtt_us)),
+          echo_before < 0
+              ? 0.0
+              : static_cast<double>(echo_cpu + own_cpu) / 1e3 / static_cast<double>(trips)};
 }
 
 std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,
@@ -277,6 +286,8 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
   const StepFigures figures = step_figures(record, times_path);
   CosimRun run;
   run.steps = figures.steps;
+  run.cpu_s = cosim.cpu_s();
+  run.cpu_us_per_step = run.cpu_s * 1e6 / static_cast<double>(std::max<long>(run.steps, 1));
   run.steps_per_s = figures.steps_per_s;
   run.step_us = figures.step_us;
   run.to_first_step_s = static_cast<double>(record.completed_ns.front() - cosim.started_ns()) / 1e9;

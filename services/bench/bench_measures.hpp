@@ -36,6 +36,8 @@ struct BenchContext {
 enum class RttMode { wait_set, listener };
 struct RttRun {
   Distribution round_trip_us;
+  /// CPU (user + system, both processes, every thread) per measured round trip, µs.
+  double cpu_us_per_round_trip = 0.0;
 };
 RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode);
 
@@ -66,6 +68,10 @@ struct CosimRun {
   long long recorded_rows = 0;              ///< rows of the four step tables (0: not recorded)
   double recorded_rows_per_s = 0.0;         ///< rows / (last write to run.db - step 0 began)
   std::map<std::string, MemoryUse> memory;  ///< when sampled
+  /// CPU (user + system) of the whole command, the launcher and every participant, start-up
+  /// included, s; and that per step, µs.
+  double cpu_s = 0.0;
+  double cpu_us_per_step = 0.0;
 };
 /// A `cosim run` of `flat` in the context's next domain, with the run id bench_run_id of it.
 CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::string& mode,

@@ -130,7 +130,9 @@ Process::~Process() {
   waitpid(pid_, &status, 0);
 }
 
-void Process::record(int status) {
+void Process::record(int status, const rusage& usage) {
+  cpu_s_ = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+           static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
   ended_ns_ = wall_clock_ns();
   running_ = false;
   exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -139,7 +141,8 @@ void Process::record(int status) {
 bool Process::poll() {
   if (!running_) return true;
   int status = 0;
-  if (waitpid(pid_, &status, WNOHANG) == pid_) record(status);
+  rusage usage{};
+  if (wait4(pid_, &status, WNOHANG, &usage) == pid_) record(status, usage);
   return !running_;
 }
 
@@ -175,9 +178,10 @@ int Process::wait(std::chrono::milliseconds timeout, MemorySampler* sampler,
     }
   });
   int status = 0;
-  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  rusage usage{};  // of the process and the descendants it waited for
+  while (wait4(pid_, &status, 0, &usage) < 0 && errno == EINTR) {
   }
-  record(status);
+  record(status, usage);
   {
     std::lock_guard<std::mutex> lock(mutex);
     done = true;
@@ -186,6 +190,28 @@ int Process::wait(std::chrono::milliseconds timeout, MemorySampler* sampler,
   watcher.join();
   if (timed_out) exit_code_ = -1;
   return exit_code_;
+}
+
+std::int64_t process_cpu_ns(pid_t pid) {
+  std::error_code error;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::int64_t total = 0;
+  bool any = false;
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    std::ifstream in(task.path() / "schedstat");
+    long long on_cpu_ns = 0;
+    if (in >> on_cpu_ns) {
+      total += on_cpu_ns;
+      any = true;
+    }
+  }
+  return any ? total : -1;
+}
+
+std::int64_t own_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
 }  // namespace cosim::bench

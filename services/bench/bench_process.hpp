@@ -2,6 +2,7 @@
 // Processes the benchmark starts: spawned without a shell, each in its own process group
 // (so a timeout ends its whole tree), dying with the benchmark, and watched for resident
 // memory through /proc while they run.
+#include <sys/resource.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -64,14 +65,24 @@ class Process {
   void terminate();  ///< SIGTERM to the group
   int exit_code() const { return exit_code_; }
   std::int64_t ended_ns() const { return ended_ns_; }
+  /// Once it has ended: the CPU time (user + system, s) of the process and of every
+  /// descendant it waited for (a `cosim run`: the launcher and each participant).
+  double cpu_s() const { return cpu_s_; }
 
  private:
-  void record(int status);
+  void record(int status, const rusage& usage);
   pid_t pid_ = -1;
   bool running_ = true;
   int exit_code_ = -1;
   std::int64_t started_ns_ = 0;
   std::int64_t ended_ns_ = 0;
+  double cpu_s_ = 0.0;
 };
+
+/// The CPU time (user + system, ns) a live process has used so far, all its threads
+/// (/proc/PID/task/*/schedstat); -1 if it cannot be read.
+std::int64_t process_cpu_ns(pid_t pid);
+/// The same for this process (CLOCK_PROCESS_CPUTIME_ID).
+std::int64_t own_cpu_ns();
 
 }  // namespace cosim::bench

@@ -118,7 +118,10 @@ std::string markdown(const Json& r) {
     }
     row("raw Fast DDS round trip (2 processes, step-data QoS, listeners)",
         number(rt["median_us"]) + " µs median, " + number(rt["p99_us"]) + " µs p99, " +
-            number(rt["min_us"]) + " µs min" + waited,
+            number(rt["min_us"]) + " µs min" + waited +
+            (rt.contains("cpu_us_per_round_trip")
+                 ? "; " + number(rt["cpu_us_per_round_trip"]) + " µs of CPU each (both processes)"
+                 : std::string()),
         nullptr);
   }
   if (has(r, "flat_distributed")) {
@@ -132,6 +135,21 @@ std::string markdown(const Json& r) {
         ratio);
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
+    if (f.contains("cpu_us_per_step")) {
+      const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
+      row("flat 1 ms, distributed: CPU per step (user + system of every process, start-up "
+          "included)",
+          number(f["cpu_us_per_step"]) + " µs with the logger" +
+              (nolog.contains("cpu_us_per_step")
+                   ? ", " + number(nolog["cpu_us_per_step"]) + " µs without"
+                   : std::string()) +
+              (f.contains("cpu_to_round_trip_cpu")
+                   ? "; " + number(f["cpu_to_round_trip_cpu"], 3) +
+                         " × the CPU of a raw round trip (" +
+                         number(f["round_trip_cpu_before_us"]) + " µs)"
+                   : std::string()),
+          nullptr);
+    }
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];

@@ -36,10 +36,13 @@ TEST(Bench, Smoke) {
   const Json r = Json::parse(in);
   EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
 
-  expect_positive(r["round_trip"], {"round_trips", "median_us", "p99_us", "min_us", "max_us"},
-                  "round_trip");
-  const std::vector<std::string> run_keys{"steps",       "steps_per_s",     "step_median_us",
-                                          "step_p99_us", "to_first_step_s", "command_s"};
+  expect_positive(
+      r["round_trip"],
+      {"round_trips", "median_us", "p99_us", "min_us", "max_us", "cpu_us_per_round_trip"},
+      "round_trip");
+  const std::vector<std::string> run_keys{
+      "steps",           "steps_per_s", "step_median_us",  "step_p99_us",
+      "to_first_step_s", "command_s",   "cpu_us_per_step", "cpu_s"};
   for (const char* key : {"flat_distributed", "flat_distributed_no_logger", "flat_in_process",
                           "flat_in_process_no_logger"}) {
     expect_positive(r[key], run_keys, key);
