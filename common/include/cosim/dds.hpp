@@ -281,28 +281,30 @@ class HeldWriter final : public DeferringBase, public Sink<T> {
 /// A step-data writer of T (per vehicle) whose samples also go to the logger, in blocks of
 /// many steps, on `<topic>_record` (recorded_in_blocks, cosim/topology.hpp): the logger is
 /// no reader of `<topic>`, so no step waits for a delivery to it, and it gets one DDS sample
-/// per block instead of one per sample. A block goes out after kRecordAdvances advances, at
-/// kBatchItems samples, once it has waited kRecordDelay (send_due, from a thread that looks
-/// in regularly), and on flush(); what a participant that crashes had not sent is lost to
-/// the recording (at most a block per topic). Not thread-safe, as DeferringWriter.
+/// per block instead of one per sample. A block holds up to kRecordSteps steps and at most
+/// kBatchItems samples; it also goes out once it has waited kRecordDelay (send_due, from a
+/// thread that looks in regularly), and on flush(). What a participant that crashes had
+/// not sent is lost to the recording (at most a block per topic). Not thread-safe, as
+/// DeferringWriter.
 template <class T>
 class RecordingWriter final : public DeferringBase, public Sink<T> {
  public:
   using Batch = typename TopicTraits<T>::Batch;
-  static constexpr int kRecordAdvances = 64;
+  static constexpr std::uint64_t kRecordSteps = 64;
   static constexpr std::chrono::milliseconds kRecordDelay{20};
   RecordingWriter(std::unique_ptr<DdsWriter<T>> samples, std::unique_ptr<DdsWriter<Batch>> blocks)
       : samples_(std::move(samples)), blocks_(std::move(blocks)) {}
   void write(const T& sample) override {
     samples_.write(sample);
-    if (block_.items().empty()) opened_ = std::chrono::steady_clock::now();
+    if (!block_.items().empty() && sample.step() >= first_step_ + kRecordSteps) send();
+    if (block_.items().empty()) {
+      opened_ = std::chrono::steady_clock::now();
+      first_step_ = sample.step();
+    }
     block_.items().push_back(sample);
     if (block_.items().size() == kBatchItems) send();
   }
-  void seal() override {
-    samples_.seal();
-    if (!block_.items().empty() && ++advances_ >= kRecordAdvances) send();
-  }
+  void seal() override { samples_.seal(); }
   void send_due(std::chrono::steady_clock::time_point now) override {
     if (!block_.items().empty() && now - opened_ >= kRecordDelay) send();
   }
@@ -313,22 +315,21 @@ class RecordingWriter final : public DeferringBase, public Sink<T> {
     send();
     const auto deadline = std::chrono::steady_clock::now() + limit;
     const bool sent = samples_.flush(limit);
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    return blocks_.flush(std::max(left, std::chrono::milliseconds(0))) && sent;
+    return blocks_.flush(left(deadline)) && sent;
   }
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     const bool samples = samples_.base().wait_for_acknowledgments(timeout);
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    return blocks_.base().wait_for_acknowledgments(std::max(left, std::chrono::milliseconds(0))) &&
-           samples;
+    return blocks_.base().wait_for_acknowledgments(left(deadline)) && samples;
   }
 
  private:
+  static std::chrono::milliseconds left(std::chrono::steady_clock::time_point deadline) {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(
+                        deadline - std::chrono::steady_clock::now()));
+  }
   void send() {
-    advances_ = 0;
     if (block_.items().empty()) return;
     blocks_.write(block_);
     block_.items().clear();
@@ -336,7 +337,7 @@ class RecordingWriter final : public DeferringBase, public Sink<T> {
   DeferringWriter<T> samples_;
   DeferringWriter<Batch> blocks_;
   Batch block_;
-  int advances_ = 0;
+  std::uint64_t first_step_ = 0;
   std::chrono::steady_clock::time_point opened_;
 };
 
