@@ -54,4 +54,10 @@ add_dependencies(cosim_integration_tests cosim cosim-orchestrator cosim-logger c
   cosim-terrain cosim-vehicle cosim-fmu cosim_test_fmus
   cosim_fmu_motor cosim_fmu_vehicle cosim_fmu_terrain)
 gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "-Isolation.FourRuns*"
   PROPERTIES TIMEOUT 120 LABELS integration)
+# Four runs at once on one domain (some 20 participants) on top of a parallel ctest on 2
+# cores: alone, so that what it shows is the runs' isolation, not the machine's load.
+gtest_discover_tests(cosim_integration_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "Isolation.FourRuns*"
+  PROPERTIES TIMEOUT 120 LABELS integration RUN_SERIAL TRUE)
