@@ -16,13 +16,6 @@
 namespace cosim::testing {
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// The paper's flat floor with the terrain replayed from a recording whose terrain_state
 /// step 7 carries a wrong time stamp; `extra` is appended to the scenario.
 std::string corrupted_replay(const std::string& dir, const std::string& extra) {
@@ -34,7 +27,7 @@ std::string corrupted_replay(const std::string& dir, const std::string& extra) {
   sqlite3_exec(db, "UPDATE terrain_state SET sim_time_ns = sim_time_ns + 1 WHERE step = 7", nullptr,
                nullptr, nullptr);
   sqlite3_close(db);
-  std::string scenario = read_file(source_path("tests/fixtures/role_form/flat.yaml"));
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/flat.yaml"));
   scenario.replace(scenario.find("terrain:\n"), 9,
                    "terrain:\n  replay: " + dir + "/original/run.db\n");
   const std::string path = dir + "/corrupted.yaml";

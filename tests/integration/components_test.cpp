@@ -42,14 +42,6 @@ const std::string& in_process_of(const std::string& scenario) {
 
 const std::string& in_process_run() { return in_process_of(kObserved); }
 
-/// A file's text.
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// configs/examples/observed_flat.yaml's text.
 std::string observed_text() { return read_text(source_path(kObserved)); }
 
@@ -282,10 +274,8 @@ TEST(DualMotor, EachMotorIsItsOwnProcessAndTheRunIsBitIdenticalToInProcess) {
 
 TEST(DualMotor, BatchedSamplesTravelOnEachMotorsOwnBatchTopic) {
   const std::string dir = fresh_dir("dual-motor-batched");
-  std::ifstream in(source_path(kDualMotor));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::ofstream(dir + "/batched.yaml") << text.str() << "\nnetwork: { samples: batched }\n";
+  const std::string text = read_text(source_path(kDualMotor));
+  std::ofstream(dir + "/batched.yaml") << text << "\nnetwork: { samples: batched }\n";
   const ProcessResult r =
       run_cosim({"run", dir + "/batched.yaml", "--out", dir + "/out", "--domain", "197"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -166,10 +166,7 @@ namespace {
 
 /// The role-form flat floor with the motor section given as `motor_section` (its keys).
 std::string flat_with_motor(const std::string& dir, const std::string& motor_section) {
-  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/flat.yaml"));
   const auto start = scenario.find("motor:\n");
   const auto end = scenario.find("\n\n", start);
   scenario.replace(start, end - start, "motor:\n" + motor_section);

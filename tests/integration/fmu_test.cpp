@@ -166,10 +166,8 @@ TEST(Fmu, TheRecordingNamesEachFmuAndTheSummaryHasNoVehicle) {
   EXPECT_FALSE(recorded_metadata(db, "lag3.instantiation_token").empty());
   EXPECT_EQ(recorded_metadata(db, "lag.fmu"), fmu("FirstOrderLag"));
   EXPECT_EQ(recorded_metadata(db, "outcome"), "completed");
-  std::ifstream in(alone_in_process() + "/summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json summary = nlohmann::json::parse(text.str());
+  const std::string text = read_text(alone_in_process() + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(text);
   EXPECT_TRUE(summary.at("vehicles").empty());
   EXPECT_EQ(summary.at("steps"), 201);
   EXPECT_EQ(summary.at("sim_time_s"), 2.0);
@@ -178,10 +176,7 @@ TEST(Fmu, TheRecordingNamesEachFmuAndTheSummaryHasNoVehicle) {
 /// configs/examples/camera_cruise.yaml with the FMI 2.0 lag between the PI controller's
 /// duty and the motor, 10 s of it.
 std::string camera_with_lag(const std::string& dir) {
-  std::ifstream in(source_path("configs/examples/camera_cruise.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
+  std::string s = read_text(source_path("configs/examples/camera_cruise.yaml"));
   s = std::regex_replace(
       s, std::regex("  - \\{ from: cruise.duty, to: motor.duty \\}"),
       "  - { from: cruise.duty, to: lag.u }\n  - { from: lag.y, to: motor.duty }");
@@ -394,10 +389,8 @@ std::vector<std::string> columns_of(const std::string& db_path, const std::strin
 /// up to `max_time_s`.
 std::string exported_floor(const std::string& dir, const std::string& floor, double slope_deg,
                            double max_time_s) {
-  std::ifstream in(source_path("configs/examples/fmu_flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = std::regex_replace(text.str(), std::regex("\\.\\./\\.\\./build/fmus"),
+  const std::string text = read_text(source_path("configs/examples/fmu_flat.yaml"));
+  std::string s = std::regex_replace(text, std::regex("\\.\\./\\.\\./build/fmus"),
                                      std::string(COSIM_EXPORTED_FMU_DIR));
   s = std::regex_replace(s, std::regex("segment_1_slope_deg: 0.0"),
                          "segment_1_slope_deg: " + std::to_string(slope_deg));

@@ -41,10 +41,7 @@ TEST_P(CycloneTerrain, GivesTheSameVehicleStateAsTheBuiltInTerrain) {
                 .exit_code,
             0);
 
-  std::ifstream in(source_path(floor.file));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path(floor.file));
   const std::string section = "terrain:\n";
   scenario.replace(scenario.find(section), section.size(),
                    section +
@@ -92,10 +89,7 @@ TEST(CycloneSpeedController, PlaysTheCruiseControllerBitIdenticalToTheBuiltInOne
       run_cosim({"run", source_path(kCameraCruise), "--out", reference, "--mode", "in-process"});
   ASSERT_EQ(in_process.exit_code, 0) << in_process.err;
 
-  std::ifstream in(source_path(kCameraCruise));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path(kCameraCruise));
   const std::string section = "  cruise:\n    kind: speed_controller\n";
   const auto at = scenario.find(section);
   ASSERT_NE(at, std::string::npos) << "no cruise controller in " << kCameraCruise;

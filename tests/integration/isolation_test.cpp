@@ -47,11 +47,9 @@ TEST(Isolation, FourRunsOfDifferentScenariosOnOneDomainMatchEachRunAlone) {
   // grow as the square of their count. Each run gets the longer lease and join time such a
   // domain needs (docs/scenario.md, `timeouts`); tables do not depend on either.
   for (SharedRun& run : runs) {
-    std::ifstream in(run.scenario);
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = read_text(run.scenario);
     const std::string copy = dir + "/" + run.run_id + ".yaml";
-    std::ofstream(copy) << text.str() << "\ntimeouts: { liveliness_s: 3, join_s: 60 }\n";
+    std::ofstream(copy) << text << "\ntimeouts: { liveliness_s: 3, join_s: 60 }\n";
     run.scenario = copy;
   }
   for (SharedRun& run : runs) {

@@ -26,13 +26,6 @@ constexpr std::uintmax_t kMinPngBytes = 8 * 1024;  ///< a drawn chart, not an em
 // ---------------------------------------------------------------------------------------
 // Helpers, generic enough for any command that reads recordings.
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
@@ -190,10 +183,7 @@ TEST(Plot, ARecordingWhoseScenarioNoLongerLoadsIsDrawnAndSaysSo) {
   // A run whose terrain replayed a recording that is gone since.
   const std::string original = run_in_process({"configs/paper/flat.yaml"}, "plot-gone-original");
   const std::string dir = fresh_dir("plot-gone");
-  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/flat.yaml"));
   scenario.replace(scenario.find("terrain:\n"), 9, "terrain:\n  replay: " + original + "/run.db\n");
   std::ofstream(dir + "/replayed.yaml") << scenario;
   ASSERT_EQ(run_cosim({"run", dir + "/replayed.yaml", "--out", dir + "/run", "--mode",

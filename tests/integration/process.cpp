@@ -18,16 +18,12 @@
 namespace cosim::testing {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string slurp(const fs::path& path) {
+std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
 }
-
-}  // namespace
 
 std::string source_path(const std::string& relative) {
   return (fs::path(COSIM_SOURCE_DIR) / relative).string();
@@ -73,7 +69,7 @@ ProcessResult BackgroundProcess::wait() {
   const int status = status_;
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.err = slurp(err_path);
+  result.err = read_text(err_path);
   return result;
 }
 
@@ -98,8 +94,8 @@ ProcessResult run_program(const std::vector<std::string>& words) {
   waitpid(pid, &status, 0);
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = slurp(out_path);
-  result.err = slurp(err_path);
+  result.out = read_text(out_path);
+  result.err = read_text(err_path);
   fs::remove_all(capture);
   return result;
 }
@@ -159,7 +155,7 @@ std::vector<int> processes_matching(const std::string& needle) {
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     const int pid = std::stoi(name);
     if (pid == getpid()) continue;
-    std::string cmdline = slurp(entry.path() / "cmdline");
+    std::string cmdline = read_text(entry.path() / "cmdline");
     std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
     if (cmdline.find(needle) != std::string::npos) found.push_back(pid);
   }
@@ -233,10 +229,7 @@ const std::string& flat_reference_db() {
 
 std::string flat_with_terrain(const std::string& dir, const std::string& terrain_keys,
                               const std::string& extra) {
-  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/flat.yaml"));
   const std::string section = "terrain:\n";
   scenario.replace(scenario.find(section), section.size(), section + terrain_keys);
   const std::string path = dir + "/scenario.yaml";

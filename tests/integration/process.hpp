@@ -64,6 +64,9 @@ std::string json_cell_bits(const nlohmann::ordered_json& value);
 std::vector<std::vector<std::string>> table_bits(const std::string& db_path,
                                                  const std::string& table);
 
+/// A file's whole text ("" when it cannot be read).
+std::string read_text(const std::string& path);
+
 /// A fresh, empty folder for one test's output.
 std::string fresh_dir(const std::string& name);
 

@@ -15,10 +15,7 @@ namespace fs = std::filesystem;
 
 /// The paper's flat scenario with the motor replayed from `recording`.
 std::string write_replay_scenario(const std::string& dir, const std::string& recording) {
-  std::ifstream in(source_path("tests/fixtures/role_form/flat.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/flat.yaml"));
   const std::string model_line = "  model: quasi_static";
   const auto at = scenario.find(model_line);
   EXPECT_NE(at, std::string::npos);
@@ -77,10 +74,7 @@ TEST(Replay, InProcessReplayMatchesTheOriginalToo) {
                        "--mode", "in-process"})
                 .exit_code,
             0);
-  std::ifstream in(source_path("tests/fixtures/role_form/upslope.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scenario = text.str();
+  std::string scenario = read_text(source_path("tests/fixtures/role_form/upslope.yaml"));
   const std::string terrain = "terrain:\n";
   scenario.replace(scenario.find(terrain), terrain.size(),
                    "terrain:\n  replay: " + original + "/run.db\n");

@@ -35,13 +35,6 @@ void make_pki(const std::string& dir, std::vector<std::string> args = {}) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// A copy in `dir` of the scenario `source` (in the source tree) with a `security:` section
 /// naming `pki_dir`.
 std::string secured_copy(const std::string& dir, const std::string& source,
