@@ -481,11 +481,9 @@ void Recorder::fail(const std::string& cause) {
   finished_ = true;
   // A write fails once the file is gone (SQLite cannot open the journal of a deleted
   // database: "disk I/O error"); that is the cause worth naming, and nothing is kept.
-  if (std::string gone = storage_->lost(); !gone.empty()) {
-    storage_->salvage("failed: " + gone);
-    throw RecorderError(gone);
-  }
-  const std::string problem = storage_->salvage("failed: " + cause);
+  const std::string gone = storage_->lost();
+  const std::string problem = storage_->salvage("failed: " + (gone.empty() ? cause : gone));
+  if (!gone.empty()) throw RecorderError(gone);
   const std::string kept =
       committed_time_ns_ < 0
           ? std::string("no step was committed")
