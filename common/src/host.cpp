@@ -372,6 +372,8 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       spdlog::error("{}{}", why, !bad_sample_.empty() ? " (faults.bad_sample: abort)" : "");
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
                        runner.time_of(runner.last_completed_step()), why);
+      // The orchestrator names this failure in the run's ending only if it has it.
+      control_.flush(std::chrono::milliseconds(300));
       flush_writers(std::chrono::milliseconds(300));
       return kExitFailed;
     }
@@ -402,6 +404,7 @@ int ParticipantHost::run(SteppedParticipant& participant) {
       control_.publish(ParticipantState::failed, runner.last_completed_step(),
                        runner.time_of(runner.last_completed_step()),
                        "step " + std::to_string(runner.next_step()) + " waiting for " + waiting);
+      control_.flush(std::chrono::milliseconds(300));
       flush_writers();
       return kExitTimeout;
     }

@@ -100,16 +100,26 @@ bool any_running(const std::vector<Child>& children) {
   return std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
 }
 
+/// How long the rest of a run may take to end by the orchestrator's ABORT, after a
+/// participant reported its failure and left: the orchestrator sees the report within
+/// milliseconds, the models flush for 300 ms at most, the logger then closes the recording.
+constexpr std::chrono::milliseconds kOrchestratorAbortGrace{3000};
+
+/// Reaps children until every one has ended or `timeout` has passed.
+void await_end_of_run(std::vector<Child>& children, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (any_running(children) && Clock::now() < deadline) {
+    reap(children);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 /// SIGTERM to every child still running, SIGKILL after the grace period.
 void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   for (Child& c : children) {
     if (c.running) kill(c.pid, SIGTERM);
   }
-  const auto deadline = Clock::now() + grace;
-  while (any_running(children) && Clock::now() < deadline) {
-    reap(children);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  await_end_of_run(children, grace);
   for (Child& c : children) {
     if (c.running) {
       spdlog::warn("{} did not stop within {} ms of SIGTERM; killing it", who(c), grace.count());
@@ -469,6 +479,11 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       const int code = failed->exit_code;
       const bool documented =
           code == kExitTimeout || code == kExitAborted || code == kExitRefused;
+      // A participant that reported its failure before leaving (codes 1 and 3) told the
+      // orchestrator, which aborts the run naming it: that reason is what the recording's
+      // outcome and every survivor say, so the run gets a moment to end that way first.
+      if (failed->role != "orchestrator" && (code == kExitFailed || code == kExitTimeout))
+        await_end_of_run(children, kOrchestratorAbortGrace);
       stop_all(children, std::chrono::milliseconds(2000));
       clean_shared_memory_after(children);
       return documented ? code : kExitFailed;

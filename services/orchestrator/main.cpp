@@ -170,15 +170,17 @@ class Orchestrator {
     return note;
   }
 
+  /// A participant's reported failure comes before an interrupt: the launcher stops the
+  /// run because that participant ended, and the ending should name why.
   bool check_failures() {
-    if (interrupt_requested()) {
-      abort("interrupted", kExitInterrupted);
-      return true;
-    }
     if (const auto* f = failed()) {
       spdlog::error("participant {} ({}) failed: {}", f->first, f->second.role, f->second.message);
       const std::string note = impostor_note(f->first);
       abort(f->first + " failed" + note + ": " + f->second.message, kExitFailed);
+      return true;
+    }
+    if (interrupt_requested()) {
+      abort("interrupted", kExitInterrupted);
       return true;
     }
     return false;
@@ -207,8 +209,10 @@ class Orchestrator {
       // deleted (our hosts report `failed` or `exited` first), or another participant that
       // copied its GUID prefix left, which makes every peer drop the real one too.
       const std::string reason =
-          "participant " + name + " (role " + e.role + ") was lost after step " +
-          std::to_string(e.last_step) + ": " +
+          "participant " + name + " (role " + e.role + ") was lost " +
+          (e.last_step >= 0 ? "after step " + std::to_string(e.last_step)
+                            : std::string("before it reported a step")) +
+          ": " +
           (dds_.goodbyes(e.guid_prefix) > 0
                ? "its DDS participant " + e.guid_prefix +
                      " said goodbye without reporting an end (its process ended, or another "

@@ -187,7 +187,7 @@ TEST(Crash, AKilledExternalParticipantIsNamedWithinOneSecond) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
 
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  const std::string named = "participant terrain (role terrain) was lost after step";
+  const std::string named = "participant terrain (role terrain) was lost ";
   const double named_at = log_stamp_of(r.err, named);
   ASSERT_GE(named_at, 0) << r.err;
   // The log stamps have millisecond resolution; allow for that and a midnight wrap.

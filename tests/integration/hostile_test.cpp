@@ -203,12 +203,11 @@ TEST(CopiedGuidPrefix, ThatLeavesIsNamedWhenThePeersDropTheRealParticipant) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   // The peers drop the real terrain; what follows depends on timing (it is lost, or found
   // again and its old samples sent again), but the failure names the copied prefix.
-  const bool lost = r.err.find("participant terrain (role terrain) was lost after step ") !=
-                        std::string::npos &&
-                    r.err.find(": its DDS participant " + terrain +
-                               " said goodbye without reporting an end (its process ended, or "
-                               "another participant with its GUID prefix left the domain)") !=
-                        std::string::npos;
+  const bool lost =
+      r.err.find("participant terrain (role terrain) was lost ") != std::string::npos &&
+      r.err.find(": its DDS participant " + terrain +
+                 " said goodbye without reporting an end (its process ended, or "
+                 "another participant with its GUID prefix left the domain)") != std::string::npos;
   const bool noted = r.err.find("discovery saw participant terrain (" + terrain +
                                 ") leave while it was running: another participant with its GUID "
                                 "prefix left the domain, and every peer dropped it") !=
@@ -216,6 +215,11 @@ TEST(CopiedGuidPrefix, ThatLeavesIsNamedWhenThePeersDropTheRealParticipant) {
                      r.err.find(" failed (after terrain's GUID prefix left the domain): ") !=
                          std::string::npos;
   EXPECT_TRUE(lost || noted) << r.err;
+  // The orchestrator ends the run, not the launcher's interrupt: the recording says why.
+  const std::string outcome = recorded_metadata(dir + "/out/run.db", "outcome");
+  EXPECT_TRUE(outcome.find("terrain's GUID prefix left the domain") != std::string::npos ||
+              outcome.find(terrain + " said goodbye") != std::string::npos)
+      << outcome;
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 

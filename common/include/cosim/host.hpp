@@ -66,9 +66,11 @@ class ControlChannel {
   void attach(WaitSet& waitset) { waitset.attach(*commands_); }
   /// The step period reported in every status from now on.
   void set_period(SimTimeNs period_ns) { period_ns_ = period_ns; }
-  /// Waits (5 s at most) until the orchestrator acknowledged the last status; false if it
-  /// did not (it may have gone, or missed the final state).
-  bool flush() { return status_->wait_for_acknowledgments(std::chrono::seconds(5)); }
+  /// Waits (5 s at most unless told) until the orchestrator acknowledged the last status;
+  /// false if it did not (it may have gone, or missed the final state).
+  bool flush(std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+    return status_->wait_for_acknowledgments(timeout);
+  }
   /// The run_control reader's matched participants, for ParticipantStatus.matched: the
   /// orchestrator starts the run only once START can reach this participant.
   std::pair<std::string, std::map<std::string, int>> command_matches() const {
