@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -37,6 +39,25 @@ namespace {
 std::string list_text(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& i : items) out += (out.empty() ? "" : ",") + i;
+  return out;
+}
+
+/// GUID prefixes given as 24 hex digits, as bytes; text that is not one matches no writer
+/// and is left out.
+std::vector<std::array<std::uint8_t, 12>> prefix_bytes(const std::vector<std::string>& prefixes) {
+  std::vector<std::array<std::uint8_t, 12>> out;
+  for (const std::string& text : prefixes) {
+    std::array<std::uint8_t, 12> bytes{};
+    bool valid = text.size() == 2 * bytes.size();
+    for (std::size_t i = 0; valid && i < bytes.size(); ++i) {
+      unsigned value = 0;
+      valid = std::sscanf(text.c_str() + 2 * i, "%2x", &value) == 1 &&
+              std::isxdigit(static_cast<unsigned char>(text[2 * i])) &&
+              std::isxdigit(static_cast<unsigned char>(text[2 * i + 1]));
+      bytes[i] = static_cast<std::uint8_t>(value);
+    }
+    if (valid) out.push_back(bytes);
+  }
   return out;
 }
 }  // namespace
@@ -100,6 +121,7 @@ void ControlChannel::poll() {
         orchestrator_ = from;
         started_ = true;
         admitted_ = std::move(admitted);
+        admitted_prefixes_ = prefix_bytes(admitted_);
         break;
       }
       case RunCommand::stop:
@@ -136,8 +158,11 @@ bool ControlChannel::admit(const std::string& topic, const SampleOrigin& origin)
 }
 
 bool ControlChannel::admits(const SampleOrigin& origin) const {
-  return admitted_.empty() ||
-         std::find(admitted_.begin(), admitted_.end(), origin.participant()) != admitted_.end();
+  if (admitted_.empty()) return true;
+  // Called for every sample (every vehicle of a batch): bytes, not text.
+  return std::any_of(admitted_prefixes_.begin(), admitted_prefixes_.end(), [&](const auto& p) {
+    return std::equal(p.begin(), p.end(), origin.writer_guid.begin());
+  });
 }
 
 bool ControlChannel::admitted_self(const std::string& own_guid_prefix) const {

@@ -222,6 +222,29 @@ TEST(InputPort, NamesTheFirstMissingVehicleWhateverOrderTheSamplesArriveIn) {
   EXPECT_EQ(port.at(0, 0), nullptr);
 }
 
+TEST(InputPort, StoresEachSampleAtItsOwnVehicleInOrderOrNot) {
+  const std::vector<std::string> ids{"ev1", "ev10", "ev2"};
+  InputPort<double> port("in", 10 * kMs, ids);
+  // In the scenario's order (the usual one), then backwards, then skipping about.
+  ASSERT_EQ(port.deliver("ev1", 0, 1.0), "");
+  ASSERT_EQ(port.deliver("ev10", 0, 10.0), "");
+  ASSERT_EQ(port.deliver("ev2", 0, 2.0), "");
+  ASSERT_EQ(port.deliver("ev2", 1, 2.5), "");
+  ASSERT_EQ(port.deliver("ev10", 1, 10.5), "");
+  EXPECT_EQ(port.deliver("ev3", 1, 3.5), "unknown vehicle id 'ev3'");
+  ASSERT_EQ(port.deliver("ev1", 1, 1.5), "");
+  EXPECT_EQ(port.deliver("ev1", 1, 1.5), "step 1 for ev1 was already received");
+  for (const SimTimeNs t : {SimTimeNs{0}, 10 * kMs}) {
+    const double late = t > 0 ? 0.5 : 0.0;
+    ASSERT_NE(port.at(0, t), nullptr);
+    EXPECT_EQ(*port.at(0, t), 1.0 + late);
+    ASSERT_NE(port.at(1, t), nullptr);
+    EXPECT_EQ(*port.at(1, t), 10.0 + late);
+    ASSERT_NE(port.at(2, t), nullptr);
+    EXPECT_EQ(*port.at(2, t), 2.0 + late);
+  }
+}
+
 TEST(InputPort, RefusesUnknownVehicleIds) {
   InputPort<double> port("in", 10 * kMs, {"ev1"});
   EXPECT_EQ(port.deliver("ev9", 0, 1.0), "unknown vehicle id 'ev9'");

@@ -198,6 +198,10 @@ class DeferringWriter final : public DeferringBase, public Sink<T> {
  public:
   explicit DeferringWriter(std::unique_ptr<DdsWriter<T>> writer) : writer_(std::move(writer)) {}
   void write(const T& sample) override {
+    // Step data is volatile: a sample written while no reader is matched reaches nobody,
+    // not even a reader that matches later. Such a sample is not serialised at all (a
+    // topic only the logger records, in blocks, or one that nobody reads).
+    if (pending_.empty() && writer_->matched_readers() == 0) return;
     if (pending_.empty() && writer_->try_write(sample)) return;
     pending_.push_back(sample);
   }
@@ -232,7 +236,7 @@ class BatchingWriter final : public DeferringBase, public Sink<T> {
   }
   void seal() override {
     if (open_.items().empty()) return;
-    batches_.write(open_);
+    batches_.write(open_);  // not serialised when no reader is matched (DeferringWriter)
     open_.items().clear();
   }
   WriterBase& base() override { return batches_.base(); }

@@ -4,6 +4,7 @@
 // LockstepRunner as inputs arrive, reports progress, and leaves on STOP with every sample
 // it wrote acknowledged.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -106,6 +107,8 @@ class ControlChannel {
   std::string abort_reason_;
   SimTimeNs abort_completed_ns_ = -1;
   std::vector<std::string> admitted_;      ///< GUID prefixes from START
+  /// The same as bytes, compared with each sample's writer without making text of it.
+  std::vector<std::array<std::uint8_t, 12>> admitted_prefixes_;
   std::string orchestrator_;               ///< whose START was taken: its commands only
   int matched_commanders_ = -1;            ///< run_control writers matched at the last poll
   bool orchestrator_lost_ = false;

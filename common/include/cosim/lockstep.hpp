@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -44,6 +45,7 @@ class InputPort {
         producer_period_ns_(producer_period_ns),
         consumer_period_ns_(consumer_period_ns > 0 ? consumer_period_ns : producer_period_ns) {
     for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index_[vehicle_ids[i]] = i;
+    ids_ = vehicle_ids;
     samples_.resize(vehicle_ids.size());
   }
 
@@ -61,24 +63,32 @@ class InputPort {
   /// unknown vehicle; a step already received, or one that was needed and is done (a stamp
   /// in the past); a step far in the future. Arrival order does not matter. A step that no
   /// consumer step needs (a faster producer's intermediate steps) is accepted and dropped.
-  std::string deliver(const std::string& vehicle_id, Step step, const T& sample) {
+  std::string deliver(std::string_view vehicle_id, Step step, const T& sample) {
     if (check) {
       std::string problem = check(sample);
       if (!problem.empty()) return problem;
     }
-    auto it = index_.find(vehicle_id);
-    if (it == index_.end()) return "unknown vehicle id '" + vehicle_id + "'";
+    // Producers write their vehicles in the scenario's order: the one after the last is
+    // tried before the index.
+    std::size_t vehicle = next_ < ids_.size() ? next_ : 0;
+    if (ids_.empty() || ids_[vehicle] != vehicle_id) {
+      auto it = index_.find(std::string(vehicle_id));
+      if (it == index_.end()) return "unknown vehicle id '" + std::string(vehicle_id) + "'";
+      vehicle = it->second;
+    }
+    next_ = vehicle + 1;
     if (step < keep_from_) {
       if (!needed(step)) return {};
-      return "step " + std::to_string(step) + " for " + vehicle_id +
+      return "step " + std::to_string(step) + " for " + std::string(vehicle_id) +
              " is in the past (steps before " + std::to_string(keep_from_) + " are done)";
     }
     if (step > keep_from_ + kMaxLeadSteps) {
       return "step " + std::to_string(step) + " is too far in the future (now at step " +
              std::to_string(keep_from_) + ")";
     }
-    if (!samples_[it->second].emplace(step, sample).second) {
-      return "step " + std::to_string(step) + " for " + vehicle_id + " was already received";
+    if (!samples_[vehicle].emplace(step, sample).second) {
+      return "step " + std::to_string(step) + " for " + std::string(vehicle_id) +
+             " was already received";
     }
     return {};
   }
@@ -132,6 +142,8 @@ class InputPort {
   std::string topic_;
   SimTimeNs producer_period_ns_;
   std::unordered_map<std::string, std::size_t> index_;
+  std::vector<std::string> ids_;  ///< index_'s keys by number
+  std::size_t next_ = 0;          ///< the vehicle after the last one delivered
   std::vector<std::map<Step, T>> samples_;
   SimTimeNs consumer_period_ns_;
   Step keep_from_ = 0;  ///< steps before this one can no longer be needed
