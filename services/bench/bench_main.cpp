@@ -255,6 +255,17 @@ class Bench {
     Json on = Json::array(), off = Json::array();
     std::vector<double> limits;  // round-trip medians, measured just before each run
     std::map<std::string, std::vector<MemoryUse>> memory;
+    // What a run costs whatever its length (start-up, admission, shutdown), from a run of
+    // a few steps: a step's CPU in the steady state is the difference in CPU over the
+    // difference in steps. Measured once, with and without the logger.
+    FlatScenario fixed_on = flat(true), fixed_off = flat(false);
+    fixed_on.max_time_s = fixed_off.max_time_s = std::min(0.01, o_.flat_seconds / 4);
+    const CosimRun fixed_with = run_cosim(context_, fixed_on, "distributed", false, "flat-fixed");
+    const CosimRun fixed_without =
+        run_cosim(context_, fixed_off, "distributed", false, "flat-nolog-fixed");
+    const auto steady_cpu = [](const CosimRun& run, const CosimRun& fixed) {
+      return (run.cpu_s - fixed.cpu_s) * 1e6 / static_cast<double>(run.steps - fixed.steps);
+    };
     // Alternating with and without the logger, so that drift in the machine's load falls
     // on both alike.
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
@@ -272,11 +283,15 @@ class Bench {
       on.back()["round_trip_before_us"] = limit.round_trip_us.median;
       on.back()["round_trip_cpu_before_us"] = limit.cpu_us_per_round_trip;
       on.back()["cpu_to_round_trip_cpu"] = with.cpu_us_per_step / limit.cpu_us_per_round_trip;
+      on.back()["steady_cpu_us_per_step"] = steady_cpu(with, fixed_with);
+      on.back()["steady_cpu_to_round_trip_cpu"] =
+          steady_cpu(with, fixed_with) / limit.cpu_us_per_round_trip;
       on.back()["step_to_round_trip"] = with.step_us.median / limit.round_trip_us.median;
       for (const auto& [process, use] : with.memory) memory[process].push_back(use);
       const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");
       note("flat distributed, no logger", rep, std::to_string(without.steps_per_s) + " steps/s");
       off.push_back(cosim_run_json(without));
+      off.back()["steady_cpu_us_per_step"] = steady_cpu(without, fixed_without);
     }
     results_["flat_distributed"] = combine(on);
     results_["flat_distributed_no_logger"] = combine(off);

@@ -150,6 +150,18 @@ std::string markdown(const Json& r) {
                    : std::string()),
           nullptr);
     }
+    if (f.contains("steady_cpu_us_per_step")) {
+      const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
+      row("flat 1 ms, distributed: CPU per step in the steady state (a short run's CPU taken "
+          "out: start-up, admission, shutdown)",
+          number(f["steady_cpu_us_per_step"]) + " µs with the logger" +
+              (nolog.contains("steady_cpu_us_per_step")
+                   ? ", " + number(nolog["steady_cpu_us_per_step"]) + " µs without"
+                   : std::string()) +
+              "; " + number(f["steady_cpu_to_round_trip_cpu"], 3) +
+              " × the CPU of a raw round trip",
+          nullptr);
+    }
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];

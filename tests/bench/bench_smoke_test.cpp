@@ -51,6 +51,9 @@ TEST(Bench, Smoke) {
   expect_positive(r["flat_distributed"], {"recorded_rows", "recorded_rows_per_s"},
                   "flat_distributed");
   EXPECT_EQ(r["flat_distributed"]["recorded_rows"], 4 * 301) << "four step tables";
+  // A difference of two short runs' CPU: there, but noise may well outweigh 300 steps.
+  for (const char* key : {"flat_distributed", "flat_distributed_no_logger"})
+    EXPECT_TRUE(std::isfinite(r[key]["steady_cpu_us_per_step"].get<double>())) << key;
 
   expect_positive(
       r["logger"],
