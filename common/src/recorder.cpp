@@ -116,7 +116,11 @@ class SqliteStorage final : public StepStorage {
     std::remove(path.c_str());
     for (const char* suffix : {"-wal", "-shm", "-journal", "-reserve"})
       std::remove((path + suffix).c_str());
-    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
+    // A recorder is used by one thread at a time (it is not thread-safe itself): SQLite's
+    // own lock around every call of the connection is not needed (NOMUTEX).
+    if (sqlite3_open_v2(path.c_str(), &db_,
+                        SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                        nullptr) != SQLITE_OK) {
       const std::string message = sqlite_message(db_, path);
       sqlite3_close(db_);
       throw RecorderError(message);

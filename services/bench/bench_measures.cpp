@@ -277,8 +277,11 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
                  context.env({{StepTimes::kEnvironmentVariable, times_path}}),
                  log_path});
   MemorySampler sampler(cosim.pid());
+  // 50 ms a step, and 1 ms a vehicle-step: a fleet of 1000 sent per vehicle and recorded
+  // takes about 0.5 s a step.
+  const double steps = flat.max_time_s / flat.period_ms * 1e3;
   const auto timeout = std::chrono::seconds(120) +
-                       milliseconds(static_cast<long>(flat.max_time_s / flat.period_ms * 50.0));
+                       milliseconds(static_cast<long>(steps * std::max(50.0, 1.0 * flat.vehicles)));
   const int code = cosim.wait(std::chrono::duration_cast<milliseconds>(timeout),
                               sample_memory ? &sampler : nullptr);
   if (code != 0) throw failure("cosim run exited with code " + std::to_string(code), log_path);

@@ -6,31 +6,43 @@
 namespace cosim {
 
 Completeness::Completeness(SimTimeNs period_ns, const std::vector<std::string>& vehicle_ids)
-    : period_ns_(period_ns) {
-  for (const auto& id : vehicle_ids) next_[id] = 0;
+    : period_ns_(period_ns), ids_(vehicle_ids), tracks_(vehicle_ids.size()) {
+  for (std::size_t i = 0; i < ids_.size(); ++i) index_.emplace(ids_[i], i);
+  for (const auto& entry : index_) by_name_.push_back(entry.second);
 }
 
-void Completeness::note(const std::string& vehicle_id, Step step) {
-  auto it = next_.find(vehicle_id);
-  if (it == next_.end()) return;
-  auto& extra = ahead_[vehicle_id];
-  extra.insert(step);
-  while (!extra.empty() && *extra.begin() <= it->second) {
-    if (*extra.begin() == it->second) ++it->second;
-    extra.erase(extra.begin());
+void Completeness::note(std::string_view vehicle_id, Step step) {
+  // Called for every recorded sample: the vehicle after the last one is tried first.
+  std::size_t vehicle = after_last_ < ids_.size() ? after_last_ : 0;
+  if (ids_.empty() || ids_[vehicle] != vehicle_id) {
+    const auto it = index_.find(vehicle_id);
+    if (it == index_.end()) return;
+    vehicle = it->second;
+  }
+  after_last_ = vehicle + 1;
+  Track& track = tracks_[vehicle];
+  if (step == track.next && track.ahead.empty()) {  // in order, as nearly always
+    ++track.next;
+    return;
+  }
+  track.ahead.insert(step);
+  while (!track.ahead.empty() && *track.ahead.begin() <= track.next) {
+    if (*track.ahead.begin() == track.next) ++track.next;
+    track.ahead.erase(track.ahead.begin());
   }
 }
 
 SimTimeNs Completeness::complete_through_ns() const {
   Step next = std::numeric_limits<Step>::max();
-  for (const auto& entry : next_) next = std::min(next, entry.second);
+  for (const Track& track : tracks_) next = std::min(next, track.next);
   return next == 0 ? -1 : (next - 1) * period_ns_;
 }
 
 std::string Completeness::missing(const std::string& topic, SimTimeNs final_time_ns) const {
   const Step last = held_step(final_time_ns, period_ns_);
-  for (const auto& [id, next] : next_) {
-    if (next <= last) return topic + " step " + std::to_string(next) + " for " + id;
+  for (const std::size_t i : by_name_) {
+    if (tracks_[i].next <= last)
+      return topic + " step " + std::to_string(tracks_[i].next) + " for " + ids_[i];
   }
   return {};
 }

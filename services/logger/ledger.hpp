@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,7 +23,7 @@ class Completeness {
   Completeness(SimTimeNs period_ns, const std::vector<std::string>& vehicle_ids);
   /// Counts `step` of `vehicle_id` as held (steps may come in any order; unknown vehicles
   /// are ignored).
-  void note(const std::string& vehicle_id, Step step);
+  void note(std::string_view vehicle_id, Step step);
   /// The latest instant up to which every vehicle's steps are all held (-1: none).
   SimTimeNs complete_through_ns() const;
   /// "" when every step up to final_time_ns is held, else the first gap ("TOPIC step N for
@@ -31,9 +32,17 @@ class Completeness {
   SimTimeNs period_ns() const { return period_ns_; }
 
  private:
+  /// One vehicle's steps: all before `next` are held, and those in `ahead` beyond it.
+  struct Track {
+    Step next = 0;
+    std::set<Step> ahead;
+  };
   SimTimeNs period_ns_;
-  std::map<std::string, Step> next_;
-  std::map<std::string, std::set<Step>> ahead_;
+  std::vector<std::string> ids_;  ///< in the scenario's order, as producers write them
+  std::map<std::string, std::size_t, std::less<>> index_;
+  std::vector<std::size_t> by_name_;  ///< track numbers in the order of their ids
+  std::vector<Track> tracks_;
+  std::size_t after_last_ = 0;  ///< the track after the one noted last
 };
 
 /// One topic the logger records: its table and how complete it is.
