@@ -90,8 +90,11 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
   s.last_step(3800);
   s.last_sim_time_ns(3800LL * 200'000'000);
   status->write(s);
-  const ProcessResult r = run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out",
-                                     dir + "/out", "--domain", "65", "--run-id", "reused"});
+  // Paced to 2 s of wall time: unpaced the floor's 50 steps can be over before discovery
+  // has brought the leftover's status to the orchestrator (seen once on a loaded machine).
+  const ProcessResult r =
+      run_cosim({"run", source_path("configs/paper/flat.yaml"), "--out", dir + "/out", "--domain",
+                 "65", "--run-id", "reused", "--realtime-factor", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Refused and named: as a leftover of an earlier run when its status is seen first, else
   // because the run's own terrain already holds the role.
