@@ -135,33 +135,28 @@ std::string markdown(const Json& r) {
         ratio);
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
-    if (f.contains("cpu_us_per_step")) {
-      const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
-      row("flat 1 ms, distributed: CPU per step (user + system of every process, start-up "
-          "included)",
-          number(f["cpu_us_per_step"]) + " µs with the logger" +
-              (nolog.contains("cpu_us_per_step")
-                   ? ", " + number(nolog["cpu_us_per_step"]) + " µs without"
-                   : std::string()) +
-              (f.contains("cpu_to_round_trip_cpu")
-                   ? "; " + number(f["cpu_to_round_trip_cpu"], 3) +
-                         " × the CPU of a raw round trip (" +
+    // A CPU figure of the runs with the logger and without it, and its ratio to the CPU of
+    // a raw round trip.
+    const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
+    const auto cpu_row = [&](const std::string& what, const char* key, const char* ratio_key) {
+      if (!f.contains(key)) return;
+      row(what,
+          number(f[key]) + " µs with the logger" +
+              (nolog.contains(key) ? ", " + number(nolog[key]) + " µs without" : std::string()) +
+              (f.contains(ratio_key)
+                   ? "; " + number(f[ratio_key], 3) + " × the CPU of a raw round trip (" +
                          number(f["round_trip_cpu_before_us"]) + " µs)"
                    : std::string()),
           nullptr);
-    }
-    if (f.contains("steady_cpu_us_per_step")) {
-      const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
-      row("flat 1 ms, distributed: CPU per step in the steady state (a short run's CPU taken "
-          "out: start-up, admission, shutdown)",
-          number(f["steady_cpu_us_per_step"]) + " µs with the logger" +
-              (nolog.contains("steady_cpu_us_per_step")
-                   ? ", " + number(nolog["steady_cpu_us_per_step"]) + " µs without"
-                   : std::string()) +
-              "; " + number(f["steady_cpu_to_round_trip_cpu"], 3) +
-              " × the CPU of a raw round trip",
-          nullptr);
-    }
+    };
+    cpu_row(
+        "flat 1 ms, distributed: CPU per step (user + system of every process, start-up "
+        "included)",
+        "cpu_us_per_step", "cpu_to_round_trip_cpu");
+    cpu_row(
+        "flat 1 ms, distributed: CPU per step in the steady state (a short run's CPU taken "
+        "out: start-up, admission, shutdown)",
+        "steady_cpu_us_per_step", "steady_cpu_to_round_trip_cpu");
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];
