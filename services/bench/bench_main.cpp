@@ -455,8 +455,12 @@ class Bench {
   void flood() {
     Json calm = Json::array(), flooded = Json::array();
     std::vector<double> ratios, rates;
+    // Flooded, the floor crawls at tens of steps/s: its runs are at most kFloodSeconds long
+    // (the full --flat-seconds took about 5 minutes a flooded run).
+    FlatScenario floor = flat(true);
+    floor.max_time_s = std::min(o_.flat_seconds, kFloodSeconds);
     for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
-      const CosimRun a = run_cosim(context_, flat(true), "distributed", false, "flood-calm");
+      const CosimRun a = run_cosim(context_, floor, "distributed", false, "flood-calm");
       long long written = 0;
       double seconds = 0.0;
       CosimRun b;
@@ -465,7 +469,7 @@ class Bench {
         const int domain = context_.next_domain();
         const Flooder outsider(domain, 0, run_partitions(bench_run_id(domain), false));
         const auto started = std::chrono::steady_clock::now();
-        b = run_cosim(context_, flat(true), "distributed", false, "flood-flooded");
+        b = run_cosim(context_, floor, "distributed", false, "flood-flooded");
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         written = outsider.written();
       }
@@ -484,6 +488,9 @@ class Bench {
                          {"rate_ratio", median_of(ratios)},
                          {"rate_ratio_runs", ratios}};
   }
+
+  /// The longest flood measurement, in simulated seconds of the 1 ms floor.
+  static constexpr double kFloodSeconds = 1.0;
 
   /// `cosim sweep` of configs/examples/sweep_mass_slope.yaml (24 runs of the paper's flat
   /// floor, 200 ms steps): in-process with a job per core, against one in-process run's
