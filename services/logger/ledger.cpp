@@ -6,20 +6,14 @@
 namespace cosim {
 
 Completeness::Completeness(SimTimeNs period_ns, const std::vector<std::string>& vehicle_ids)
-    : period_ns_(period_ns), ids_(vehicle_ids), tracks_(vehicle_ids.size()) {
-  for (std::size_t i = 0; i < ids_.size(); ++i) index_.emplace(ids_[i], i);
-  for (const auto& entry : index_) by_name_.push_back(entry.second);
-}
+    : period_ns_(period_ns),
+      vehicles_(vehicle_ids),
+      by_id_(vehicles_.by_id()),
+      tracks_(vehicle_ids.size()) {}
 
 void Completeness::note(std::string_view vehicle_id, Step step) {
-  // Called for every recorded sample: the vehicle after the last one is tried first.
-  std::size_t vehicle = after_last_ < ids_.size() ? after_last_ : 0;
-  if (ids_.empty() || ids_[vehicle] != vehicle_id) {
-    const auto it = index_.find(vehicle_id);
-    if (it == index_.end()) return;
-    vehicle = it->second;
-  }
-  after_last_ = vehicle + 1;
+  const std::size_t vehicle = vehicles_.find(vehicle_id);
+  if (vehicle == VehicleIndex::npos) return;
   Track& track = tracks_[vehicle];
   if (step == track.next && track.ahead.empty()) {  // in order, as nearly always
     ++track.next;
@@ -40,9 +34,9 @@ SimTimeNs Completeness::complete_through_ns() const {
 
 std::string Completeness::missing(const std::string& topic, SimTimeNs final_time_ns) const {
   const Step last = held_step(final_time_ns, period_ns_);
-  for (const std::size_t i : by_name_) {
+  for (const std::size_t i : by_id_) {
     if (tracks_[i].next <= last)
-      return topic + " step " + std::to_string(tracks_[i].next) + " for " + ids_[i];
+      return topic + " step " + std::to_string(tracks_[i].next) + " for " + vehicles_.id(i);
   }
   return {};
 }

@@ -38,11 +38,9 @@ class Completeness {
     std::set<Step> ahead;
   };
   SimTimeNs period_ns_;
-  std::vector<std::string> ids_;  ///< in the scenario's order, as producers write them
-  std::map<std::string, std::size_t, std::less<>> index_;
-  std::vector<std::size_t> by_name_;  ///< track numbers in the order of their ids
-  std::vector<Track> tracks_;
-  std::size_t after_last_ = 0;  ///< the track after the one noted last
+  VehicleIndex vehicles_;
+  std::vector<std::size_t> by_id_;  ///< vehicles_.by_id(): where missing() looks first
+  std::vector<Track> tracks_;       ///< by vehicle number
 };
 
 /// One topic the logger records: its table and how complete it is.

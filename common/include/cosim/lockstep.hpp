@@ -17,7 +17,6 @@
 #include <map>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "cosim/sim_time.hpp"
@@ -32,6 +31,41 @@ class Sink {
   virtual void write(const T& sample) = 0;
 };
 
+/// A run's vehicle ids by number, in the scenario's order. Producers write their vehicles
+/// in that order, so the one after the last found is tried before the index: a sample's
+/// vehicle is found without a lookup nearly always (a fleet's batch holds every vehicle).
+class VehicleIndex {
+ public:
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  explicit VehicleIndex(const std::vector<std::string>& ids) : ids_(ids) {
+    for (std::size_t i = 0; i < ids_.size(); ++i) index_.emplace(ids_[i], i);
+  }
+  /// The number of vehicle `id`, or npos for an id that is not one of the run's.
+  std::size_t find(std::string_view id) {
+    std::size_t i = next_ < ids_.size() ? next_ : 0;
+    if (ids_.empty() || ids_[i] != id) {
+      const auto it = index_.find(id);
+      if (it == index_.end()) return npos;
+      i = it->second;
+    }
+    next_ = i + 1;
+    return i;
+  }
+  std::size_t size() const { return ids_.size(); }
+  const std::string& id(std::size_t i) const { return ids_[i]; }
+  /// The vehicles' numbers in the order of their ids.
+  std::vector<std::size_t> by_id() const {
+    std::vector<std::size_t> numbers;
+    for (const auto& entry : index_) numbers.push_back(entry.second);
+    return numbers;
+  }
+
+ private:
+  std::vector<std::string> ids_;
+  std::map<std::string, std::size_t, std::less<>> index_;
+  std::size_t next_ = 0;  ///< the vehicle after the last one found
+};
+
 /// Samples of one input topic, held per vehicle and step until the step that needs them
 /// has run. Filled by the transport, read by the participant.
 template <class T>
@@ -43,9 +77,8 @@ class InputPort {
             const std::vector<std::string>& vehicle_ids, SimTimeNs consumer_period_ns = 0)
       : topic_(std::move(topic)),
         producer_period_ns_(producer_period_ns),
-        consumer_period_ns_(consumer_period_ns > 0 ? consumer_period_ns : producer_period_ns) {
-    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) index_[vehicle_ids[i]] = i;
-    ids_ = vehicle_ids;
+        consumer_period_ns_(consumer_period_ns > 0 ? consumer_period_ns : producer_period_ns),
+        vehicles_(vehicle_ids) {
     samples_.resize(vehicle_ids.size());
   }
 
@@ -68,15 +101,9 @@ class InputPort {
       std::string problem = check(sample);
       if (!problem.empty()) return problem;
     }
-    // Producers write their vehicles in the scenario's order: the one after the last is
-    // tried before the index.
-    std::size_t vehicle = next_ < ids_.size() ? next_ : 0;
-    if (ids_.empty() || ids_[vehicle] != vehicle_id) {
-      auto it = index_.find(std::string(vehicle_id));
-      if (it == index_.end()) return "unknown vehicle id '" + std::string(vehicle_id) + "'";
-      vehicle = it->second;
-    }
-    next_ = vehicle + 1;
+    const std::size_t vehicle = vehicles_.find(vehicle_id);
+    if (vehicle == VehicleIndex::npos)
+      return "unknown vehicle id '" + std::string(vehicle_id) + "'";
     if (step < keep_from_) {
       if (!needed(step)) return {};
       return "step " + std::to_string(step) + " for " + std::string(vehicle_id) +
@@ -141,11 +168,9 @@ class InputPort {
  private:
   std::string topic_;
   SimTimeNs producer_period_ns_;
-  std::unordered_map<std::string, std::size_t> index_;
-  std::vector<std::string> ids_;  ///< index_'s keys by number
-  std::size_t next_ = 0;          ///< the vehicle after the last one delivered
   std::vector<std::map<Step, T>> samples_;
   SimTimeNs consumer_period_ns_;
+  VehicleIndex vehicles_;
   Step keep_from_ = 0;  ///< steps before this one can no longer be needed
   // missing_at's progress: vehicles [0, present_) hold their sample for scanned_time_ns_.
   mutable SimTimeNs scanned_time_ns_ = -1;
