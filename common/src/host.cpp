@@ -2,12 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cctype>
 #include <cerrno>
 #include <csignal>
-#include <cstdio>
 #include <cstring>
 #include <thread>
+
+#include "hex.hpp"
 
 namespace cosim {
 namespace {
@@ -48,15 +48,7 @@ std::vector<std::array<std::uint8_t, 12>> prefix_bytes(const std::vector<std::st
   std::vector<std::array<std::uint8_t, 12>> out;
   for (const std::string& text : prefixes) {
     std::array<std::uint8_t, 12> bytes{};
-    bool valid = text.size() == 2 * bytes.size();
-    for (std::size_t i = 0; valid && i < bytes.size(); ++i) {
-      unsigned value = 0;
-      valid = std::sscanf(text.c_str() + 2 * i, "%2x", &value) == 1 &&
-              std::isxdigit(static_cast<unsigned char>(text[2 * i])) &&
-              std::isxdigit(static_cast<unsigned char>(text[2 * i + 1]));
-      bytes[i] = static_cast<std::uint8_t>(value);
-    }
-    if (valid) out.push_back(bytes);
+    if (detail::from_hex(text, bytes.data(), bytes.size())) out.push_back(bytes);
   }
   return out;
 }
