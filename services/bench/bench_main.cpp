@@ -283,9 +283,9 @@ class Bench {
       on.back()["round_trip_before_us"] = limit.round_trip_us.median;
       on.back()["round_trip_cpu_before_us"] = limit.cpu_us_per_round_trip;
       on.back()["cpu_to_round_trip_cpu"] = with.cpu_us_per_step / limit.cpu_us_per_round_trip;
-      on.back()["steady_cpu_us_per_step"] = steady_cpu(with, fixed_with);
-      on.back()["steady_cpu_to_round_trip_cpu"] =
-          steady_cpu(with, fixed_with) / limit.cpu_us_per_round_trip;
+      const double steady_us = steady_cpu(with, fixed_with);
+      on.back()["steady_cpu_us_per_step"] = steady_us;
+      on.back()["steady_cpu_to_round_trip_cpu"] = steady_us / limit.cpu_us_per_round_trip;
       on.back()["step_to_round_trip"] = with.step_us.median / limit.round_trip_us.median;
       for (const auto& [process, use] : with.memory) memory[process].push_back(use);
       const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");
