@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 #include <vector>
 
 #include "cosim/recording.hpp"
@@ -17,10 +18,9 @@ struct Row {
   double tractive_n, rolling_n, grade_n;
 };
 
-/// Reads the named columns of `table` for one vehicle, in step order.
-std::vector<std::vector<double>> numeric_columns(const Recording& recording,
-                                                 const std::string& table, const RowFilter& filter,
-                                                 const std::vector<std::string>& wanted) {
+/// Column positions of `wanted` in `table`; throws naming the table and a missing column.
+std::vector<std::size_t> column_index(const Recording& recording, const std::string& table,
+                                      const std::vector<std::string>& wanted) {
   const std::vector<std::string> columns = recording.columns(table);
   std::vector<std::size_t> index;
   for (const std::string& name : wanted) {
@@ -29,40 +29,62 @@ std::vector<std::vector<double>> numeric_columns(const Recording& recording,
       throw RecordingError(recording.path() + ": " + table + " has no " + name);
     index.push_back(static_cast<std::size_t>(it - columns.begin()));
   }
-  std::vector<std::vector<double>> rows;
-  recording.for_each_row(
-      table,
-      [&](const std::vector<CellValue>& values) {
-        std::vector<double> row;
-        for (std::size_t i : index) {
-          row.push_back(std::holds_alternative<double>(values[i])
-                            ? std::get<double>(values[i])
-                            : static_cast<double>(std::get<std::int64_t>(values[i])));
-        }
-        rows.push_back(std::move(row));
-      },
-      filter);
+  return index;
+}
+
+double number(const CellValue& v) {
+  return std::holds_alternative<double>(v) ? std::get<double>(v)
+                                           : static_cast<double>(std::get<std::int64_t>(v));
+}
+
+/// Calls `on_row(vehicle, values)` for every row of `table` whose vehicle is one of the
+/// scenario's (its position in `vehicles`), in step order, with the `wanted` columns as
+/// numbers. One pass over the table for every vehicle: a query per vehicle would scan the
+/// whole table once per vehicle (the key is step first), quadratic in a fleet's size.
+template <class OnRow>
+void scan_vehicles(const Recording& recording, const std::string& table,
+                   const std::unordered_map<std::string, std::size_t>& vehicles,
+                   const std::vector<std::string>& wanted, OnRow on_row) {
+  const std::vector<std::size_t> index = column_index(recording, table, wanted);
+  const std::size_t id_column = column_index(recording, table, {"vehicle_id"}).front();
+  std::vector<double> row(index.size());
+  recording.for_each_row(table, [&](const std::vector<CellValue>& values) {
+    const auto* id = std::get_if<std::string>(&values[id_column]);
+    if (id == nullptr) return;
+    const auto vehicle = vehicles.find(*id);
+    if (vehicle == vehicles.end()) return;
+    for (std::size_t k = 0; k < index.size(); ++k) row[k] = number(values[index[k]]);
+    on_row(vehicle->second, row);
+  });
+}
+
+/// Every vehicle's vehicle_state rows, in step order (by position in `vehicles`).
+std::vector<std::vector<Row>> vehicle_rows(
+    const Recording& recording, const std::unordered_map<std::string, std::size_t>& vehicles) {
+  std::vector<std::vector<Row>> rows(vehicles.size());
+  scan_vehicles(
+      recording, "vehicle_state", vehicles,
+      {"sim_time_ns", "position_m", "velocity_mps", "acceleration_mps2", "tractive_force_n",
+       "rolling_resistance_n", "grade_resistance_n"},
+      [&](std::size_t vehicle, const std::vector<double>& r) {
+        rows[vehicle].push_back({static_cast<SimTimeNs>(r[0]), r[1], r[2], r[3], r[4], r[5], r[6]});
+      });
   return rows;
 }
 
-std::vector<Row> vehicle_rows(const Recording& recording, const std::string& vehicle_id) {
-  std::vector<Row> rows;
-  for (const auto& r :
-       numeric_columns(recording, "vehicle_state", RowFilter{vehicle_id, std::nullopt},
-                       {"sim_time_ns", "position_m", "velocity_mps", "acceleration_mps2",
-                        "tractive_force_n", "rolling_resistance_n", "grade_resistance_n"})) {
-    rows.push_back({static_cast<SimTimeNs>(r[0]), r[1], r[2], r[3], r[4], r[5], r[6]});
-  }
-  return rows;
-}
-
-/// (slope_rad, rolling_coefficient) of the terrain sample holding at `time_ns`.
-std::pair<double, double> floor_at(const Recording& recording, const std::string& vehicle_id,
-                                   SimTimeNs time_ns) {
-  const auto rows = numeric_columns(recording, "terrain_state", RowFilter{vehicle_id, time_ns},
-                                    {"slope_rad", "rolling_coefficient"});
-  if (rows.empty()) return {0.0, 0.0};
-  return {rows.back()[0], rows.back()[1]};
+/// Each vehicle's (slope_rad, rolling_coefficient) of the terrain sample holding at its own
+/// instant `time_ns[vehicle]`: the last one at or before it; (0, 0) if there is none.
+std::vector<std::pair<double, double>> floors_at(
+    const Recording& recording, const std::unordered_map<std::string, std::size_t>& vehicles,
+    const std::vector<SimTimeNs>& time_ns) {
+  std::vector<std::pair<double, double>> floors(vehicles.size(), {0.0, 0.0});
+  scan_vehicles(recording, "terrain_state", vehicles,
+                {"sim_time_ns", "slope_rad", "rolling_coefficient"},
+                [&](std::size_t vehicle, const std::vector<double>& r) {
+                  if (static_cast<SimTimeNs>(r[0]) <= time_ns[vehicle])
+                    floors[vehicle] = {r[1], r[2]};
+                });
+  return floors;
 }
 
 /// Position at `time_ns` on the Euler path: x_k + v_k (t - t_k) from the last step before.
@@ -152,14 +174,22 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
   SimTimeNs final_time_ns = 0;
   long long steps = 0;
   const bool has_vehicle = scenario.first_of_kind("vehicle") != nullptr;
-  for (std::size_t i = 0; has_vehicle && i < scenario.vehicle_ids.size(); ++i) {
-    const std::string& id = scenario.vehicle_ids[i];
-    const std::vector<Row> rows = vehicle_rows(db, id);
-    if (rows.empty()) throw std::runtime_error(db_path + ": vehicle_state: no rows for " + id);
-    steps = std::max(steps, static_cast<long long>(rows.size()));
-    final_time_ns = std::max(final_time_ns, rows.back().time_ns);
-    summary.vehicles[id] =
-        summarize_vehicle(rows, scenario, i, floor_at(db, id, scenario.drive_of(i).cutoff_ns));
+  if (has_vehicle) {
+    std::unordered_map<std::string, std::size_t> vehicles;
+    std::vector<SimTimeNs> cutoff_ns;
+    for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
+      vehicles.emplace(scenario.vehicle_ids[i], i);
+      cutoff_ns.push_back(scenario.drive_of(i).cutoff_ns);
+    }
+    const std::vector<std::vector<Row>> rows = vehicle_rows(db, vehicles);
+    const std::vector<std::pair<double, double>> floors = floors_at(db, vehicles, cutoff_ns);
+    for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
+      const std::string& id = scenario.vehicle_ids[i];
+      if (rows[i].empty()) throw std::runtime_error(db_path + ": vehicle_state: no rows for " + id);
+      steps = std::max(steps, static_cast<long long>(rows[i].size()));
+      final_time_ns = std::max(final_time_ns, rows[i].back().time_ns);
+      summary.vehicles[id] = summarize_vehicle(rows[i], scenario, i, floors[i]);
+    }
   }
   if (!has_vehicle) {
     // No vehicle (a generic co-simulation): the run's steps are those of its shortest
