@@ -1,26 +1,28 @@
 // cosim: the command line: run scenarios; inspect, export and replay recordings (README.md).
-#include <filesystem>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
+#include "cosim/check.hpp"
 #include "cosim/fit.hpp"
 #include "cosim/host.hpp"
 #include "cosim/inspect.hpp"
 #include "cosim/launcher.hpp"
 #include "cosim/live.hpp"
 #include "cosim/logging.hpp"
-#include "cosim/check.hpp"
 #include "cosim/plot.hpp"
+#include "cosim/recorder.hpp"
 #include "cosim/report.hpp"
-#include "cosim/sweep.hpp"
 #include "cosim/security.hpp"
 #include "cosim/service_main.hpp"
+#include "cosim/sweep.hpp"
 #include "cosim/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace cosim;
+  prepare_sqlite_for_recording();  // in-process runs record
   CLI::App app{"cosim: distributed co-simulation over DDS"};
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);

@@ -256,6 +256,7 @@ class LoggerService {
 
 int main(int argc, char** argv) {
   using namespace cosim;
+  prepare_sqlite_for_recording();
   return run_service(
       argc, argv, "logger", [](const Scenario& s, const ServiceArgs&) { return s.logger.name; },
       [](const Scenario& s, const ServiceArgs& args) { return LoggerService(s, args).run(); },
