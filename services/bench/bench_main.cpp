@@ -20,6 +20,7 @@
 #include "bench/bench_report.hpp"
 #include "bench/flooder.hpp"
 #include "cosim/host.hpp"
+#include "cosim/recorder.hpp"
 
 namespace cosim::bench {
 namespace {
@@ -49,8 +50,9 @@ struct Options {
   std::vector<std::string> only;  ///< "" : everything
 };
 
-const std::vector<std::string> kParts{"round_trip", "flat",  "in_process", "startup", "participants",
-                                      "fleet",      "fmu",   "sweep",      "flood"};
+const std::vector<std::string> kParts{"round_trip",   "flat",  "in_process", "startup",
+                                      "participants", "fleet", "recorder",   "fmu",
+                                      "sweep",        "flood"};
 
 /// The sizes --quick uses unless given explicitly: a smoke run in seconds.
 void apply_quick(Options& o, const CLI::App& app) {
@@ -194,6 +196,7 @@ class Bench {
     if (wanted("startup")) attempt("start-up", [&] { startup(); });
     if (wanted("participants")) attempt("participants", [&] { participants(); });
     if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
+    if (wanted("recorder")) attempt("recorder", [&] { recorder(); });
     if (wanted("fmu")) attempt("fmu", [&] { fmu(); });
     if (wanted("sweep")) attempt("sweep", [&] { sweep(); });
     if (wanted("flood")) attempt("flood", [&] { flood(); });
@@ -422,6 +425,29 @@ class Bench {
     }
   }
 
+  /// The recording's own bound, for the largest fleet and as many steps as its fleet run:
+  /// what a logger could record at most if DDS cost it nothing.
+  void recorder() {
+    const int vehicles = *std::max_element(o_.fleet.begin(), o_.fleet.end());
+    const long steps =
+        std::clamp(o_.fleet_vehicle_steps / vehicles, o_.fleet_min_steps, o_.fleet_max_steps);
+    FlatScenario f = flat(true);
+    f.vehicles = vehicles;
+    f.max_time_s = static_cast<double>(steps - 1) * f.period_ms / 1e3;
+    Json runs = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      const RecorderRun run = measure_recorder(context_, f, steps);
+      note("recorder, " + std::to_string(vehicles) + " vehicles", rep,
+           std::to_string(run.rows_per_s) + " rows/s");
+      runs.push_back({{"rows", run.rows},
+                      {"rows_per_s", run.rows_per_s},
+                      {"us_per_vehicle_step", run.us_per_vehicle_step}});
+    }
+    Json result = {{"vehicles", vehicles}, {"steps", steps}};
+    result.update(combine(runs));
+    results_["recorder"] = result;
+  }
+
   /// The flat 1 ms floor with its vehicle, motor and terrain as the exported FMUs
   /// (configs/examples/fmu_flat.yaml, FMUs from this build's fmus/) against the builtin
   /// ones, distributed, logger on, alternately: what an FMU component costs per step over
@@ -549,6 +575,7 @@ class Bench {
 int main(int argc, char** argv) {
   using namespace cosim;
   using namespace cosim::bench;
+  prepare_sqlite_for_recording();  // as the logger does: the recorder part writes run.dbs
   CLI::App app{"cosim-bench: the framework's costs against a raw Fast DDS round trip"};
   Options o;
   app.add_option("--out", o.out, "JSON to write; the Markdown table goes beside it (.md)");

@@ -15,6 +15,8 @@
 #include "bench/federation_participants.hpp"
 #include "cosim/dds.hpp"
 #include "cosim/host.hpp"
+#include "cosim/recorder.hpp"
+#include "cosim/scenario.hpp"
 #include "cosim/step_times.hpp"
 
 namespace cosim::bench {
@@ -302,6 +304,50 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
                               (static_cast<double>(last_write_ns(db) - record.begin_ns) / 1e9);
   }
   if (sample_memory) run.memory = sampler.result();
+  return run;
+}
+
+RecorderRun measure_recorder(BenchContext& context, const FlatScenario& flat, long steps) {
+  const std::string stem = context.next_stem("recorder-" + std::to_string(flat.vehicles));
+  const Scenario scenario = load_scenario(write_flat_scenario(context, flat, stem));
+  const std::string db = stem + ".db";
+  const auto period_ns = static_cast<SimTimeNs>(std::llround(flat.period_ms * 1e6));
+  const auto began = std::chrono::steady_clock::now();
+  {
+    Recorder recorder(db, scenario, "in-process");
+    VehicleKinematics kinematics;
+    VehicleState state;
+    MotorState motor;
+    TerrainState terrain;
+    for (long n = 0; n < steps; ++n) {
+      const auto step = static_cast<std::uint64_t>(n);
+      const SimTimeNs t = n * period_ns;
+      for (const std::string& id : scenario.vehicle_ids) {
+        // Values that change from row to row, as a run's do.
+        const double x = 1e-3 * static_cast<double>(n) + static_cast<double>(id.size());
+        kinematics.step(step), kinematics.sim_time_ns(t), kinematics.vehicle_id(id);
+        kinematics.position_m(x), kinematics.velocity_mps(0.5 * x);
+        state.step(step), state.sim_time_ns(t), state.vehicle_id(id);
+        state.position_m(x), state.velocity_mps(0.5 * x), state.acceleration_mps2(0.1 * x);
+        motor.step(step), motor.sim_time_ns(t), motor.vehicle_id(id);
+        motor.shaft_torque_nm(2.0 - x), motor.current_a(1.0 + x);
+        terrain.step(step), terrain.sim_time_ns(t), terrain.vehicle_id(id);
+        terrain.rolling_coefficient(0.136);
+        if (!(recorder.record(kinematics) && recorder.record(state) && recorder.record(motor) &&
+              recorder.record(terrain)))
+          throw std::runtime_error(db + ": a row of " + id + " at step " + std::to_string(n) +
+                                   " was refused");
+      }
+    }
+    recorder.finish((steps - 1) * period_ns, "completed");
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  RecorderRun run;
+  run.rows = recorded_rows(db);
+  run.rows_per_s = static_cast<double>(run.rows) / seconds;
+  run.us_per_vehicle_step =
+      seconds * 1e6 / (static_cast<double>(steps) * static_cast<double>(flat.vehicles));
   return run;
 }
 

@@ -79,6 +79,16 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
 /// The run id (and DDS partition) of the run_cosim run in `domain`.
 inline std::string bench_run_id(int domain) { return "bench-" + std::to_string(domain); }
 
+/// What recording alone costs: the four step tables of `flat.vehicles` vehicles over
+/// `steps` steps written straight into a Recorder (a run.db, as the logger writes it), in
+/// this process, without DDS: the bound on what a logger can record.
+struct RecorderRun {
+  long long rows = 0;                ///< rows found in the recording afterwards
+  double rows_per_s = 0.0;           ///< rows / (first row to the finished recording)
+  double us_per_vehicle_step = 0.0;  ///< one vehicle's four rows of one step
+};
+RecorderRun measure_recorder(BenchContext& context, const FlatScenario& flat, long steps);
+
 /// The benchmark federation (federation_participants.hpp): a hub and participants - 1
 /// spokes as separate cosim-bench-node processes, admitted and started by this process.
 struct FederationRun {

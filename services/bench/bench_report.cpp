@@ -227,6 +227,14 @@ std::string markdown(const Json& r) {
         find("recording cost"));
     row("logger into SQLite", number(l["samples_per_s"]) + " samples/s sustained", nullptr);
   }
+  if (has(r, "recorder")) {
+    const Json& rec = r["recorder"];
+    row("recorder into SQLite, in-process, without DDS (" + number(rec["vehicles"]) +
+            " vehicles, 4 tables; a logger's bound)",
+        number(rec["rows_per_s"]) + " rows/s, " + number(rec["us_per_vehicle_step"]) +
+            " µs per vehicle-step",
+        nullptr);
+  }
   if (has(r, "startup")) {
     row("start-up: `cosim run` to first step", number(r["startup"]["to_first_step_s"]) + " s",
         find("first step"));

@@ -82,6 +82,12 @@ TEST(Bench, Smoke) {
                      size["steps_per_s"].get<double>() * size["vehicles"].get<double>());
   }
 
+  // The recorder's bound: every row it wrote is in the recording.
+  expect_positive(r["recorder"], {"vehicles", "steps", "rows", "rows_per_s", "us_per_vehicle_step"},
+                  "recorder");
+  EXPECT_EQ(r["recorder"]["rows"].get<long long>(), 4 * r["recorder"]["vehicles"].get<long long>() *
+                                                        r["recorder"]["steps"].get<long long>());
+
   for (const char* service :
        {"cosim-orchestrator", "cosim-logger", "cosim-motor", "cosim-terrain", "cosim-vehicle"}) {
     ASSERT_TRUE(r["memory"].contains(service)) << service << " was not sampled";
