@@ -32,7 +32,8 @@ rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
 /// than the built-in four, or a fifth participant on one host is never found).
 bool needs_own_transports(const NetworkConfig& network) {
   return network.transport == TransportKind::udp || !network.interfaces.empty() ||
-         network.discovery == DiscoveryKind::unicast;
+         network.discovery == DiscoveryKind::unicast ||
+         (network.transport == TransportKind::builtin && network.shm_segment_bytes > 0);
 }
 
 void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
@@ -40,8 +41,9 @@ void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qo
   transport.use_builtin_transports = false;
   transport.user_transports.clear();
   if (network.transport == TransportKind::builtin) {
-    transport.user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    if (network.shm_segment_bytes > 0) shm->segment_size(network.shm_segment_bytes);
+    transport.user_transports.push_back(shm);
   }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = network.interfaces;

@@ -454,5 +454,25 @@ TEST(Scenario, ResendRequestsAreSuppressedForAHeartbeatOnlyWhereNothingIsLost) {
             0);
 }
 
+TEST(Scenario, ABatchedFleetSendsFromASharedMemorySegmentSizedForIt) {
+  const std::string base =
+      "scenario: shm\nmotor: { max_tractive_force_n: 2.8, "
+      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  std::string fleet = "vehicles: [";
+  for (int i = 0; i < 1000; ++i) fleet += (i > 0 ? ", v" : "v") + std::to_string(i);
+  fleet += "]\n";
+  const std::string batched = "network: { samples: batched }\n";
+  // 16 KiB a vehicle: 1000 vehicles 16 MiB; Fast DDS's own 512 KiB otherwise.
+  EXPECT_EQ(parse_scenario(base + fleet + batched, "a.yaml").network.shm_segment_bytes,
+            16u * 1024 * 1000);
+  EXPECT_EQ(parse_scenario(base + fleet, "b.yaml").network.shm_segment_bytes, 0u);
+  EXPECT_EQ(
+      parse_scenario(base + "vehicles: [a, b]\n" + batched, "c.yaml").network.shm_segment_bytes,
+      0u);
+  EXPECT_EQ(shared_memory_segment_for(33), 33u * 16 * 1024);
+  EXPECT_EQ(shared_memory_segment_for(32), 0u);  // exactly the default
+  EXPECT_EQ(shared_memory_segment_for(100000), 64u * 1024 * 1024);
+}
+
 }  // namespace
 }  // namespace cosim

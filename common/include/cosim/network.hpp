@@ -5,6 +5,8 @@
 //
 // The loader (scenario.cpp) fills these plain structs; apply_network (network.cpp, part of
 // the DDS wrapper) turns them into Fast DDS QoS. No Fast DDS type is needed to include this.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +41,17 @@ enum class SampleLayout {
 constexpr std::int64_t kNetworkHeartbeatNs = 2'000'000;  ///< a lost packet costs ~1 ms
 constexpr std::int64_t kLocalHeartbeatNs = 50'000'000;   ///< nothing is lost in shared memory
 
+/// NetworkConfig::shm_segment_bytes for a batched fleet of `vehicles`: 16 KiB a vehicle, at
+/// least Fast DDS's default and at most 64 MiB; 0 (the default) below 33 vehicles. With the
+/// default, a recorded 1000-vehicle fleet spent most of its time repairing dropped batches.
+inline std::uint32_t shared_memory_segment_for(std::size_t vehicles) {
+  constexpr std::size_t kDefault = 512 * 1024;  // Fast DDS's
+  constexpr std::size_t kPerVehicle = 16 * 1024;
+  constexpr std::size_t kMost = 64 * 1024 * 1024;
+  const std::size_t bytes = std::min(vehicles * kPerVehicle, kMost);
+  return bytes > kDefault ? static_cast<std::uint32_t>(bytes) : 0;
+}
+
 /// The `network:` section. All defaults leave Fast DDS's participant QoS untouched.
 struct NetworkConfig {
   TransportKind transport = TransportKind::builtin;
@@ -68,6 +81,12 @@ struct NetworkConfig {
   /// and reader, and at 0 the timer expires at once, so every sample woke the participant's
   /// event thread (32 processes on 2 cores: 2.3 against 1.6 ms per step).
   std::int64_t nack_suppression_ns = kLocalHeartbeatNs;
+  /// The shared-memory segment each participant sends from (bytes; 0: Fast DDS's 512 KiB).
+  /// A message stays in its writer's segment until every receiving participant has taken
+  /// it in; a full segment drops what is sent next, which reliability repairs a heartbeat
+  /// later. Batched fleets write about 200 bytes per vehicle and step (kinematics and
+  /// state), so the loader sizes it with the fleet (shared_memory_segment_for).
+  std::uint32_t shm_segment_bytes = 0;
   /// `samples:` per vehicle (the default, what external participants speak unless told) or
   /// batched: a fleet then costs one DDS sample per writer and step, not one per vehicle.
   SampleLayout samples = SampleLayout::per_vehicle;
