@@ -33,7 +33,8 @@ rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
 bool needs_own_transports(const NetworkConfig& network) {
   return network.transport == TransportKind::udp || !network.interfaces.empty() ||
          network.discovery == DiscoveryKind::unicast ||
-         (network.transport == TransportKind::builtin && network.shm_segment_bytes > 0);
+         (network.transport == TransportKind::builtin &&
+          (network.shm_segment_bytes > 0 || network.shm_port_queue_messages > 0));
 }
 
 void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
@@ -43,6 +44,8 @@ void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qo
   if (network.transport == TransportKind::builtin) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     if (network.shm_segment_bytes > 0) shm->segment_size(network.shm_segment_bytes);
+    if (network.shm_port_queue_messages > 0)
+      shm->port_queue_capacity(network.shm_port_queue_messages);
     transport.user_transports.push_back(shm);
   }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();

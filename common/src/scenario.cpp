@@ -1036,8 +1036,11 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
           ? network.get("heartbeat_ms").nanoseconds(1e6, Range{0.0, false, 1e4, true})
           : (one_machine ? kLocalHeartbeatNs : kNetworkHeartbeatNs);
   sc.network.nack_suppression_ns = one_machine ? sc.network.heartbeat_ns : 0;
+  // Shared memory sized for the fleet's burst of one step (network.hpp).
   if (sc.network.batched())
     sc.network.shm_segment_bytes = shared_memory_segment_for(sc.vehicle_ids.size());
+  else
+    sc.network.shm_port_queue_messages = shared_memory_port_queue_for(sc.vehicle_ids.size());
   sc.orchestrator_host =
       read_host(top.child("orchestrator", kOrchestratorKeys), sc.hosts, Implementation::builtin);
   std::vector<Participant> participants;

@@ -474,5 +474,23 @@ TEST(Scenario, ABatchedFleetSendsFromASharedMemorySegmentSizedForIt) {
   EXPECT_EQ(shared_memory_segment_for(100000), 64u * 1024 * 1024);
 }
 
+TEST(Scenario, AFleetSentPerVehicleHasSharedMemoryPortsForAStepOfIt) {
+  const std::string base =
+      "scenario: shm\nmotor: { max_tractive_force_n: 2.8, "
+      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+  std::string fleet = "vehicles: [";
+  for (int i = 0; i < 1000; ++i) fleet += (i > 0 ? ", v" : "v") + std::to_string(i);
+  fleet += "]\n";
+  // Four messages a vehicle, rounded up to a power of two: 4000 -> 4096.
+  EXPECT_EQ(parse_scenario(base + fleet, "a.yaml").network.shm_port_queue_messages, 4096u);
+  EXPECT_EQ(parse_scenario(base + fleet + "network: { samples: batched }\n", "b.yaml")
+                .network.shm_port_queue_messages,
+            0u);
+  EXPECT_EQ(parse_scenario(base, "c.yaml").network.shm_port_queue_messages, 0u);
+  EXPECT_EQ(shared_memory_port_queue_for(128), 0u);  // 512, Fast DDS's own
+  EXPECT_EQ(shared_memory_port_queue_for(129), 1024u);
+  EXPECT_EQ(shared_memory_port_queue_for(1000000), 65536u);
+}
+
 }  // namespace
 }  // namespace cosim

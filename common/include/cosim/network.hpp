@@ -52,6 +52,20 @@ inline std::uint32_t shared_memory_segment_for(std::size_t vehicles) {
   return bytes > kDefault ? static_cast<std::uint32_t>(bytes) : 0;
 }
 
+/// NetworkConfig::shm_port_queue_messages for a fleet of `vehicles` sent per vehicle: room
+/// for 4 messages a vehicle (a step's burst into one participant: the vehicle takes the
+/// motor's and the terrain's, the logger up to four topics), rounded up to a power of two,
+/// at most 65 536; 0 (Fast DDS's 512) up to 128 vehicles. With the default, a 1000-vehicle
+/// fleet overflowed its readers' queues every step and ran at 1900 vehicle-steps/s.
+inline std::uint32_t shared_memory_port_queue_for(std::size_t vehicles) {
+  constexpr std::size_t kDefault = 512;  // Fast DDS's
+  constexpr std::size_t kMost = 65536;
+  const std::size_t wanted = std::min(4 * vehicles, kMost);
+  std::size_t messages = kDefault;
+  while (messages < wanted) messages *= 2;
+  return messages > kDefault ? static_cast<std::uint32_t>(messages) : 0;
+}
+
 /// The `network:` section. All defaults leave Fast DDS's participant QoS untouched.
 struct NetworkConfig {
   TransportKind transport = TransportKind::builtin;
@@ -87,6 +101,11 @@ struct NetworkConfig {
   /// later. Batched fleets write about 200 bytes per vehicle and step (kinematics and
   /// state), so the loader sizes it with the fleet (shared_memory_segment_for).
   std::uint32_t shm_segment_bytes = 0;
+  /// How many messages each participant's shared-memory port holds before it drops the next
+  /// one (0: Fast DDS's 512), repaired again only a heartbeat later. Sent per vehicle, a step
+  /// of a fleet is one message per vehicle and topic, so the loader sizes it with the fleet
+  /// (shared_memory_port_queue_for).
+  std::uint32_t shm_port_queue_messages = 0;
   /// `samples:` per vehicle (the default, what external participants speak unless told) or
   /// batched: a fleet then costs one DDS sample per writer and step, not one per vehicle.
   SampleLayout samples = SampleLayout::per_vehicle;
