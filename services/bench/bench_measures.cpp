@@ -286,7 +286,10 @@ CosimRun run_cosim(BenchContext& context, const FlatScenario& flat, const std::s
                        milliseconds(static_cast<long>(steps * std::max(50.0, 1.0 * flat.vehicles)));
   const int code = cosim.wait(std::chrono::duration_cast<milliseconds>(timeout),
                               sample_memory ? &sampler : nullptr);
-  if (code != 0) throw failure("cosim run exited with code " + std::to_string(code), log_path);
+  if (code != 0)
+    throw failure(interrupt_requested() ? std::string("interrupted")
+                                        : "cosim run exited with code " + std::to_string(code),
+                  log_path);
   const StepTimesRecord record = read_step_times(times_path);
   const StepFigures figures = step_figures(record, times_path);
   CosimRun run;

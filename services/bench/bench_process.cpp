@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cosim/host.hpp"
 #include "cosim/step_times.hpp"
 
 namespace cosim::bench {
@@ -161,8 +162,15 @@ int Process::wait(std::chrono::milliseconds timeout, MemorySampler* sampler,
   bool timed_out = false;
   std::thread watcher([&] {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
+    bool interrupted = false;
     std::unique_lock<std::mutex> lock(mutex);
     while (!done) {
+      // The child has a process group of its own, which a Ctrl-C on the benchmark does not
+      // reach: pass it on, so that a run stops as an interrupted run does (and is waited for).
+      if (!interrupted && interrupt_requested()) {
+        kill(-pid_, SIGINT);
+        interrupted = true;
+      }
       if (sampler != nullptr) {
         lock.unlock();
         sampler->sample();

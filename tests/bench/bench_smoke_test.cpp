@@ -1,11 +1,14 @@
 // cosim-bench at its smallest sizes: every figure of the JSON is there and sane. Speed is
 // not asserted (the suite has no timed assertions); deploy/run-bench.sh measures it.
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "bench/bench_stats.hpp"
 #include "process.hpp"
@@ -123,6 +126,52 @@ TEST(Bench, DistributionUsesNearestRankAndTheMiddleForTheMedian) {
   EXPECT_DOUBLE_EQ(d.max, 100.0);
   EXPECT_DOUBLE_EQ(bench::median_of({3.0, 1.0, 2.0}), 2.0);
   EXPECT_EQ(bench::distribution({}).count, 0u);
+}
+
+/// Whether a running process's command line mentions `text`.
+bool any_process_mentions(const std::string& text) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator("/proc", error)) {
+    std::ifstream in(entry.path() / "cmdline");
+    const std::string cmdline((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+    if (cmdline.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(Bench, AnInterruptStopsTheRunItWaitsForAndKeepsWhatWasMeasured) {
+  const std::string dir = fresh_dir("bench-interrupt");
+  const std::string json_path = dir + "/bench.json";
+  const fs::path work = fs::path(dir) / "work";
+  // An hour of simulated time: the measured run would take minutes if it were not stopped.
+  BackgroundProcess bench =
+      start_process(COSIM_BENCH_BINARY, {"--only", "flat", "--repeat", "1", "--flat-seconds",
+                                         "3600", "--domain-base", "84", "--out", json_path});
+  // The measured run has started once its log exists (after the two short runs).
+  const auto started = [&] {
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(work, error)) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() > 9 && name.compare(name.size() - 9, 9, "-flat.log") == 0) return true;
+    }
+    return false;
+  };
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!started() && bench.running() && std::chrono::steady_clock::now() < limit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // polling, bounded
+  ASSERT_TRUE(started()) << "the measured run never started";
+  ASSERT_EQ(kill(bench.pid, SIGINT), 0);  // the benchmark alone, not its children's group
+  const ProcessResult result = bench.wait();
+  EXPECT_EQ(result.exit_code, 130) << result.err;
+  // The run it waited for was stopped, not waited out, and nothing of it is left.
+  std::ifstream in(json_path);
+  ASSERT_TRUE(in.good()) << "no JSON written";
+  const Json r = Json::parse(in);
+  ASSERT_EQ(r["errors"].size(), 1u) << r["errors"].dump();
+  EXPECT_EQ(r["errors"][0].get<std::string>().rfind("flat distributed: interrupted", 0), 0u)
+      << r["errors"][0];
+  EXPECT_FALSE(any_process_mentions(work.string()));
 }
 
 }  // namespace
