@@ -454,13 +454,18 @@ TEST(Scenario, ResendRequestsAreSuppressedForAHeartbeatOnlyWhereNothingIsLost) {
             0);
 }
 
-TEST(Scenario, ABatchedFleetSendsFromASharedMemorySegmentSizedForIt) {
-  const std::string base =
-      "scenario: shm\nmotor: { max_tractive_force_n: 2.8, "
-      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+/// The smallest scenario text for the shared-memory sizes, and a fleet of `n` for it.
+const char* const kShmBase =
+    "scenario: shm\nmotor: { max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284 }\n";
+std::string fleet_of(int n) {
   std::string fleet = "vehicles: [";
-  for (int i = 0; i < 1000; ++i) fleet += (i > 0 ? ", v" : "v") + std::to_string(i);
-  fleet += "]\n";
+  for (int i = 0; i < n; ++i) fleet += (i > 0 ? ", v" : "v") + std::to_string(i);
+  return fleet + "]\n";
+}
+
+TEST(Scenario, ABatchedFleetSendsFromASharedMemorySegmentSizedForIt) {
+  const std::string base = kShmBase;
+  const std::string fleet = fleet_of(1000);
   const std::string batched = "network: { samples: batched }\n";
   // 16 KiB a vehicle: 1000 vehicles 16 MiB; Fast DDS's own 512 KiB otherwise.
   EXPECT_EQ(parse_scenario(base + fleet + batched, "a.yaml").network.shm_segment_bytes,
@@ -475,12 +480,8 @@ TEST(Scenario, ABatchedFleetSendsFromASharedMemorySegmentSizedForIt) {
 }
 
 TEST(Scenario, AFleetSentPerVehicleHasSharedMemoryPortsForAStepOfIt) {
-  const std::string base =
-      "scenario: shm\nmotor: { max_tractive_force_n: 2.8, "
-      "wheel_torque_slope_nm_per_mps: 0.0284 }\n";
-  std::string fleet = "vehicles: [";
-  for (int i = 0; i < 1000; ++i) fleet += (i > 0 ? ", v" : "v") + std::to_string(i);
-  fleet += "]\n";
+  const std::string base = kShmBase;
+  const std::string fleet = fleet_of(1000);
   // Four messages a vehicle, rounded up to a power of two: 4000 -> 4096.
   EXPECT_EQ(parse_scenario(base + fleet, "a.yaml").network.shm_port_queue_messages, 4096u);
   EXPECT_EQ(parse_scenario(base + fleet + "network: { samples: batched }\n", "b.yaml")
