@@ -116,15 +116,6 @@ fdds::DataWriterQos writer_qos(fdds::Publisher* publisher, QosKind kind,
   // at once.
   qos.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
   apply_network(network, qos);
-  if (kind == QosKind::step_batch && std::getenv("HBMS")) {
-    const auto ms = std::chrono::milliseconds(std::atoi(std::getenv("HBMS")));
-    auto& times = qos.reliable_writer_qos().times;
-    times.heartbeatPeriod = std::min(times.heartbeatPeriod, to_duration(ms));
-    if (std::getenv("NSMS"))
-      times.nackSupressionDuration =
-          std::min(times.nackSupressionDuration,
-                   to_duration(std::chrono::milliseconds(std::atoi(std::getenv("NSMS")))));
-  }
   return qos;
 }
 

@@ -210,18 +210,7 @@ void ParticipantHost::write_pending() {
                    w->base().topic());
     }
     // In slices, so that the run is still watched (STOP, ABORT, interrupt, timeout).
-    const auto b0 = std::chrono::system_clock::now();
-    const std::size_t p0 = w->pending();
     w->flush(std::chrono::duration_cast<std::chrono::milliseconds>(kWaitSlice));
-    if (std::getenv("DBGLOG"))
-      std::fprintf(
-          stderr, "FLUSH %s %lld %lld %zu %zu\n", w->base().topic().c_str(),
-          (long long)std::chrono::duration_cast<std::chrono::nanoseconds>(b0.time_since_epoch())
-              .count(),
-          (long long)std::chrono::duration_cast<std::chrono::nanoseconds>(
-              std::chrono::system_clock::now() - b0)
-              .count(),
-          p0, w->pending());
   }
 }
 

@@ -84,20 +84,7 @@ class LoggerService {
           control_.publish(ParticipantState::running);
           reported_running_ = true;
         }
-        const auto began = Clock::now();
         for (auto& drain : drains_) drain();
-        if (std::getenv("DBGLOG"))
-          std::fprintf(
-              stderr, "DRAIN %lld %lld %zu\n",
-              (long long)std::chrono::duration_cast<std::chrono::nanoseconds>(
-                  std::chrono::system_clock::now().time_since_epoch())
-                      .count() -
-                  (long long)std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() -
-                                                                                  began)
-                      .count(),
-              (long long)std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - began)
-                  .count(),
-              taken_);
       }
       control_.poll();
       note_players();
