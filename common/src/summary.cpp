@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 #include <vector>
 
+#include "cosim/lockstep.hpp"
 #include "cosim/recording.hpp"
 
 namespace cosim {
@@ -38,29 +38,29 @@ double number(const CellValue& v) {
 }
 
 /// Calls `on_row(vehicle, values)` for every row of `table` whose vehicle is one of the
-/// scenario's (its position in `vehicles`), in step order, with the `wanted` columns as
+/// scenario's (its number in `vehicles`), in step order, with the `wanted` columns as
 /// numbers. One pass over the table for every vehicle: a query per vehicle would scan the
 /// whole table once per vehicle (the key is step first), quadratic in a fleet's size.
 template <class OnRow>
-void scan_vehicles(const Recording& recording, const std::string& table,
-                   const std::unordered_map<std::string, std::size_t>& vehicles,
-                   const std::vector<std::string>& wanted, OnRow on_row) {
-  const std::vector<std::size_t> index = column_index(recording, table, wanted);
-  const std::size_t id_column = column_index(recording, table, {"vehicle_id"}).front();
+void scan_vehicles(const Recording& recording, const std::string& table, VehicleIndex& vehicles,
+                   std::vector<std::string> wanted, OnRow on_row) {
+  wanted.push_back("vehicle_id");
+  std::vector<std::size_t> index = column_index(recording, table, wanted);
+  const std::size_t id_column = index.back();
+  index.pop_back();
   std::vector<double> row(index.size());
   recording.for_each_row(table, [&](const std::vector<CellValue>& values) {
     const auto* id = std::get_if<std::string>(&values[id_column]);
     if (id == nullptr) return;
-    const auto vehicle = vehicles.find(*id);
-    if (vehicle == vehicles.end()) return;
+    const std::size_t vehicle = vehicles.find(*id);
+    if (vehicle == VehicleIndex::npos) return;
     for (std::size_t k = 0; k < index.size(); ++k) row[k] = number(values[index[k]]);
-    on_row(vehicle->second, row);
+    on_row(vehicle, row);
   });
 }
 
-/// Every vehicle's vehicle_state rows, in step order (by position in `vehicles`).
-std::vector<std::vector<Row>> vehicle_rows(
-    const Recording& recording, const std::unordered_map<std::string, std::size_t>& vehicles) {
+/// Every vehicle's vehicle_state rows, in step order (by number in `vehicles`).
+std::vector<std::vector<Row>> vehicle_rows(const Recording& recording, VehicleIndex& vehicles) {
   std::vector<std::vector<Row>> rows(vehicles.size());
   scan_vehicles(
       recording, "vehicle_state", vehicles,
@@ -74,9 +74,8 @@ std::vector<std::vector<Row>> vehicle_rows(
 
 /// Each vehicle's (slope_rad, rolling_coefficient) of the terrain sample holding at its own
 /// instant `time_ns[vehicle]`: the last one at or before it; (0, 0) if there is none.
-std::vector<std::pair<double, double>> floors_at(
-    const Recording& recording, const std::unordered_map<std::string, std::size_t>& vehicles,
-    const std::vector<SimTimeNs>& time_ns) {
+std::vector<std::pair<double, double>> floors_at(const Recording& recording, VehicleIndex& vehicles,
+                                                 const std::vector<SimTimeNs>& time_ns) {
   std::vector<std::pair<double, double>> floors(vehicles.size(), {0.0, 0.0});
   scan_vehicles(recording, "terrain_state", vehicles,
                 {"sim_time_ns", "slope_rad", "rolling_coefficient"},
@@ -175,12 +174,10 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
   long long steps = 0;
   const bool has_vehicle = scenario.first_of_kind("vehicle") != nullptr;
   if (has_vehicle) {
-    std::unordered_map<std::string, std::size_t> vehicles;
+    VehicleIndex vehicles(scenario.vehicle_ids);
     std::vector<SimTimeNs> cutoff_ns;
-    for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
-      vehicles.emplace(scenario.vehicle_ids[i], i);
+    for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i)
       cutoff_ns.push_back(scenario.drive_of(i).cutoff_ns);
-    }
     const std::vector<std::vector<Row>> rows = vehicle_rows(db, vehicles);
     const std::vector<std::pair<double, double>> floors = floors_at(db, vehicles, cutoff_ns);
     for (std::size_t i = 0; i < scenario.vehicle_ids.size(); ++i) {
@@ -190,8 +187,7 @@ RunSummary summarize_recording(const std::string& db_path, const Scenario& scena
       final_time_ns = std::max(final_time_ns, rows[i].back().time_ns);
       summary.vehicles[id] = summarize_vehicle(rows[i], scenario, i, floors[i]);
     }
-  }
-  if (!has_vehicle) {
+  } else {
     // No vehicle (a generic co-simulation): the run's steps are those of its shortest
     // period, up to where it ended.
     SimTimeNs shortest = 0;
