@@ -30,6 +30,7 @@ add_library(cosim_dds STATIC
   src/discovery.cpp
   src/security.cpp
   src/network.cpp
+  src/thread_id.cpp
 )
 target_link_libraries(cosim_dds PUBLIC cosim_core fastrtps fastcdr CLI11::CLI11)
 target_link_libraries(cosim_dds PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)

@@ -272,6 +272,7 @@ DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const Net
                                const JoinSecurity& security,
                                const std::vector<std::string>& partitions)
     : network_(network), listener_(std::make_unique<Listener>()) {
+  use_cached_thread_ids();
   route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();

@@ -25,6 +25,7 @@ add_executable(cosim_integration_tests
   hostile_test.cpp
   isolation_test.cpp
   storage_test.cpp
+  thread_id_test.cpp
   process.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3

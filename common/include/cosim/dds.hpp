@@ -417,6 +417,10 @@ std::vector<std::string> every_partition();
 /// partition names: `*?[]\`), or "".
 std::string partition_name_problem(const std::string& run_id);
 
+/// Takes in the process's own `syscall` (thread_id.cpp), which answers Fast DDS's many
+/// `syscall(SYS_gettid)` from a per-thread copy; every DdsParticipant calls it.
+void use_cached_thread_ids();
+
 /// A domain participant and the topics it uses. Deleting it deletes every entity.
 class DdsParticipant {
  public:
