@@ -38,11 +38,12 @@ struct SharedRun {
 
 TEST(Isolation, FourRunsOfDifferentScenariosOnOneDomainMatchEachRunAlone) {
   const std::string dir = fresh_dir("isolation-four");
-  std::vector<SharedRun> runs{
-      {source_path("configs/paper/flat.yaml"), {}, "shared-flat", "", {}},
-      {source_path("configs/paper/upslope.yaml"), {}, "shared-upslope", "", {}},
-      {source_path("configs/paper/downslope.yaml"), {}, "shared-downslope", "", {}},
-      {source_path("tests/fixtures/camera_flat.yaml"), {"camera_state"}, "shared-camera", "", {}}};
+  std::vector<SharedRun> runs;  // one by one: a run owns its process, which is not copied
+  runs.push_back({source_path("configs/paper/flat.yaml"), {}, "shared-flat", "", {}});
+  runs.push_back({source_path("configs/paper/upslope.yaml"), {}, "shared-upslope", "", {}});
+  runs.push_back({source_path("configs/paper/downslope.yaml"), {}, "shared-downslope", "", {}});
+  runs.push_back(
+      {source_path("tests/fixtures/camera_flat.yaml"), {"camera_state"}, "shared-camera", "", {}});
   // All at once, on one domain: some 20 participants on few cores, for which announcements
   // grow as the square of their count. Each run gets the longer lease and join time such a
   // domain needs (docs/scenario.md, `timeouts`); tables do not depend on either.

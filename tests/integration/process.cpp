@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace cosim::testing {
 namespace fs = std::filesystem;
@@ -40,8 +42,19 @@ std::string service_binary(const std::string& name) {
   return (fs::path(COSIM_BINARY).parent_path() / name).string();
 }
 
+namespace {
+
+/// In a forked child: end with the test binary, which may be killed by its timeout.
+void end_with_parent(pid_t parent) {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);  // it died before the line above
+}
+
+}  // namespace
+
 BackgroundProcess start_process(const std::string& binary, const std::vector<std::string>& args) {
   BackgroundProcess p;
+  const pid_t parent = getpid();
   p.err_path = fresh_dir("background-" + std::to_string(std::rand())) + "/stderr";
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(binary.c_str()));
@@ -50,12 +63,42 @@ BackgroundProcess start_process(const std::string& binary, const std::vector<std
   p.pid = fork();
   if (p.pid < 0) throw std::runtime_error("fork failed");
   if (p.pid == 0) {
+    end_with_parent(parent);
     const int err_fd = open(p.err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(err_fd, 2);
     execv(binary.c_str(), argv.data());
     _exit(127);
   }
   return p;
+}
+
+BackgroundProcess::BackgroundProcess(BackgroundProcess&& other) noexcept
+    : pid(std::exchange(other.pid, -1)),
+      err_path(std::move(other.err_path)),
+      ended_(other.ended_),
+      status_(other.status_) {}
+
+BackgroundProcess& BackgroundProcess::operator=(BackgroundProcess&& other) noexcept {
+  if (this != &other) {
+    this->~BackgroundProcess();
+    pid = std::exchange(other.pid, -1);
+    err_path = std::move(other.err_path);
+    ended_ = other.ended_;
+    status_ = other.status_;
+  }
+  return *this;
+}
+
+BackgroundProcess::~BackgroundProcess() {
+  if (pid <= 0 || !running()) return;
+  kill(pid, SIGTERM);
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (running() && std::chrono::steady_clock::now() < limit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // reaping, bounded
+  if (running()) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status_, 0);
+  }
 }
 
 bool BackgroundProcess::running() {
@@ -80,9 +123,11 @@ ProcessResult run_program(const std::vector<std::string>& words) {
   std::vector<char*> argv;
   for (const auto& w : words) argv.push_back(const_cast<char*>(w.c_str()));
   argv.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    end_with_parent(parent);
     const int out_fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err_fd = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(out_fd, 1);

@@ -31,10 +31,19 @@ ProcessResult run_cosim(const std::vector<std::string>& args);
 /// Runs `words` (the program looked up in PATH) to completion, capturing both streams.
 ProcessResult run_program(const std::vector<std::string>& words);
 
-/// A process started in the background, its stderr captured.
+/// A process started in the background, its stderr captured. One still running when it
+/// goes out of scope (a test that failed an assertion and returned early) is stopped:
+/// SIGTERM, SIGKILL 5 s later, and reaped, so that no test leaves a run behind. Started
+/// processes also get SIGTERM should the test binary itself die (PR_SET_PDEATHSIG).
 struct BackgroundProcess {
   int pid = -1;
   std::string err_path;
+  BackgroundProcess() = default;
+  BackgroundProcess(BackgroundProcess&& other) noexcept;
+  BackgroundProcess& operator=(BackgroundProcess&& other) noexcept;
+  BackgroundProcess(const BackgroundProcess&) = delete;
+  BackgroundProcess& operator=(const BackgroundProcess&) = delete;
+  ~BackgroundProcess();
   /// Whether it is still running (reaps it once it has ended, without blocking).
   bool running();
   /// Waits for it to end; returns its exit code and stderr.
