@@ -27,37 +27,53 @@ std::string number(double value, int significant = 4) {
 }  // namespace
 
 Json targets(const Json& r) {
+  // The targets of README "Performance" (the step-cost issue's): ratios within one run where
+  // the figure depends on the machine.
   Json out = Json::array();
   if (has(r, "flat_distributed")) {
     const Json& flat = r["flat_distributed"];
     // The median step against the median of the run's round trips (bench_main.cpp).
     if (has(flat, "step_to_round_trip")) {
       out.push_back(target("distributed step / raw round trip (medians)",
-                           flat["step_to_round_trip"].get<double>(), "x", "<=", 1.3));
+                           flat["step_to_round_trip"].get<double>(), "x", "<=", 1.5));
     }
-    out.push_back(
-        target("distributed step rate (flat, 1 ms)", flat["steps_per_s"], "steps/s", ">=", 5000.0));
+    // The mean step (stepping wall time / steps), so that the tail counts, against the same
+    // round trip.
+    if (has(flat, "round_trip_us") && flat["steps_per_s"].get<double>() > 0.0) {
+      out.push_back(
+          target("distributed mean step / raw round trip",
+                 1e6 / flat["steps_per_s"].get<double>() / flat["round_trip_us"].get<double>(), "x",
+                 "<=", 2.0));
+    }
+    // 12 000 is for 2 vCPUs where a round trip costs about 40 µs.
+    out.push_back(target("distributed step rate (flat, 1 ms, recorded)", flat["steps_per_s"],
+                         "steps/s", ">=", 12000.0));
+    if (has(flat, "steady_cpu_to_round_trip_cpu")) {
+      out.push_back(target("recorded step's CPU / raw round trip's CPU (steady state)",
+                           flat["steady_cpu_to_round_trip_cpu"].get<double>(), "x", "<=", 1.5));
+    }
   }
   if (has(r, "participants") && !r["participants"].empty()) {
     const Json& largest = r["participants"].back();
     out.push_back(target("step time, " + std::to_string(largest["participants"].get<int>()) +
                              " participants (median)",
-                         largest["step_median_us"].get<double>() / 1e3, "ms", "<=", 1.5));
+                         largest["step_median_us"].get<double>() / 1e3, "ms", "<=", 1.0));
   }
   if (has(r, "fleet") && !r["fleet"].empty()) {
     // The target is for the layout meant for fleets (network.samples: batched); per vehicle
-    // is reported beside it.
+    // is reported beside it. Recorded (--fleet-logger), a fleet has a target of its own.
     const Json& largest = r["fleet"].back();
     const bool batched = has(largest, "batched");
+    const bool recorded = has(r, "config") && r["config"].value("fleet_logger", false);
     out.push_back(
         target("vehicle-steps/s, " + std::to_string(largest["vehicles"].get<int>()) + " vehicles" +
-                   (batched ? ", batched" : ""),
+                   (batched ? ", batched" : "") + (recorded ? ", recorded" : ""),
                batched ? largest["batched"]["vehicle_steps_per_s"] : largest["vehicle_steps_per_s"],
-               "vehicle-steps/s", ">=", 100000.0));
+               "vehicle-steps/s", ">=", recorded ? 300000.0 : 1000000.0));
   }
   if (has(r, "logger")) {
     out.push_back(target("recording cost (step rate lost to the logger)",
-                         r["logger"]["cost_fraction"], "fraction", "<=", 0.10));
+                         r["logger"]["cost_fraction"], "fraction", "<=", 0.05));
   }
   if (has(r, "startup")) {
     out.push_back(
@@ -133,12 +149,19 @@ std::string markdown(const Json& r) {
                                     " × the round trip (median of the run's round trips)"
                               : ""),
         ratio);
+    if (const Json* mean = find("distributed mean step")) {
+      row("flat 1 ms, distributed: mean step (stepping wall time / steps)",
+          number(1e6 / f["steps_per_s"].get<double>()) + " µs; " + number((*mean)["value"], 3) +
+              " × the round trip",
+          mean);
+    }
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
         find("distributed step rate"));
     // A CPU figure of the runs with the logger and without it, and its ratio to the CPU of
     // a raw round trip.
     const Json& nolog = r.value("flat_distributed_no_logger", Json::object());
-    const auto cpu_row = [&](const std::string& what, const char* key, const char* ratio_key) {
+    const auto cpu_row = [&](const std::string& what, const char* key, const char* ratio_key,
+                             const Json* goal) {
       if (!f.contains(key)) return;
       row(what,
           number(f[key]) + " µs with the logger" +
@@ -147,16 +170,16 @@ std::string markdown(const Json& r) {
                    ? "; " + number(f[ratio_key], 3) + " × the CPU of a raw round trip (" +
                          number(f["round_trip_cpu_before_us"]) + " µs)"
                    : std::string()),
-          nullptr);
+          goal);
     };
     cpu_row(
         "flat 1 ms, distributed: CPU per step (user + system of every process, start-up "
         "included)",
-        "cpu_us_per_step", "cpu_to_round_trip_cpu");
+        "cpu_us_per_step", "cpu_to_round_trip_cpu", nullptr);
     cpu_row(
         "flat 1 ms, distributed: CPU per step in the steady state (a short run's CPU taken "
         "out: start-up, admission, shutdown)",
-        "steady_cpu_us_per_step", "steady_cpu_to_round_trip_cpu");
+        "steady_cpu_us_per_step", "steady_cpu_to_round_trip_cpu", find("recorded step's CPU"));
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];

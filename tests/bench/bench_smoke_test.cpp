@@ -97,8 +97,10 @@ TEST(Bench, Smoke) {
     expect_positive(r["memory"][service], {"peak_kb", "steady_kb"}, service);
   }
 
-  // One target per figure the issue names, each with its ratio.
-  ASSERT_EQ(r["targets"].size(), 7u) << r["targets"].dump(1);
+  // One target per figure README "Performance" holds to one: step and mean step against the
+  // round trip, step rate, a recorded step's CPU, 32 participants, the fleet, recording,
+  // start-up and memory; each with its ratio.
+  ASSERT_EQ(r["targets"].size(), 9u) << r["targets"].dump(1);
   for (const Json& t : r["targets"]) {
     expect_positive(t, {"target"}, t["name"].get<std::string>());
     // A value may be 0 or below: recording may even look free on a noisy machine.
