@@ -130,18 +130,6 @@ TEST(Bench, DistributionUsesNearestRankAndTheMiddleForTheMedian) {
   EXPECT_EQ(bench::distribution({}).count, 0u);
 }
 
-/// Whether a running process's command line mentions `text`.
-bool any_process_mentions(const std::string& text) {
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator("/proc", error)) {
-    std::ifstream in(entry.path() / "cmdline");
-    const std::string cmdline((std::istreambuf_iterator<char>(in)),
-                              std::istreambuf_iterator<char>());
-    if (cmdline.find(text) != std::string::npos) return true;
-  }
-  return false;
-}
-
 TEST(Bench, AnInterruptStopsTheRunItWaitsForAndKeepsWhatWasMeasured) {
   const std::string dir = fresh_dir("bench-interrupt");
   const std::string json_path = dir + "/bench.json";
@@ -173,7 +161,7 @@ TEST(Bench, AnInterruptStopsTheRunItWaitsForAndKeepsWhatWasMeasured) {
   ASSERT_EQ(r["errors"].size(), 1u) << r["errors"].dump();
   EXPECT_EQ(r["errors"][0].get<std::string>().rfind("flat distributed: interrupted", 0), 0u)
       << r["errors"][0];
-  EXPECT_FALSE(any_process_mentions(work.string()));
+  EXPECT_TRUE(processes_matching(work.string()).empty());
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ BackgroundProcess::BackgroundProcess(BackgroundProcess&& other) noexcept
 
 BackgroundProcess& BackgroundProcess::operator=(BackgroundProcess&& other) noexcept {
   if (this != &other) {
-    this->~BackgroundProcess();
+    stop();
     pid = std::exchange(other.pid, -1);
     err_path = std::move(other.err_path);
     ended_ = other.ended_;
@@ -89,7 +89,9 @@ BackgroundProcess& BackgroundProcess::operator=(BackgroundProcess&& other) noexc
   return *this;
 }
 
-BackgroundProcess::~BackgroundProcess() {
+BackgroundProcess::~BackgroundProcess() { stop(); }
+
+void BackgroundProcess::stop() {
   if (pid <= 0 || !running()) return;
   kill(pid, SIGTERM);
   const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(5);

@@ -50,6 +50,8 @@ struct BackgroundProcess {
   ProcessResult wait();
 
  private:
+  /// Stops it if it still runs (SIGTERM, SIGKILL 5 s later) and reaps it.
+  void stop();
   bool ended_ = false;
   int status_ = 0;
 };
