@@ -515,6 +515,13 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
       ours.leaseDuration_announcementperiod != xml.leaseDuration_announcementperiod) {
     return "cosim_participant: lease duration/announcement period differ";
   }
+  const auto& our_builtin = participant_->get_qos().wire_protocol().builtin;
+  const auto& xml_builtin = xml_participant.wire_protocol().builtin;
+  if (!(our_builtin.metatrafficUnicastLocatorList == xml_builtin.metatrafficUnicastLocatorList) ||
+      !(our_builtin.metatrafficMulticastLocatorList ==
+        xml_builtin.metatrafficMulticastLocatorList)) {
+    return "cosim_participant: discovery (metatraffic) locators differ";
+  }
   for (QosKind kind : {QosKind::step_data, QosKind::step_batch, QosKind::status}) {
     const std::string stem = kind == QosKind::step_data    ? "cosim_step_data"
                              : kind == QosKind::step_batch ? "cosim_step_batch"

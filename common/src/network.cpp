@@ -81,6 +81,23 @@ void set_unicast_peers(const NetworkConfig& network, fdds::DomainParticipantQos&
   builtin.metatrafficUnicastLocatorList.push_back(any);
 }
 
+/// Discovery over UDPv4 only (the RTPS multicast group and a unicast port of each
+/// participant, both on the well-known ports), while samples may still go through shared
+/// memory. Fast DDS 2.9's shared-memory listener retries, without end, a message whose
+/// sender's segment is already gone, so a participant that announced itself and left at once
+/// could stall the discovery of every participant that had not read it yet: runs sharing a
+/// domain on one host did, now and then. Discovery is the only traffic between runs, and a
+/// UDP datagram carries its message.
+void set_discovery_over_udp(fdds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", 0));
+  builtin.metatrafficUnicastLocatorList.clear();
+  rtps::Locator_t any;
+  any.kind = LOCATOR_KIND_UDPv4;
+  builtin.metatrafficUnicastLocatorList.push_back(any);
+}
+
 eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {
   return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
                                         static_cast<std::uint32_t>(ns % 1'000'000'000));
@@ -104,6 +121,8 @@ void apply_network(const NetworkConfig& network, fdds::DomainParticipantQos& qos
   if (needs_own_transports(network)) set_transports(network, qos);
   if (network.discovery == DiscoveryKind::server) set_discovery_server(network, qos);
   if (network.discovery == DiscoveryKind::unicast) set_unicast_peers(network, qos);
+  if (network.transport == TransportKind::builtin && network.discovery == DiscoveryKind::multicast)
+    set_discovery_over_udp(qos);
 }
 
 void apply_network(const NetworkConfig& network, fdds::DataWriterQos& qos) {

@@ -10,7 +10,10 @@
   <profiles>
     <!-- Every participant: peers drop one that is silent for 0.6 s (the orchestrator then
          ends the run naming it), announcing itself every 0.12 s. Matches the scenario's
-         default timeouts.liveliness_s. -->
+         default timeouts.liveliness_s. Discovery goes over UDPv4 only (the multicast group
+         and a unicast port, both on the well-known ports), samples still through shared
+         memory on one machine: Fast DDS 2.9's shared-memory listener can stall for good on
+         the announcement of a participant that has already left (docs/participants.md). -->
     <participant profile_name="cosim_participant">
       <rtps>
         <builtin>
@@ -18,6 +21,12 @@
             <leaseDuration><sec>0</sec><nanosec>600000000</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>120000000</nanosec></leaseAnnouncement>
           </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>0.0.0.0</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <metatrafficMulticastLocatorList>
+            <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+          </metatrafficMulticastLocatorList>
         </builtin>
       </rtps>
     </participant>

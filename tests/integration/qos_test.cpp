@@ -1,6 +1,7 @@
 // The XML profiles that external Fast DDS participants load say what the built-in services
 // do: endpoint QoS (configs/qos/cosim.xml) and a scenario's `network:` (configs/qos/network.xml).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
@@ -129,6 +130,22 @@ void expect_same_network(const std::string& profile, const NetworkConfig& networ
   EXPECT_TRUE(x.initialPeersList == o.initialPeersList);
   EXPECT_TRUE(x.metatrafficUnicastLocatorList == o.metatrafficUnicastLocatorList);
   EXPECT_TRUE(x.metatrafficMulticastLocatorList == o.metatrafficMulticastLocatorList);
+}
+
+TEST(DdsQos, DiscoveryOnOneMachineGoesOverUdpOnly) {
+  // Shared memory carries samples; discovery, the only traffic between runs of a domain,
+  // stays off it (Fast DDS 2.9.1 can stall on a departed participant's announcement there).
+  const fdds::DomainParticipantQos qos = our_participant_qos(NetworkConfig{});
+  const auto& builtin = qos.wire_protocol().builtin;
+  ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
+  ASSERT_EQ(builtin.metatrafficMulticastLocatorList.size(), 1u);
+  for (const auto& locator : builtin.metatrafficUnicastLocatorList)
+    EXPECT_EQ(locator.kind, LOCATOR_KIND_UDPv4);
+  for (const auto& locator : builtin.metatrafficMulticastLocatorList) {
+    EXPECT_EQ(locator.kind, LOCATOR_KIND_UDPv4);
+    EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(locator), "239.255.0.1");
+  }
+  EXPECT_TRUE(qos.transport().use_builtin_transports);
 }
 
 TEST(DdsQos, NetworkXmlProfilesMatchTheScenarioNetworkSettings) {

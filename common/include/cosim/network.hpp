@@ -21,7 +21,7 @@ namespace cosim {
 
 /// Which transports the participants use (`network.transport`).
 enum class TransportKind {
-  builtin,  ///< `default`: Fast DDS's own choice, shared memory and UDPv4, data-sharing on one host
+  builtin,  ///< `default`: shared memory and UDPv4, data-sharing on one host; discovery over UDPv4
   udp,      ///< `udp`: UDPv4 only; no shared memory, no data-sharing, so every sample is a packet
 };
 
@@ -111,7 +111,7 @@ struct NetworkConfig {
   SampleLayout samples = SampleLayout::per_vehicle;
   bool batched() const { return samples == SampleLayout::batched; }
 
-  /// True when transports and discovery are Fast DDS's own (no `network:` keys for them).
+  /// True when no `network:` key chooses transports or discovery.
   bool is_default() const {
     return transport == TransportKind::builtin && discovery == DiscoveryKind::multicast &&
            interfaces.empty();
