@@ -26,6 +26,9 @@ std::string number(double value, int significant = 4) {
 
 }  // namespace
 
+/// The flat run's mean step in µs: its stepping wall time over its steps, so the tail counts.
+double mean_step_us(const Json& flat) { return 1e6 / flat["steps_per_s"].get<double>(); }
+
 Json targets(const Json& r) {
   // The targets of README "Performance" (the step-cost issue's): ratios within one run where
   // the figure depends on the machine.
@@ -40,10 +43,9 @@ Json targets(const Json& r) {
     // The mean step (stepping wall time / steps), so that the tail counts, against the same
     // round trip.
     if (has(flat, "round_trip_us") && flat["steps_per_s"].get<double>() > 0.0) {
-      out.push_back(
-          target("distributed mean step / raw round trip",
-                 1e6 / flat["steps_per_s"].get<double>() / flat["round_trip_us"].get<double>(), "x",
-                 "<=", 2.0));
+      out.push_back(target("distributed mean step / raw round trip",
+                           mean_step_us(flat) / flat["round_trip_us"].get<double>(), "x",
+                           "<=", 2.0));
     }
     // 12 000 is for 2 vCPUs where a round trip costs about 40 µs.
     out.push_back(target("distributed step rate (flat, 1 ms, recorded)", flat["steps_per_s"],
@@ -151,8 +153,7 @@ std::string markdown(const Json& r) {
         ratio);
     if (const Json* mean = find("distributed mean step")) {
       row("flat 1 ms, distributed: mean step (stepping wall time / steps)",
-          number(1e6 / f["steps_per_s"].get<double>()) + " µs; " + number((*mean)["value"], 3) +
-              " × the round trip",
+          number(mean_step_us(f)) + " µs; " + number((*mean)["value"], 3) + " × the round trip",
           mean);
     }
     row("flat 1 ms, distributed: rate", number(f["steps_per_s"]) + " steps/s",
