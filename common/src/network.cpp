@@ -84,10 +84,9 @@ void set_unicast_peers(const NetworkConfig& network, fdds::DomainParticipantQos&
 /// Discovery over UDPv4 only (the RTPS multicast group and a unicast port of each
 /// participant, both on the well-known ports), while samples may still go through shared
 /// memory. Fast DDS 2.9's shared-memory listener retries, without end, a message whose
-/// sender's segment is already gone, so a participant that announced itself and left at once
-/// could stall the discovery of every participant that had not read it yet: runs sharing a
-/// domain on one host did, now and then. Discovery is the only traffic between runs, and a
-/// UDP datagram carries its message.
+/// sender's segment is already gone (the sender left), and then receives nothing more on
+/// that port: runs sharing a domain on one host stalled at admission this way now and then.
+/// Discovery is the only traffic between runs, and a UDP datagram carries its message.
 void set_discovery_over_udp(fdds::DomainParticipantQos& qos) {
   auto& builtin = qos.wire_protocol().builtin;
   builtin.metatrafficMulticastLocatorList.clear();

@@ -13,7 +13,7 @@
          default timeouts.liveliness_s. Discovery goes over UDPv4 only (the multicast group
          and a unicast port, both on the well-known ports), samples still through shared
          memory on one machine: Fast DDS 2.9's shared-memory listener can stall for good on
-         the announcement of a participant that has already left (docs/participants.md). -->
+         a message of a participant that has already left (docs/participants.md). -->
     <participant profile_name="cosim_participant">
       <rtps>
         <builtin>

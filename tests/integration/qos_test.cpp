@@ -134,7 +134,7 @@ void expect_same_network(const std::string& profile, const NetworkConfig& networ
 
 TEST(DdsQos, DiscoveryOnOneMachineGoesOverUdpOnly) {
   // Shared memory carries samples; discovery, the only traffic between runs of a domain,
-  // stays off it (Fast DDS 2.9.1 can stall on a departed participant's announcement there).
+  // stays off it (Fast DDS 2.9.1 can stall on a departed participant's message there).
   const fdds::DomainParticipantQos qos = our_participant_qos(NetworkConfig{});
   const auto& builtin = qos.wire_protocol().builtin;
   ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
