@@ -229,6 +229,34 @@ INSTANTIATE_TEST_SUITE_P(Discovery, MultiHost,
                                            MultiHostCase{"unicast", Discovery::unicast, 163, 168}),
                          [](const auto& test) { return test.param.name; });
 
+// Discovery goes over UDP also on one machine (samples through shared memory): a host whose
+// firewall accepts only the loopback's input must still run, since discovery among its own
+// processes passes the loopback.
+TEST(OneHost, ARunBehindAFirewallThatAcceptsOnlyTheLoopbacksInputGivesTheSameTables) {
+  SKIP_OR_FAIL_WITHOUT_NETNS();
+  const std::string dir = fresh_dir("loopback-only");
+  const std::string reference_db = one_host_reference(dir, 171);
+  TestHosts hosts(2);
+  hosts.run(0, {"iptables", "-A", "INPUT", "-i", "lo", "-j", "ACCEPT"});
+  hosts.run(0, {"iptables", "-A", "INPUT", "-j", "DROP"});
+  const std::string scenario =
+      write_file(dir + "/behind-firewall.yaml", scenario_text("behind-firewall", {}, "", {}));
+  // Throws, with the run's output, if the run fails.
+  hosts.run(0, {COSIM_BINARY, "run", scenario, "--out", dir + "/out", "--domain", "172"});
+  expect_tables_identical(dir + "/out/run.db", reference_db, 1000);
+  // The firewall did drop something: what arrived on the host's link (its own multicast,
+  // looped back there) rather than on the loopback.
+  std::istringstream rules(hosts.run(0, {"iptables", "-L", "INPUT", "-v", "-x", "-n"}));
+  long long dropped = -1;
+  for (std::string line; std::getline(rules, line);) {
+    std::istringstream words(line);
+    long long packets = 0;
+    std::string bytes, target;
+    if (words >> packets >> bytes >> target && target == "DROP") dropped = packets;
+  }
+  EXPECT_GT(dropped, 0) << "the firewall dropped nothing: it tested nothing";
+}
+
 TEST(MultiHostFailure, AParticipantOnAHostThatIsCutOffIsNamedAfterTheJoinTimeout) {
   SKIP_OR_FAIL_WITHOUT_NETNS();
   const std::string dir = fresh_dir("multi-host-cut-off");
