@@ -509,14 +509,14 @@ std::string DdsParticipant::compare_with_qos_profiles(const std::string& xml_pat
       ReturnCode_t::RETCODE_OK) {
     return xml_path + ": no profile cosim_participant";
   }
-  const auto& ours = participant_->get_qos().wire_protocol().builtin.discovery_config;
-  const auto& xml = xml_participant.wire_protocol().builtin.discovery_config;
+  const auto& our_builtin = participant_->get_qos().wire_protocol().builtin;
+  const auto& xml_builtin = xml_participant.wire_protocol().builtin;
+  const auto& ours = our_builtin.discovery_config;
+  const auto& xml = xml_builtin.discovery_config;
   if (ours.leaseDuration != xml.leaseDuration ||
       ours.leaseDuration_announcementperiod != xml.leaseDuration_announcementperiod) {
     return "cosim_participant: lease duration/announcement period differ";
   }
-  const auto& our_builtin = participant_->get_qos().wire_protocol().builtin;
-  const auto& xml_builtin = xml_participant.wire_protocol().builtin;
   if (!(our_builtin.metatrafficUnicastLocatorList == xml_builtin.metatrafficUnicastLocatorList) ||
       !(our_builtin.metatrafficMulticastLocatorList ==
         xml_builtin.metatrafficMulticastLocatorList)) {

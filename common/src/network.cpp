@@ -18,6 +18,9 @@ namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::rtps::IPLocator;
 
+/// A listening address on every interface (those of `network.interfaces` when it is set).
+constexpr const char* kAnyAddress = "0.0.0.0";
+
 /// A UDPv4 locator; port 0 stands for the RTPS well-known ports of each participant.
 rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
   rtps::Locator_t locator;
@@ -76,9 +79,7 @@ void set_unicast_peers(const NetworkConfig& network, fdds::DomainParticipantQos&
     builtin.initialPeersList.push_back(udp_locator(peer, 0));
   builtin.metatrafficMulticastLocatorList.clear();
   builtin.metatrafficUnicastLocatorList.clear();
-  rtps::Locator_t any;
-  any.kind = LOCATOR_KIND_UDPv4;
-  builtin.metatrafficUnicastLocatorList.push_back(any);
+  builtin.metatrafficUnicastLocatorList.push_back(udp_locator(kAnyAddress, 0));
 }
 
 /// Discovery over UDPv4 only (the RTPS multicast group and a unicast port of each
@@ -92,9 +93,7 @@ void set_discovery_over_udp(fdds::DomainParticipantQos& qos) {
   builtin.metatrafficMulticastLocatorList.clear();
   builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", 0));
   builtin.metatrafficUnicastLocatorList.clear();
-  rtps::Locator_t any;
-  any.kind = LOCATOR_KIND_UDPv4;
-  builtin.metatrafficUnicastLocatorList.push_back(any);
+  builtin.metatrafficUnicastLocatorList.push_back(udp_locator(kAnyAddress, 0));
 }
 
 eprosima::fastrtps::Duration_t duration_of(std::int64_t ns) {

@@ -190,6 +190,10 @@ long long TestHosts::dropped_packets() const {
   return total;
 }
 
+long long TestHosts::input_packets(int host, const std::string& needle) const {
+  return packets_in(name(host), "INPUT", needle);
+}
+
 long long TestHosts::multicast_packets() const {
   long long total = 0;
   for (int i = 0; i < count(); ++i) total += packets_in(name(i), "OUTPUT", "224.0.0.0/4");

@@ -43,6 +43,9 @@ class TestHosts {
   void filter_multicast(bool drop) const;
   /// UDP packets sent to multicast groups so far (with filter_multicast), over all hosts.
   long long multicast_packets() const;
+  /// Packets counted so far by the rules of `host`'s INPUT chain whose line holds `needle`
+  /// (`iptables -L INPUT -v`: a target such as "DROP", an interface, an address).
+  long long input_packets(int host, const std::string& needle) const;
   /// On `host`, drops every UDP packet, in and out: the host is cut off.
   void cut_off(int host) const;
 

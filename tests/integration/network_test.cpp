@@ -246,15 +246,7 @@ TEST(OneHost, ARunBehindAFirewallThatAcceptsOnlyTheLoopbacksInputGivesTheSameTab
   expect_tables_identical(dir + "/out/run.db", reference_db, 1000);
   // The firewall did drop something: what arrived on the host's link (its own multicast,
   // looped back there) rather than on the loopback.
-  std::istringstream rules(hosts.run(0, {"iptables", "-L", "INPUT", "-v", "-x", "-n"}));
-  long long dropped = -1;
-  for (std::string line; std::getline(rules, line);) {
-    std::istringstream words(line);
-    long long packets = 0;
-    std::string bytes, target;
-    if (words >> packets >> bytes >> target && target == "DROP") dropped = packets;
-  }
-  EXPECT_GT(dropped, 0) << "the firewall dropped nothing: it tested nothing";
+  EXPECT_GT(hosts.input_packets(0, "DROP"), 0) << "the firewall dropped nothing: it tested nothing";
 }
 
 TEST(MultiHostFailure, AParticipantOnAHostThatIsCutOffIsNamedAfterTheJoinTimeout) {
