@@ -16,6 +16,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <thread>
@@ -105,6 +106,13 @@ bool any_running(const std::vector<Child>& children) {
 /// milliseconds, the models flush for 300 ms at most, the logger then closes the recording.
 constexpr std::chrono::milliseconds kOrchestratorAbortGrace{3000};
 
+/// How long the participants may take to exit once the orchestrator has ended the run
+/// successfully, which it does only after the logger committed the recording. They take
+/// milliseconds; a process still there after this is stuck in its teardown (Fast DDS 2.9
+/// can deadlock deleting a secured participant: two receive threads and its event thread
+/// wait on each other) and is stopped, and the run keeps its result.
+constexpr std::chrono::seconds kExitAfterRunGrace{10};
+
 /// Reaps children until every one has ended or `timeout` has passed.
 void await_end_of_run(std::vector<Child>& children, std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
@@ -190,13 +198,15 @@ std::string recording_holds(const std::string& db_path) {
   }
 }
 
-/// How often a secured run whose admission failed is started again. Fast DDS 2.9 now and
-/// then never completes the DDS-Security handshake of one pair of participants (measured on
-/// a loaded 2-core machine: about one run in six; the pair waits forever, with any
-/// transport, whether the services start together or one after another). The orchestrator
-/// then ends the run at its join timeout before any step, and starting the run afresh, with
-/// new participants, works.
-constexpr int kSecureRunAttempts = 3;
+/// How often a secured run is started in all, when its admission fails. Fast DDS 2.9 now
+/// and then never completes the DDS-Security key exchange of one pair of participants; the
+/// pair waits forever, with any transport, whether the services start together or one after
+/// another. The orchestrator then ends the run at its join timeout before any step, and
+/// starting the run afresh, with new participants, works. Measured with the camera beside
+/// the paper's floor (6 participants, 2 vCPUs): 11 of 57 attempts stalled, 2 of 13 with a
+/// busy core beside. At these rates 3 attempts leave about one run in 150 failing (it
+/// happened in CI), 5 about one in 4000.
+constexpr int kSecureRunAttempts = 5;
 
 std::string make_run_id(const Scenario& scenario) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
@@ -446,6 +456,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                                                partitions);
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
+  std::optional<Clock::time_point> run_ended;
   while (any_running(children)) {
     if (statuses) {
       statuses->take_all([&](const ParticipantStatus& s, const SampleOrigin&) {
@@ -487,6 +498,22 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       stop_all(children, std::chrono::milliseconds(2000));
       clean_shared_memory_after(children);
       return documented ? code : kExitFailed;
+    }
+    const bool orchestrator_done = std::any_of(
+        children.begin(), children.end(),
+        [](const Child& c) { return c.role == "orchestrator" && !c.running && c.exit_code == 0; });
+    if (orchestrator_done && !run_ended) run_ended = Clock::now();
+    if (run_ended && Clock::now() - *run_ended > kExitAfterRunGrace) {
+      progress.finish();
+      for (const Child& c : children) {
+        if (!c.running) continue;
+        spdlog::warn("participant {} had not exited {} s after the run ended; stopping it{}",
+                     who(c, ", pid " + std::to_string(c.pid)), kExitAfterRunGrace.count(),
+                     scenario.logger.enabled ? " (the recording is complete)" : "");
+      }
+      stop_all(children, std::chrono::milliseconds(2000));
+      clean_shared_memory_after(children);
+      return kExitOk;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fstream>
 #include <sstream>
 
 #include "process.hpp"
@@ -49,6 +50,30 @@ TEST(Hang, AParticipantThatStopsAnsweringIsNamedWithTheStepItIsStuckOn) {
   EXPECT_NE(r.err.find(", last step " + std::to_string(last) + " (outcome \"aborted: "),
             std::string::npos)
       << r.err;
+}
+
+TEST(Hang, AParticipantStuckAfterTheRunEndedIsStoppedAndTheRunKeepsItsResult) {
+  // The motor's host prefix runs the motor, then turns into a process that never exits:
+  // what a participant stuck in its teardown looks like to the launcher (Fast DDS 2.9 can
+  // deadlock deleting a secured participant). Its command line keeps the scenario's path.
+  const std::string dir = fresh_dir("hang-after-end");
+  const std::string scenario = dir + "/lingering.yaml";
+  std::ofstream(scenario) << R"(scenario: lingering
+motor: { period_ms: 200, max_tractive_force_n: 2.8, wheel_torque_slope_nm_per_mps: 0.0284, host: lingering }
+vehicle: { period_ms: 200 }
+terrain: { period_ms: 200 }
+end: { max_time_s: 2 }
+hosts:
+  lingering: { launch: "bash -c '\"$0\" \"$@\"; exec -a \"lingering $*\" sleep 600'" }
+)";
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "87"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("participant motor (role motor, host lingering, pid "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("had not exited 10 s after the run ended; stopping it"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+  EXPECT_EQ(query_integer(dir + "/out/run.db", "SELECT COUNT(*) FROM vehicle_state", -1), 11);
 }
 
 }  // namespace
