@@ -288,9 +288,15 @@ bool ParticipantHost::wait_admitted() {
                         std::chrono::seconds(1);
   bool ready_sent = false;
   std::string matched_sent;
+  std::string missing_sent;
   while (!control_.started()) {
     if (interrupt_requested() || control_.aborted() || control_.stop_requested()) return false;
     const std::string missing = unmatched();
+    // While joining, what it still lacks: the orchestrator names it if admission times out.
+    if (!ready_sent && !missing.empty() && missing != missing_sent) {
+      control_.publish(ParticipantState::joining, -1, -1, missing);
+      missing_sent = missing;
+    }
     // Ready once every endpoint has as many peers as the topology says; the orchestrator
     // then checks, from `matched`, that they are the admitted ones (not an intruder).
     const std::string matched = matched_now();

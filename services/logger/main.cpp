@@ -63,12 +63,17 @@ class LoggerService {
     control_.publish(ParticipantState::joining);
     const auto deadline = Clock::now() + 2 * std::chrono::nanoseconds(scenario_.join_timeout_ns) +
                           std::chrono::seconds(1);  // the orchestrator names who is missing
-    while (!all_matched()) {
+    std::string lacking_sent;
+    for (std::string lacking = unmatched(); !lacking.empty(); lacking = unmatched()) {
       if (interrupt_requested()) return finish_interrupted();
+      // What it still lacks: the orchestrator names it if admission times out.
+      if (lacking != lacking_sent) {
+        control_.publish(ParticipantState::joining, -1, -1, lacking);
+        lacking_sent = lacking;
+      }
       if (Clock::now() > deadline) {
-        spdlog::error("not admitted: a step topic has no writer");
-        control_.publish(ParticipantState::failed, -1, -1,
-                         "not admitted: a step topic has no writer");
+        spdlog::error("not admitted: {}", lacking);
+        control_.publish(ParticipantState::failed, -1, -1, "not admitted: " + lacking);
         return kExitTimeout;
       }
       waitset_.wait(std::chrono::milliseconds(2));
@@ -207,11 +212,12 @@ class LoggerService {
     return false;
   }
 
-  bool all_matched() const {
+  /// The first step topic without a writer ("" when every one has its writer).
+  std::string unmatched() const {
     for (const auto& r : readers_) {
-      if (r->matched_writers() < 1) return false;
+      if (r->matched_writers() < 1) return r->topic() + " has no writer";
     }
-    return true;
+    return {};
   }
 
   std::string missing() const { return ledger_.missing(control_.final_time_ns()); }

@@ -253,10 +253,12 @@ class Orchestrator {
         const Expected& e = missing->second;
         const std::string why = e.seen ? "joined but never matched its peers"
                                        : "never joined" + outside_partition_hint(missing->first);
+        // What it said it still lacked (its last joining report).
+        const std::string lacked = e.seen && !e.message.empty() ? ": " + e.message : "";
         const std::string where = e.host.empty() ? "" : ", host " + e.host;
-        spdlog::error("participant {} (role {}{}) {} within {} s", missing->first, e.role, where,
-                      why, to_seconds(scenario_.join_timeout_ns));
-        abort("participant " + missing->first + " (role " + e.role + where + ") " + why,
+        spdlog::error("participant {} (role {}{}) {} within {} s{}", missing->first, e.role, where,
+                      why, to_seconds(scenario_.join_timeout_ns), lacked);
+        abort("participant " + missing->first + " (role " + e.role + where + ") " + why + lacked,
               kExitTimeout);
         return false;
       }

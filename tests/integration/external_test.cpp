@@ -104,6 +104,33 @@ TEST(ExternalParticipant, ThatNeverJoinsFailsTheRunAfterTheTimeoutNamingTheRole)
   EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
 }
 
+TEST(ExternalParticipant, ThatJoinsWithoutItsOutputIsNamedWithWhatItsPeersLack) {
+  // A "terrain" that reports itself ready but never creates its terrain_state writer: the
+  // others join and wait for it, and the orchestrator names what the first of them lacks.
+  const std::string dir = fresh_dir("external-lacking");
+  const std::string scenario =
+      flat_with_terrain(dir, "  implementation: external\n", "timeouts: { join_s: 4 }\n");
+  DdsParticipant terrain(88, "terrain", {}, {}, run_partitions("lacking", false));
+  auto status = terrain.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
+  ParticipantStatus s;
+  s.run_id("lacking");
+  s.name("terrain");
+  s.role("terrain");
+  s.state(static_cast<std::int32_t>(ParticipantState::ready));
+  s.period_ns(200'000'000);
+  s.last_step(-1);  // nothing done yet
+  s.last_sim_time_ns(-1);
+  status->write(s);
+  const ProcessResult r =
+      run_cosim({"run", scenario, "--out", dir, "--domain", "88", "--run-id", "lacking"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("participant logger (role logger) joined but never matched its peers "
+                       "within 4 s: terrain_state has no writer"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(processes_matching(scenario).empty()) << "a process was left running";
+}
+
 TEST(ExternalParticipant, ThatJoinsIsAdmittedAndGivesTheBuiltInResult) {
   const std::string dir = fresh_dir("external-joins");
   const std::string scenario = flat_with_terrain(dir, "  implementation: external\n");
