@@ -203,9 +203,8 @@ std::string recording_holds(const std::string& db_path) {
 /// pair waits forever, with any transport, whether the services start together or one after
 /// another. The orchestrator then ends the run at its join timeout before any step, and
 /// starting the run afresh, with new participants, works. Measured with the camera beside
-/// the paper's floor (6 participants, 2 vCPUs): 11 of 57 attempts stalled, 2 of 13 with a
-/// busy core beside. At these rates 3 attempts leave about one run in 150 failing (it
-/// happened in CI), 5 about one in 4000.
+/// the paper's floor (6 participants, 2 vCPUs): 43 of 177 attempts stalled (24 %). At that
+/// rate 3 attempts leave about one run in 70 failing (it happened in CI), 5 one in 1300.
 constexpr int kSecureRunAttempts = 5;
 
 std::string make_run_id(const Scenario& scenario) {
