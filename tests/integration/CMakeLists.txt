@@ -27,6 +27,7 @@ add_executable(cosim_integration_tests
   storage_test.cpp
   thread_id_test.cpp
   process.cpp
+  status_report.cpp
 )
 target_link_libraries(cosim_integration_tests PRIVATE cosim_participants cosim_dds SQLite::SQLite3
   GTest::gtest_main)

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +10,7 @@
 #include "cosim/host.hpp"
 #include "cosim/scenario.hpp"
 #include "process.hpp"
+#include "status_report.hpp"
 #include "terrain/terrain_participant.hpp"
 
 namespace cosim::testing {
@@ -111,16 +111,8 @@ TEST(ExternalParticipant, ThatJoinsWithoutItsOutputIsNamedWithWhatItsPeersLack) 
   const std::string scenario =
       flat_with_terrain(dir, "  implementation: external\n", "timeouts: { join_s: 4 }\n");
   DdsParticipant terrain(88, "terrain", {}, {}, run_partitions("lacking", false));
-  auto status = terrain.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
-  ParticipantStatus s;
-  s.run_id("lacking");
-  s.name("terrain");
-  s.role("terrain");
-  s.state(static_cast<std::int32_t>(ParticipantState::ready));
-  s.period_ns(200'000'000);
-  s.last_step(-1);  // nothing done yet
-  s.last_sim_time_ns(-1);
-  status->write(s);
+  const auto status =
+      report_status(terrain, "lacking", "terrain", ParticipantState::ready, -1, 200'000'000);
   const ProcessResult r =
       run_cosim({"run", scenario, "--out", dir, "--domain", "88", "--run-id", "lacking"});
   EXPECT_EQ(r.exit_code, 3) << r.err;

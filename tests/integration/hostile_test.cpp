@@ -7,20 +7,20 @@
 #include <signal.h>
 
 #include <chrono>
-#include <fstream>
 #include <cstdio>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fstream>
 #include <string>
 #include <thread>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-
+#include "bench/flooder.hpp"
 #include "cosim/dds.hpp"
 #include "cosim/discovery.hpp"
 #include "cosim/host.hpp"
 #include "cosim/topics.hpp"
 #include "process.hpp"
-#include "bench/flooder.hpp"
+#include "status_report.hpp"
 
 namespace cosim::testing {
 namespace {
@@ -80,16 +80,8 @@ TEST(StaleParticipant, OfAnEarlierRunWithTheSameRunIdIsNotAdmitted) {
   // A terrain left over from a killed run with run id "reused", still reporting its step
   // 3800 (its status is durable: the orchestrator reads it as soon as it joins).
   DdsParticipant stale(65, "terrain", {}, {}, run_partitions("reused", false));
-  auto status = stale.writer<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
-  ParticipantStatus s;
-  s.run_id("reused");
-  s.name("terrain");
-  s.role("terrain");
-  s.state(static_cast<std::int32_t>(ParticipantState::running));
-  s.period_ns(200'000'000);
-  s.last_step(3800);
-  s.last_sim_time_ns(3800LL * 200'000'000);
-  status->write(s);
+  const auto status =
+      report_status(stale, "reused", "terrain", ParticipantState::running, 3800, 200'000'000);
   // Paced to 2 s of wall time: unpaced the floor's 50 steps can be over before discovery
   // has brought the leftover's status to the orchestrator (seen once on a loaded machine).
   const ProcessResult r =
