@@ -199,10 +199,12 @@ std::string recording_holds(const std::string& db_path) {
 }
 
 /// How often a secured run is started in all, when its admission fails. Fast DDS 2.9 now
-/// and then never completes the DDS-Security key exchange of one pair of participants; the
-/// pair waits forever, with any transport, whether the services start together or one after
-/// another. The orchestrator then ends the run at its join timeout before any step, and
-/// starting the run afresh, with new participants, works. Measured with the camera beside
+/// and then never completes the DDS-Security handshake of one pair of participants: a
+/// participant that discovers two others at once, on two receive threads, races on the
+/// SecurityManager's temporaries and never adds one's handshake reader (docs/security.md;
+/// unicast discovery, one socket, avoids it). The orchestrator then ends the run at its
+/// join timeout before any step, and starting the run afresh, with new participants,
+/// works. Measured with the camera beside
 /// the paper's floor (6 participants, 2 vCPUs): 43 of 177 attempts stalled (24 %). At that
 /// rate 3 attempts leave about one run in 70 failing (it happened in CI), 5 one in 1300.
 constexpr int kSecureRunAttempts = 5;
@@ -631,7 +633,8 @@ int run_scenarios(const RunOptions& options) {
           break;
         spdlog::warn(
             "{}: the secured participants did not all authenticate each other (a Fast DDS 2.9 "
-            "handshake that never completes); starting the run again ({} of {})",
+            "handshake that never completes; `network: {{peers: [...]}}` avoids it, "
+            "docs/security.md); starting the run again ({} of {})",
             scenario.name, attempt + 1, kSecureRunAttempts);
       }
     }
