@@ -271,7 +271,8 @@ std::string partition_name_problem(const std::string& run_id) {
 DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network,
                                const JoinSecurity& security,
                                const std::vector<std::string>& partitions)
-    : network_(network), listener_(std::make_unique<Listener>()) {
+    : network_(security.config.enabled() ? secured_network(network) : network),
+      listener_(std::make_unique<Listener>()) {
   use_cached_thread_ids();
   route_fast_dds_log();
   auto* factory = fdds::DomainParticipantFactory::get_instance();

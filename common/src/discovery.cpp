@@ -152,7 +152,7 @@ fdds::DomainParticipant* create_bare_participant(int domain, const std::string& 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
-  apply_network(network, qos);
+  apply_network(security.config.enabled() ? secured_network(network) : network, qos);
   add_security_properties(qos, security);
   fdds::DomainParticipant* participant = factory->create_participant(
       static_cast<fdds::DomainId_t>(domain), qos, listener,

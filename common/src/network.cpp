@@ -110,6 +110,14 @@ void apply_to_endpoint(const NetworkConfig& network, EndpointQos& qos) {
 
 }  // namespace
 
+NetworkConfig secured_network(const NetworkConfig& network) {
+  if (!network.one_machine || !network.is_default()) return network;
+  NetworkConfig secured = network;
+  secured.discovery = DiscoveryKind::unicast;
+  secured.peers = {"127.0.0.1"};
+  return secured;
+}
+
 void apply_network(const NetworkConfig& network, fdds::DomainParticipantQos& qos) {
   // Peers notice a dead participant after the lease (`timeouts.liveliness_s`), not Fast
   // DDS's default 20 s; five announcements per lease make one lost or late one harmless.

@@ -1036,6 +1036,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
           ? network.get("heartbeat_ms").nanoseconds(1e6, Range{0.0, false, 1e4, true})
           : (one_machine ? kLocalHeartbeatNs : kNetworkHeartbeatNs);
   sc.network.nack_suppression_ns = one_machine ? sc.network.heartbeat_ns : 0;
+  sc.network.one_machine = one_machine;
   // Shared memory sized for the fleet's burst of one step (network.hpp).
   if (sc.network.batched())
     sc.network.shm_segment_bytes = shared_memory_segment_for(sc.vehicle_ids.size());

@@ -148,6 +148,30 @@ TEST(DdsQos, DiscoveryOnOneMachineGoesOverUdpOnly) {
   EXPECT_TRUE(qos.transport().use_builtin_transports);
 }
 
+TEST(DdsQos, SecuredParticipantsOnOneMachineDiscoverOverOneUnicastSocket) {
+  // Fast DDS 2.9.1 races when two receive threads discover participants under
+  // DDS-Security (docs/security.md): a secured run on one machine discovers through
+  // 127.0.0.1's well-known ports on one socket, with no multicast socket at all.
+  NetworkConfig one_machine;
+  one_machine.one_machine = true;
+  const NetworkConfig secured = secured_network(one_machine);
+  EXPECT_EQ(secured.discovery, DiscoveryKind::unicast);
+  EXPECT_EQ(secured.peers, std::vector<std::string>{"127.0.0.1"});
+  const fdds::DomainParticipantQos qos = our_participant_qos(secured);
+  const auto& builtin = qos.wire_protocol().builtin;
+  EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+  ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
+  EXPECT_FALSE(builtin.initialPeersList.empty());
+  // Across hosts, with interfaces chosen, or another discovery: as the scenario says.
+  EXPECT_EQ(secured_network(NetworkConfig{}).discovery, DiscoveryKind::multicast);
+  NetworkConfig chosen = one_machine;
+  chosen.interfaces = {"10.0.0.1"};
+  EXPECT_EQ(secured_network(chosen).discovery, DiscoveryKind::multicast);
+  NetworkConfig server = one_machine;
+  server.discovery = DiscoveryKind::server;
+  EXPECT_EQ(secured_network(server).discovery, DiscoveryKind::server);
+}
+
 TEST(DdsQos, NetworkXmlProfilesMatchTheScenarioNetworkSettings) {
   NetworkConfig udp;
   udp.transport = TransportKind::udp;

@@ -110,6 +110,9 @@ struct NetworkConfig {
   /// batched: a fleet then costs one DDS sample per writer and step, not one per vehicle.
   SampleLayout samples = SampleLayout::per_vehicle;
   bool batched() const { return samples == SampleLayout::batched; }
+  /// Every participant of the run on the launcher's machine (no `hosts:`), with the default
+  /// transport and discovery (the loader decides).
+  bool one_machine = false;
 
   /// True when no `network:` key chooses transports or discovery.
   bool is_default() const {
@@ -134,6 +137,14 @@ struct HostConfig {
 /// Sets the lease, and the transports and discovery of a participant as `network` says
 /// (Fast DDS's own when they are the defaults).
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+/// The network a participant under DDS-Security uses: on one machine with the default
+/// discovery, unicast discovery to 127.0.0.1 instead. Fast DDS 2.9.1 receives multicast
+/// discovery on two sockets, hence two threads, and a participant that discovers two others
+/// at once on both races in SecurityManager::match_builtin_endpoints (shared temporaries,
+/// no lock): one of them never gets its handshake answered, and the run stalls at admission
+/// (docs/security.md). One unicast socket receives all discovery on one thread.
+NetworkConfig secured_network(const NetworkConfig& network);
 /// Endpoint side: the writers' heartbeat period; data-sharing is off with TransportKind::udp.
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataWriterQos& qos);
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataReaderQos& qos);
