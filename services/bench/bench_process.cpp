@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -162,14 +163,19 @@ int Process::wait(std::chrono::milliseconds timeout, MemorySampler* sampler,
   bool timed_out = false;
   std::thread watcher([&] {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    bool interrupted = false;
+    std::optional<std::chrono::steady_clock::time_point> interrupt_sent;
     std::unique_lock<std::mutex> lock(mutex);
     while (!done) {
       // The child has a process group of its own, which a Ctrl-C on the benchmark does not
       // reach: pass it on, so that a run stops as an interrupted run does (and is waited for).
-      if (!interrupted && interrupt_requested()) {
+      // Again every 200 ms until it has ended: one that reaches the child between its fork
+      // and its exec (still running the benchmark's handler) is lost with the exec, and the
+      // run would go on to its end (seen once in CI, an hour-long run).
+      const auto now = std::chrono::steady_clock::now();
+      if (interrupt_requested() &&
+          (!interrupt_sent || now - *interrupt_sent >= std::chrono::milliseconds(200))) {
         kill(-pid_, SIGINT);
-        interrupted = true;
+        interrupt_sent = now;
       }
       if (sampler != nullptr) {
         lock.unlock();

@@ -66,7 +66,7 @@ end: { max_time_s: 2 }
 hosts:
   lingering: { launch: "bash -c '\"$0\" \"$@\"; exec -a \"lingering $*\" sleep 600'" }
 )";
-  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "87"});
+  const ProcessResult r = run_cosim({"run", scenario, "--out", dir + "/out", "--domain", "89"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("participant motor (role motor, host lingering, pid "), std::string::npos)
       << r.err;
