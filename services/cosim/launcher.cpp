@@ -204,9 +204,9 @@ std::string recording_holds(const std::string& db_path) {
 /// SecurityManager's temporaries and never adds one's handshake reader (docs/security.md;
 /// unicast discovery, one socket, avoids it). The orchestrator then ends the run at its
 /// join timeout before any step, and starting the run afresh, with new participants,
-/// works. Measured with the camera beside
-/// the paper's floor (6 participants, 2 vCPUs): 43 of 177 attempts stalled (24 %). At that
-/// rate 3 attempts leave about one run in 70 failing (it happened in CI), 5 one in 1300.
+/// works. Measured with the camera beside the paper's floor (6 participants, 2 vCPUs): 43
+/// of 177 attempts stalled (24 %). At that rate 3 attempts leave about one run in 70
+/// failing (it happened in CI), 5 one in 1300.
 constexpr int kSecureRunAttempts = 5;
 
 std::string make_run_id(const Scenario& scenario) {
@@ -457,6 +457,9 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
                                                partitions);
     statuses = watcher->reader<ParticipantStatus>(QosKind::status, kParticipantStatusTopic);
   }
+  // Started first, so always there; its end decides the run's.
+  Child& orchestrator = *std::find_if(children.begin(), children.end(),
+                                      [](const Child& c) { return c.role == "orchestrator"; });
   std::optional<Clock::time_point> run_ended;
   while (any_running(children)) {
     if (statuses) {
@@ -476,12 +479,8 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       // Aborted by the orchestrator: its own exit code and log line say why.
       failed = nullptr;
     }
-    if (failed == nullptr) {
-      const auto orchestrator = std::find_if(children.begin(), children.end(), [](const Child& c) {
-        return c.role == "orchestrator" && !c.running && c.exit_code != 0;
-      });
-      if (orchestrator != children.end()) failed = &*orchestrator;
-    }
+    if (failed == nullptr && !orchestrator.running && orchestrator.exit_code != 0)
+      failed = &orchestrator;
     if (failed != nullptr) {
       progress.finish();
       spdlog::error("participant {} {}", who(*failed, ", pid " + std::to_string(failed->pid)),
@@ -500,10 +499,7 @@ int run_distributed(const Scenario& scenario, const std::string& db_path, const 
       clean_shared_memory_after(children);
       return documented ? code : kExitFailed;
     }
-    const bool orchestrator_done = std::any_of(
-        children.begin(), children.end(),
-        [](const Child& c) { return c.role == "orchestrator" && !c.running && c.exit_code == 0; });
-    if (orchestrator_done && !run_ended) run_ended = Clock::now();
+    if (!orchestrator.running && !run_ended) run_ended = Clock::now();  // it ended with 0
     if (run_ended && Clock::now() - *run_ended > kExitAfterRunGrace) {
       progress.finish();
       for (const Child& c : children) {
