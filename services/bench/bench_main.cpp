@@ -234,13 +234,20 @@ class Bench {
           measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::wait_set);
       const RttRun heard =
           measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
+      const RttRun fanned =
+          measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener, 2);
       Json j = distribution_json(heard.round_trip_us, "us");
       j["round_trips"] = static_cast<long long>(heard.round_trip_us.count);
       j["cpu_us_per_round_trip"] = heard.cpu_us_per_round_trip;
       j["wait_set"] = distribution_json(waited.round_trip_us, "us");
+      j["fan_out_median_us"] = fanned.round_trip_us.median;
+      j["fan_out_mean_us"] = fanned.round_trip_us.mean;
+      j["fan_out_p99_us"] = fanned.round_trip_us.p99;
+      j["fan_out_cpu_us"] = fanned.cpu_us_per_round_trip;
       note("round trip", rep,
            std::to_string(heard.round_trip_us.median) + " us median with listeners, " +
-               std::to_string(waited.round_trip_us.median) + " us with wait sets");
+               std::to_string(waited.round_trip_us.median) + " us with wait sets, " +
+               std::to_string(fanned.round_trip_us.median) + " us fanned out to two echoes");
       runs.push_back(j);
     }
     results_["round_trip"] = combine(runs);
@@ -277,6 +284,10 @@ class Bench {
       const RttRun limit =
           measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener);
       limits.push_back(limit.round_trip_us.median);
+      // The same step's traffic without the framework: one write read by two echoes, two
+      // answers read back (what no participant built on Fast DDS can go below).
+      const RttRun fan_out =
+          measure_round_trip(context_, o_.round_trips, o_.warmup, RttMode::listener, 2);
       const CosimRun with = run_cosim(context_, flat(true), "distributed", true, "flat");
       note("flat distributed", rep,
            std::to_string(with.steps_per_s) + " steps/s, step " +
@@ -290,6 +301,16 @@ class Bench {
       on.back()["steady_cpu_us_per_step"] = steady_us;
       on.back()["steady_cpu_to_round_trip_cpu"] = steady_us / limit.cpu_us_per_round_trip;
       on.back()["step_to_round_trip"] = with.step_us.median / limit.round_trip_us.median;
+      on.back()["fan_out_before_us"] = fan_out.round_trip_us.median;
+      on.back()["fan_out_mean_before_us"] = fan_out.round_trip_us.mean;
+      on.back()["fan_out_cpu_before_us"] = fan_out.cpu_us_per_round_trip;
+      on.back()["step_to_fan_out"] = with.step_us.median / fan_out.round_trip_us.median;
+      on.back()["mean_step_to_fan_out"] = 1e6 / with.steps_per_s / fan_out.round_trip_us.mean;
+      on.back()["steady_cpu_to_fan_out_cpu"] = steady_us / fan_out.cpu_us_per_round_trip;
+      on.back()["fan_out_to_round_trip"] =
+          fan_out.round_trip_us.median / limit.round_trip_us.median;
+      on.back()["fan_out_cpu_to_round_trip_cpu"] =
+          fan_out.cpu_us_per_round_trip / limit.cpu_us_per_round_trip;
       for (const auto& [process, use] : with.memory) memory[process].push_back(use);
       const CosimRun without = run_cosim(context_, flat(false), "distributed", false, "flat-nolog");
       note("flat distributed, no logger", rep, std::to_string(without.steps_per_s) + " steps/s");

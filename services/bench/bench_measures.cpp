@@ -110,74 +110,112 @@ std::map<std::string, std::string> BenchContext::env(
   return extra;
 }
 
-RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode) {
+RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode,
+                          int echoes) {
   const int domain = context.next_domain();
   const bool listener = mode == RttMode::listener;
-  const std::string stem = context.next_stem(listener ? "round-trip-listener" : "round-trip");
+  const std::string stem = context.next_stem(std::string(echoes > 1 ? "fan-out-" : "") +
+                                             (listener ? "round-trip-listener" : "round-trip"));
   DdsParticipant dds(domain, "bench-ping");
   DeferringWriter<VehicleKinematics> ping(
       dds.writer<VehicleKinematics>(QosKind::step_data, "bench_ping"));
-  auto pong = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_pong");
+  // One reader per echo, each on its own topic: the vehicle of a step reads the motor's
+  // and the terrain's answers on two topics too.
+  std::vector<std::unique_ptr<DdsReader<VehicleKinematics>>> pongs;
+  std::vector<std::unique_ptr<Process>> echo_processes;
   WaitSet waitset;
-  waitset.attach(*pong);
-  std::vector<std::string> echo_args{"--role", "echo", "--domain", std::to_string(domain)};
-  if (listener) echo_args.emplace_back("--listener");
-  Process echo({context.node_binary, echo_args, context.env(), stem + ".log"});
+  for (int e = 0; e < echoes; ++e) {
+    const std::string topic = echoes > 1 ? "bench_pong_" + std::to_string(e) : "bench_pong";
+    pongs.push_back(dds.reader<VehicleKinematics>(QosKind::step_data, topic));
+    waitset.attach(*pongs.back());
+    std::vector<std::string> echo_args{"--role",       "echo", "--domain", std::to_string(domain),
+                                       "--pong-topic", topic};
+    if (listener) echo_args.emplace_back("--listener");
+    const std::string log = stem + (echoes > 1 ? "-" + std::to_string(e) : "") + ".log";
+    echo_processes.push_back(
+        std::make_unique<Process>(ProcessSpec{context.node_binary, echo_args, context.env(), log}));
+  }
+  const std::string log_path = stem + (echoes > 1 ? "-*" : "") + ".log";
+  const auto check_echoes = [&] {
+    for (auto& echo : echo_processes)
+      if (echo->poll())
+        throw failure("echo exited with code " + std::to_string(echo->exit_code()), log_path);
+  };
 
   const auto join_deadline = Clock::now() + kJoinTimeout;
-  while (ping.base().matched_readers() < 1 || pong->matched_writers() < 1) {
-    if (echo.poll())
-      throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
-    if (Clock::now() > join_deadline) throw failure("echo never matched", stem + ".log");
+  const auto all_matched = [&] {
+    if (ping.base().matched_readers() < echoes) return false;
+    for (const auto& pong : pongs)
+      if (pong->matched_writers() < 1) return false;
+    return true;
+  };
+  while (!all_matched()) {
+    check_echoes();
+    if (Clock::now() > join_deadline) throw failure("echo never matched", log_path);
     waitset.wait(milliseconds(10));
   }
   VehicleKinematics sample;
   sample.vehicle_id("ping");
   std::uint64_t sequence = 0;
+  std::vector<char> answered(pongs.size(), 0);
   auto send = [&] {
     sample.step(++sequence);
+    std::fill(answered.begin(), answered.end(), 0);
     ping.write(sample);
   };
-  // One round trip: true when the answer to this sample came back within `timeout`.
+  // Takes every answer that has arrived; true once each echo has answered this sample.
+  auto take_answers = [&] {
+    bool all = true;
+    for (std::size_t e = 0; e < pongs.size(); ++e) {
+      pongs[e]->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
+        if (s.step() == sequence) answered[e] = 1;
+      });
+      all = all && answered[e] != 0;
+    }
+    return all;
+  };
+  // One round trip: true when the answers to this sample came back within `timeout`.
   auto round_trip = [&](std::chrono::microseconds timeout) {
     send();
     ping.flush();
     const auto deadline = Clock::now() + timeout;
-    bool answered = false;
     while (true) {
-      pong->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
-        answered = answered || s.step() == sequence;
-      });
+      const bool all = take_answers();
       const auto now = Clock::now();
-      if (answered || now >= deadline) return answered;
+      if (all || now >= deadline) return all;
       waitset.wait(std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
     }
   };
   // Matched on our side need not mean matched on the echo's: probe until one comes back.
   while (!round_trip(milliseconds(100))) {
-    if (Clock::now() > join_deadline) throw failure("echo never answered", stem + ".log");
+    check_echoes();
+    if (Clock::now() > join_deadline) throw failure("echo never answered", log_path);
   }
   for (int i = 0; i < warmup; ++i) {
-    if (!round_trip(std::chrono::seconds(5)))
-      throw failure("echo stopped answering", stem + ".log");
+    if (!round_trip(std::chrono::seconds(5))) throw failure("echo stopped answering", log_path);
   }
   std::vector<double> rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(round_trips));
   const auto measured = static_cast<std::size_t>(round_trips);
-  // The CPU of the measured round trips: this process's and the echo's, every thread.
+  // The CPU of the measured round trips: this process's and the echoes', every thread.
+  const auto echoes_cpu_ns = [&] {
+    std::int64_t sum = 0;
+    for (const auto& echo : echo_processes) {
+      const std::int64_t cpu = process_cpu_ns(echo->pid());
+      if (cpu < 0) return std::int64_t{-1};
+      sum += cpu;
+    }
+    return sum;
+  };
   const std::int64_t own_before = own_cpu_ns();
-  const std::int64_t echo_before = process_cpu_ns(echo.pid());
+  const std::int64_t echo_before = echoes_cpu_ns();
   if (listener) {
-    // Each answer sends the next ping from the receive thread that delivered it, as the
-    // participants' hosts step: no other thread wakes, unless a ping finds no room.
+    // Each last answer sends the next ping from the receive thread that delivered it, as
+    // the participants' hosts step: no other thread wakes, unless a ping finds no room.
     WaitSet wakeup;
     auto sent = Clock::now();
     Coalescer answer([&] {
-      bool answered = false;
-      pong->take_all([&](const VehicleKinematics& s, const SampleOrigin&) {
-        answered = answered || s.step() == sequence;
-      });
-      if (!answered || rtt_us.size() >= measured) return;
+      if (!take_answers() || rtt_us.size() >= measured) return;
       rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
       if (rtt_us.size() < measured) {
         sent = Clock::now();
@@ -185,7 +223,7 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, Rt
       }
       if (rtt_us.size() >= measured || ping.pending() > 0) wakeup.wake();
     });
-    pong->on_data_available([&] { answer.request(); });
+    for (auto& pong : pongs) pong->on_data_available([&] { answer.request(); });
     const auto deadline = Clock::now() + std::chrono::seconds(5) + measured * milliseconds(10);
     std::unique_lock<std::mutex> lock(answer.mutex());
     sent = Clock::now();
@@ -201,26 +239,28 @@ RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, Rt
       lock.lock();
     }
     lock.unlock();
-    pong->on_data_available(nullptr);
-    if (rtt_us.size() < measured) throw failure("echo stopped answering", stem + ".log");
+    for (auto& pong : pongs) pong->on_data_available(nullptr);
+    if (rtt_us.size() < measured) throw failure("echo stopped answering", log_path);
   } else {
     for (std::size_t i = 0; i < measured; ++i) {
       const auto start = Clock::now();
-      if (!round_trip(std::chrono::seconds(5)))
-        throw failure("echo stopped answering", stem + ".log");
+      if (!round_trip(std::chrono::seconds(5))) throw failure("echo stopped answering", log_path);
       rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
     }
   }
-  const std::int64_t echo_cpu = process_cpu_ns(echo.pid()) - echo_before;
+  const std::int64_t echo_after = echoes_cpu_ns();
   const std::int64_t own_cpu = own_cpu_ns() - own_before;
-  echo.terminate();
-  if (echo.wait(std::chrono::seconds(10)) != 0)
-    throw failure("echo exited with code " + std::to_string(echo.exit_code()), stem + ".log");
+  for (auto& echo : echo_processes) echo->terminate();
+  for (auto& echo : echo_processes) {
+    if (echo->wait(std::chrono::seconds(10)) != 0)
+      throw failure("echo exited with code " + std::to_string(echo->exit_code()), log_path);
+  }
   const std::size_t trips = rtt_us.size();
   return {distribution(std::move(rtt_us)),
-          echo_before < 0
+          echo_before < 0 || echo_after < 0
               ? 0.0
-              : static_cast<double>(echo_cpu + own_cpu) / 1e3 / static_cast<double>(trips)};
+              : static_cast<double>(echo_after - echo_before + own_cpu) / 1e3 /
+                    static_cast<double>(trips)};
 }
 
 std::string write_flat_scenario(const BenchContext& context, const FlatScenario& flat,

@@ -39,7 +39,12 @@ struct RttRun {
   /// CPU (user + system, both processes, every thread) per measured round trip, µs.
   double cpu_us_per_round_trip = 0.0;
 };
-RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode);
+/// With `echoes` > 1, the fan-out round trip: each ping is read by that many echoes, each
+/// answering on its own topic, and a round trip ends with the last answer. With two, it is
+/// the raw form of a flat step's traffic (the vehicle's kinematics read by the motor and the
+/// terrain, their two answers read by the vehicle): three writes and four deliveries.
+RttRun measure_round_trip(BenchContext& context, int round_trips, int warmup, RttMode mode,
+                          int echoes = 1);
 
 /// The paper's flat floor at `period_ms` for every participant, to `max_time_s` without
 /// stopping at rest, with `vehicles` vehicles (v0001, ...) and the logger on or off.

@@ -142,6 +142,15 @@ std::string markdown(const Json& r) {
                  : std::string()),
         nullptr);
   }
+  if (has(r, "round_trip") && has(r["round_trip"], "fan_out_median_us")) {
+    const Json& rt = r["round_trip"];
+    row("raw fan-out round trip (a flat step's traffic: one write read by two echoes, their "
+        "two answers read back; 3 processes, listeners)",
+        number(rt["fan_out_median_us"]) + " µs median, " + number(rt["fan_out_mean_us"]) +
+            " µs mean, " + number(rt["fan_out_p99_us"]) + " µs p99; " +
+            number(rt["fan_out_cpu_us"]) + " µs of CPU each (all three processes)",
+        nullptr);
+  }
   if (has(r, "flat_distributed")) {
     const Json& f = r["flat_distributed"];
     const Json* ratio = find("distributed step / raw");
@@ -181,6 +190,18 @@ std::string markdown(const Json& r) {
         "flat 1 ms, distributed: CPU per step in the steady state (a short run's CPU taken "
         "out: start-up, admission, shutdown)",
         "steady_cpu_us_per_step", "steady_cpu_to_round_trip_cpu", find("recorded step's CPU"));
+    // What the framework adds to the step's own traffic: the step against the raw fan-out
+    // measured just before each run (median with median, mean with mean, CPU with CPU), and
+    // that fan-out against the plain round trip.
+    if (has(f, "step_to_fan_out")) {
+      row("flat 1 ms, distributed, against the raw fan-out just before each run",
+          "median step " + number(f["step_to_fan_out"], 3) + " ×, mean step " +
+              number(f["mean_step_to_fan_out"], 3) + " ×, steady CPU " +
+              number(f["steady_cpu_to_fan_out_cpu"], 3) + " ×; the fan-out itself " +
+              number(f["fan_out_to_round_trip"], 3) + " × the round trip, " +
+              number(f["fan_out_cpu_to_round_trip_cpu"], 3) + " × its CPU",
+          nullptr);
+    }
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];

@@ -17,6 +17,9 @@ Distribution distribution(std::vector<double> values) {
   };
   d.count = n;
   d.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  d.mean = sum / static_cast<double>(n);
   d.p99 = rank(0.99);
   d.min = values.front();
   d.max = values.back();

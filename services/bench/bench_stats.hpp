@@ -8,6 +8,7 @@ namespace cosim::bench {
 struct Distribution {
   std::size_t count = 0;
   double median = 0.0;
+  double mean = 0.0;
   double p99 = 0.0;  ///< nearest rank
   double min = 0.0;
   double max = 0.0;

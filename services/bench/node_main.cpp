@@ -2,7 +2,8 @@
 //   --role hub|spoke   one member of the benchmark federation (federation_participants.hpp),
 //                      hosted by the project's ParticipantHost like every service;
 //   --role echo        the far end of the raw Fast DDS round trip: every sample read on
-//                      bench_ping is written back on bench_pong, until SIGTERM.
+//                      bench_ping is written back on bench_pong (or --pong-topic), until
+//                      SIGTERM.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,7 @@ struct NodeArgs {
   HostOptions host;
   std::string log_level = "warn";
   bool listener = false;
+  std::string pong_topic = "bench_pong";
 };
 
 /// The federation as a system structure, so that the host's topology is the run's: the
@@ -105,7 +107,7 @@ int run_echo(const NodeArgs& args) {
   DdsParticipant dds(args.host.domain_id, "bench-echo");
   auto ping = dds.reader<VehicleKinematics>(QosKind::step_data, "bench_ping");
   DeferringWriter<VehicleKinematics> pong(
-      dds.writer<VehicleKinematics>(QosKind::step_data, "bench_pong"));
+      dds.writer<VehicleKinematics>(QosKind::step_data, args.pong_topic));
   WaitSet waitset;
   Coalescer echo([&] {
     ping->take_all([&](const VehicleKinematics& sample, const SampleOrigin&) { pong.write(sample); });
@@ -148,6 +150,7 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", args.host.run_id, "identifier of the run");
   app.add_option("--log-level", args.log_level, kLogLevels);
   app.add_flag("--listener", args.listener, "echo: answer on the receive thread (no wait set)");
+  app.add_option("--pong-topic", args.pong_topic, "echo: the topic it answers on");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,6 +43,16 @@ TEST(Bench, Smoke) {
       r["round_trip"],
       {"round_trips", "median_us", "p99_us", "min_us", "max_us", "cpu_us_per_round_trip"},
       "round_trip");
+  // The step's traffic without the framework: one ping read by two echoes, both answers back.
+  expect_positive(r["round_trip"],
+                  {"fan_out_median_us", "fan_out_mean_us", "fan_out_p99_us", "fan_out_cpu_us"},
+                  "round_trip");
+  expect_positive(
+      r["flat_distributed"],
+      {"fan_out_before_us", "fan_out_cpu_before_us", "step_to_fan_out", "mean_step_to_fan_out",
+       "fan_out_to_round_trip", "fan_out_cpu_to_round_trip_cpu"},
+      "flat_distributed");
+  EXPECT_TRUE(std::isfinite(r["flat_distributed"]["steady_cpu_to_fan_out_cpu"].get<double>()));
   const std::vector<std::string> run_keys{
       "steps",           "steps_per_s", "step_median_us",  "step_p99_us",
       "to_first_step_s", "command_s",   "cpu_us_per_step", "cpu_s"};
@@ -123,6 +133,7 @@ TEST(Bench, DistributionUsesNearestRankAndTheMiddleForTheMedian) {
   const bench::Distribution d = bench::distribution(values);
   EXPECT_EQ(d.count, 100u);
   EXPECT_DOUBLE_EQ(d.median, 50.5);
+  EXPECT_DOUBLE_EQ(d.mean, 50.5);
   EXPECT_DOUBLE_EQ(d.p99, 99.0);
   EXPECT_DOUBLE_EQ(d.min, 1.0);
   EXPECT_DOUBLE_EQ(d.max, 100.0);
