@@ -6,6 +6,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -53,7 +54,7 @@ void set_transports(const NetworkConfig& network, fdds::DomainParticipantQos& qo
   }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = network.interfaces;
-  udp->maxInitialPeersRange = kParticipantsPerPeerHost;
+  udp->maxInitialPeersRange = network.participants_per_host;
   transport.user_transports.push_back(udp);
 }
 
@@ -111,10 +112,12 @@ void apply_to_endpoint(const NetworkConfig& network, EndpointQos& qos) {
 }  // namespace
 
 NetworkConfig secured_network(const NetworkConfig& network) {
-  if (!network.one_machine || !network.is_default()) return network;
   NetworkConfig secured = network;
-  secured.discovery = DiscoveryKind::unicast;
-  secured.peers = {"127.0.0.1"};
+  if (!network.lease_given) secured.lease_ns = std::max(network.lease_ns, kSecuredLeaseNs);
+  if (network.one_machine && network.is_default()) {
+    secured.discovery = DiscoveryKind::unicast;
+    secured.peers = {"127.0.0.1"};
+  }
   return secured;
 }
 

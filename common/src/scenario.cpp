@@ -18,6 +18,7 @@
 #include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -1006,6 +1007,18 @@ std::vector<Connection> read_connections(const Section& top) {
   return out;
 }
 
+/// The well-known ports a participant of `sc` tries on each unicast peer: one per process
+/// of the run on a host at most (its components' participants, the orchestrator, the logger
+/// and the launcher's own), with room for tools beside them, and never fewer than 16.
+std::uint32_t participants_per_host_for(const Scenario& sc) {
+  std::set<std::string> names;
+  for (const ComponentDecl& c : sc.structure.components)
+    names.insert(c.participant.empty() ? c.name : c.participant);
+  const std::size_t run = names.size() + 2 + (sc.logger.enabled ? 1 : 0);
+  return static_cast<std::uint32_t>(
+      std::max<std::size_t>(kParticipantsPerPeerHost, run + kToolParticipantsBesideARun));
+}
+
 Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   const Section top(Value(file, root, "", 0), top_keys());
   // Where relative paths start: the file's folder, or `paths_relative_to` (a scenario
@@ -1079,6 +1092,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
   sc.step_timeout_ns = timeouts.seconds("step_s", sc.step_timeout_ns, kPositive);
   sc.join_timeout_ns = timeouts.seconds("join_s", sc.join_timeout_ns, kPositive);
   sc.network.lease_ns = timeouts.seconds("liveliness_s", sc.network.lease_ns, kPositive);
+  sc.network.lease_given = timeouts.has("liveliness_s");
   sc.faults.abort_on_bad_sample =
       top.child("faults", kFaultKeys)
           .choice<bool>("bad_sample", true, {{"abort", true}, {"ignore", false}});
@@ -1091,6 +1105,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& file) {
       sc.reference[key] = reference.number(key, 0.0, Range{-kInf, false, kInf, false});
     }
   }
+  sc.network.participants_per_host = participants_per_host_for(sc);
   return sc;
 }
 

@@ -217,7 +217,7 @@ class Orchestrator {
                ? "its DDS participant " + e.guid_prefix +
                      " said goodbye without reporting an end (its process ended, or another "
                      "participant with its GUID prefix left the domain)"
-               : "no sign of life for " + fixed_seconds(to_seconds(scenario_.network.lease_ns)) +
+               : "no sign of life for " + fixed_seconds(to_seconds(dds_.network().lease_ns)) +
                      " (its process ended, froze, or lost the network)");
       spdlog::error("{}", reason);
       abort(reason, kExitFailed);

@@ -6,6 +6,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -154,14 +155,33 @@ TEST(DdsQos, SecuredParticipantsOnOneMachineDiscoverOverOneUnicastSocket) {
   // 127.0.0.1's well-known ports on one socket, with no multicast socket at all.
   NetworkConfig one_machine;
   one_machine.one_machine = true;
+  one_machine.participants_per_host = 40;  // a run of 32 processes (scenario.cpp)
   const NetworkConfig secured = secured_network(one_machine);
   EXPECT_EQ(secured.discovery, DiscoveryKind::unicast);
   EXPECT_EQ(secured.peers, std::vector<std::string>{"127.0.0.1"});
+  // Handshakes keep the participants busy at start-up: a longer lease unless one was given.
+  EXPECT_EQ(secured.lease_ns, kSecuredLeaseNs);
+  EXPECT_EQ(our_participant_qos(secured).wire_protocol().builtin.discovery_config.leaseDuration,
+            eprosima::fastrtps::Duration_t(3, 0));
+  NetworkConfig given = one_machine;
+  given.lease_ns = 400'000'000;
+  given.lease_given = true;
+  EXPECT_EQ(secured_network(given).lease_ns, 400'000'000);
   const fdds::DomainParticipantQos qos = our_participant_qos(secured);
   const auto& builtin = qos.wire_protocol().builtin;
   EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
   ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
   EXPECT_FALSE(builtin.initialPeersList.empty());
+  // Every process of the run is among the ports tried on 127.0.0.1.
+  const auto& transports = qos.transport().user_transports;
+  const auto udp = std::find_if(transports.begin(), transports.end(), [](const auto& t) {
+    return dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get()) !=
+           nullptr;
+  });
+  ASSERT_NE(udp, transports.end());
+  EXPECT_EQ(dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(udp->get())
+                ->maxInitialPeersRange,
+            40u);
   // Across hosts, with interfaces chosen, or another discovery: as the scenario says.
   EXPECT_EQ(secured_network(NetworkConfig{}).discovery, DiscoveryKind::multicast);
   NetworkConfig chosen = one_machine;

@@ -198,6 +198,11 @@ TEST(Scenario, DurationsInSecondsConvertToNanoseconds) {
   EXPECT_FALSE(sc.logger.enabled);
   EXPECT_EQ(sc.logger.commit_interval_ns, 250'000'000);
   EXPECT_EQ(sc.end.max_time_ns, 30 * kNanosPerSecond);
+  // The default lease, not given: DDS-Security may lengthen it (secured_network).
+  EXPECT_FALSE(sc.network.lease_given);
+  const Scenario leased = parse_scenario(minimal("timeouts: {liveliness_s: 0.6}\n"), "l.yaml");
+  EXPECT_TRUE(leased.network.lease_given);
+  EXPECT_EQ(leased.network.lease_ns, 600'000'000);
   EXPECT_FALSE(sc.end.stop_when_at_rest);
   EXPECT_EQ(sc.step_timeout_ns, 1'500'000'000);
   EXPECT_EQ(sc.join_timeout_ns, 20 * kNanosPerSecond);
@@ -261,6 +266,33 @@ TEST(Scenario, DynamicFromElectricalParametersDerivesTheLine) {
 
 // ---------------------------------------------------------------------------------------
 // Error format.
+
+TEST(Scenario, ARunOfManyParticipantsIsFoundOnEveryWellKnownPortItNeeds) {
+  // Unicast discovery (`peers:`, and a secured run on one machine) reaches the well-known
+  // ports of participant ids 0..participants_per_host-1 on each host: every process of the
+  // run, with room for tools beside it.
+  EXPECT_EQ(parse_scenario(minimal(), "n.yaml").network.participants_per_host,
+            kParticipantsPerPeerHost);
+  std::ifstream in(source_path("configs/examples/observed_flat.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string components = "components:\n";
+  const std::string connections = "connections:\n";
+  std::string cameras, wires;
+  constexpr int kCameras = 24;
+  for (int i = 0; i < kCameras; ++i) {
+    const std::string name = "cam" + std::to_string(i);
+    cameras += "  " + name + ": { kind: position_sensor, period_ms: 50 }\n";
+    wires += "  - { from: vehicle.position_m, to: " + name + ".position_m }\n";
+  }
+  yaml.insert(yaml.find(components) + components.size(), cameras);
+  yaml.insert(yaml.find(connections) + connections.size(), wires);
+  const Scenario many = parse_scenario(yaml, "many.yaml");
+  // vehicle, motor, terrain, camera, cruise, pack and the cameras; orchestrator, logger and
+  // the launcher; the tools' room.
+  EXPECT_EQ(many.network.participants_per_host, 6u + kCameras + 3u + kToolParticipantsBesideARun);
+}
 
 TEST(Scenario, NetworkAndHostsDefaultToOneMachineAndFastDdsDefaults) {
   const Scenario sc = parse_scenario(minimal(), "n.yaml");

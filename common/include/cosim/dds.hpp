@@ -438,6 +438,9 @@ class DdsParticipant {
   /// This participant's GUID prefix as 24 hex digits (what SampleOrigin::participant gives).
   std::string guid_prefix() const;
 
+  /// The network it joined with (secured_network's under DDS-Security): its lease, discovery.
+  const NetworkConfig& network() const { return network_; }
+
   /// How often a remote participant with this GUID prefix said goodbye (its DomainParticipant
   /// was deleted; a lease that ran out is not a goodbye). It may have come back: another
   /// participant that copied the prefix and left makes its real owner look gone.

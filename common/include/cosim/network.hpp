@@ -66,6 +66,14 @@ inline std::uint32_t shared_memory_port_queue_for(std::size_t vehicles) {
   return messages > kDefault ? static_cast<std::uint32_t>(messages) : 0;
 }
 
+/// Participants announce themselves to at least this many well-known ports of each unicast
+/// peer, i.e. that many participants of a run and its tools may share one host
+/// (docs/multi-host.md); a run of more participants raises it (participants_per_host).
+constexpr std::uint32_t kParticipantsPerPeerHost = 16;
+/// Room beside a run's own participants on one host: `cosim echo`, `cosim participants`,
+/// an external participant of the user's.
+constexpr std::uint32_t kToolParticipantsBesideARun = 8;
+
 /// The `network:` section. All defaults leave Fast DDS's participant QoS untouched.
 struct NetworkConfig {
   TransportKind transport = TransportKind::builtin;
@@ -83,6 +91,8 @@ struct NetworkConfig {
   /// `timeouts.liveliness_s`: the participant lease. Peers drop a participant silent this
   /// long (dead, frozen, unreachable), and the orchestrator ends the run naming it.
   std::int64_t lease_ns = 600'000'000;
+  /// `timeouts.liveliness_s` was given: kept as it is under DDS-Security too.
+  bool lease_given = false;
   /// `heartbeat_ms`: how often a step-data writer asks its readers what they miss, i.e. how
   /// soon a lost sample is repaired. Each heartbeat costs a little on every step, so a run
   /// on one machine (shared memory, which loses nothing) uses kLocalHeartbeatNs; anything
@@ -113,6 +123,10 @@ struct NetworkConfig {
   /// Every participant of the run on the launcher's machine (no `hosts:`), with the default
   /// transport and discovery (the loader decides).
   bool one_machine = false;
+  /// How many well-known ports of each unicast peer (`peers:`, or 127.0.0.1 for a secured
+  /// run on one machine) a participant announces itself to: how many participants may share
+  /// one host. The loader raises it for a run of more participants (scenario.cpp).
+  std::uint32_t participants_per_host = kParticipantsPerPeerHost;
 
   /// True when no `network:` key chooses transports or discovery.
   bool is_default() const {
@@ -120,10 +134,6 @@ struct NetworkConfig {
            interfaces.empty();
   }
 };
-
-/// Participants announce themselves to this many well-known ports of each unicast peer, i.e.
-/// that many participants of the run (and its tools) may share one host (docs/multi-host.md).
-constexpr std::uint32_t kParticipantsPerPeerHost = 16;
 
 /// One entry of `hosts:`: where the launcher starts a role's process.
 struct HostConfig {
@@ -144,7 +154,13 @@ void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DomainP
 /// at once on both races in SecurityManager::match_builtin_endpoints (shared temporaries,
 /// no lock): one of them never gets its handshake answered, and the run stalls at admission
 /// (docs/security.md). One unicast socket receives all discovery on one thread.
+/// The lease, unless the scenario gives one, is at least kSecuredLeaseNs.
 NetworkConfig secured_network(const NetworkConfig& network);
+/// The default lease under DDS-Security. At start-up every pair of participants computes a
+/// handshake, and on 2 vCPUs a run of 22 participants kept them busy long enough to miss
+/// 0.6 s leases: peers dropped one another mid-handshake, and every attempt of the run
+/// stalled at admission (none of 10 at 0.6 s; 3 of 3 at 3 s).
+constexpr std::int64_t kSecuredLeaseNs = 3'000'000'000;
 /// Endpoint side: the writers' heartbeat period; data-sharing is off with TransportKind::udp.
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataWriterQos& qos);
 void apply_network(const NetworkConfig& network, eprosima::fastdds::dds::DataReaderQos& qos);
