@@ -34,6 +34,8 @@ struct Options {
   /// The same floor played by the exported FMUs, and where they are ("": the build's).
   std::string fmu_scenario = COSIM_SOURCE_DIR "/configs/examples/fmu_flat.yaml";
   std::string fmu_dir;
+  /// An open-structure system (registered kinds beside the paper's) run at 1 ms steps.
+  std::string structure_scenario = COSIM_SOURCE_DIR "/configs/examples/camera_cruise.yaml";
   bool quick = false;
   int repeat = 3;
   int domain_base = 200;
@@ -52,7 +54,7 @@ struct Options {
 
 const std::vector<std::string> kParts{"round_trip",   "flat",  "in_process", "startup",
                                       "participants", "fleet", "recorder",   "fmu",
-                                      "sweep",        "flood"};
+                                      "sweep",        "flood", "structure"};
 
 /// The sizes --quick uses unless given explicitly: a smoke run in seconds.
 void apply_quick(Options& o, const CLI::App& app) {
@@ -198,6 +200,7 @@ class Bench {
     if (wanted("fleet")) attempt("fleet", [&] { fleet(); });
     if (wanted("recorder")) attempt("recorder", [&] { recorder(); });
     if (wanted("fmu")) attempt("fmu", [&] { fmu(); });
+    if (wanted("structure")) attempt("structure", [&] { structure(); });
     if (wanted("sweep")) attempt("sweep", [&] { sweep(); });
     if (wanted("flood")) attempt("flood", [&] { flood(); });
     results_["errors"] = errors_;
@@ -495,6 +498,23 @@ class Bench {
                        {"step_ratio_runs", ratios}};
   }
 
+  /// The open structure on the generic path: camera_cruise (a camera, a PI controller and a
+  /// battery beside the paper's three, each component kind its own process) with the
+  /// vehicle, the motor and the terrain at 1 ms, distributed and recorded; the vehicle's
+  /// steps per second of wall time.
+  void structure() {
+    Json runs = Json::array();
+    for (int rep = 0; rep < o_.repeat && !interrupt_requested(); ++rep) {
+      FlatScenario f = flat(true);
+      f.source = o_.structure_scenario;
+      const CosimRun run = run_cosim(context_, f, "distributed", false, "structure");
+      note("structure", rep, std::to_string(run.steps_per_s) + " steps/s");
+      runs.push_back(cosim_run_json(run));
+    }
+    results_["structure"] = combine(runs);
+    results_["structure"]["scenario"] = o_.structure_scenario;
+  }
+
   /// The flat 1 ms floor, distributed with its logger, undisturbed and while an outsider on
   /// its domain writes vehicle_kinematics samples as fast as it can (a reliable KEEP_LAST
   /// writer, which never waits for its readers), alternately: what samples from a writer
@@ -606,6 +626,8 @@ int main(int argc, char** argv) {
   app.add_option("--fmu-scenario", o.fmu_scenario,
                  "the floor played by FMUs (configs/examples/fmu_flat.yaml)");
   app.add_option("--fmu-dir", o.fmu_dir, "the exported FMUs (default: this build's fmus/)");
+  app.add_option("--structure-scenario", o.structure_scenario,
+                 "an open-structure system run at 1 ms (configs/examples/camera_cruise.yaml)");
   app.add_flag("--quick", o.quick, "tiny sizes, one repetition (CI smoke)");
   app.add_option("--repeat", o.repeat, "repetitions of each measurement (medians are reported)")
       ->check(CLI::Range(1, 100));

@@ -268,7 +268,7 @@ std::string write_flat_scenario(const BenchContext& context, const FlatScenario&
   const std::string source = flat.source.empty() ? context.flat_scenario : flat.source;
   YAML::Node s = YAML::LoadFile(source);
   s["scenario"] = "bench-" + fs::path(stem).filename().string();
-  s["description"] = "cosim-bench: the paper's flat floor, generated from " + source;
+  s["description"] = "cosim-bench: generated from " + source;
   if (s["components"]) {
     for (auto component : s["components"])
       if (component.second["fmu"])

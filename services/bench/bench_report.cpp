@@ -55,6 +55,10 @@ Json targets(const Json& r) {
                            flat["steady_cpu_to_round_trip_cpu"].get<double>(), "x", "<=", 1.5));
     }
   }
+  if (has(r, "structure")) {
+    out.push_back(target("open-structure step rate (camera_cruise, 1 ms, recorded)",
+                         r["structure"]["steps_per_s"], "steps/s", ">=", 5000.0));
+  }
   if (has(r, "participants") && !r["participants"].empty()) {
     const Json& largest = r["participants"].back();
     out.push_back(target("step time, " + std::to_string(largest["participants"].get<int>()) +
@@ -202,6 +206,14 @@ std::string markdown(const Json& r) {
               number(f["fan_out_cpu_to_round_trip_cpu"], 3) + " × its CPU",
           nullptr);
     }
+  }
+  if (has(r, "structure")) {
+    const Json& s = r["structure"];
+    row("camera_cruise at 1 ms, distributed, recorded (a camera, a controller and a battery "
+        "beside the paper's three, each its own process)",
+        number(s["steps_per_s"]) + " steps/s; step " + number(s["step_median_us"]) +
+            " µs median, " + number(s["step_p99_us"]) + " µs p99",
+        find("open-structure step rate"));
   }
   if (has(r, "fmu")) {
     const Json& f = r["fmu"];

@@ -74,6 +74,9 @@ TEST(Bench, Smoke) {
       "logger");
   EXPECT_TRUE(std::isfinite(r["logger"]["cost_fraction"].get<double>()));
   expect_positive(r["startup"], {"to_first_step_s", "one_step_run_s"}, "startup");
+  // The open structure (camera_cruise) at 1 ms: 0.3 s is steps 0..300 of its vehicle.
+  expect_positive(r["structure"], run_keys, "structure");
+  EXPECT_EQ(r["structure"]["steps"], 301);
   EXPECT_LT(r["startup"]["to_first_step_s"].get<double>(),
             r["startup"]["one_step_run_s"].get<double>());
 
@@ -108,9 +111,9 @@ TEST(Bench, Smoke) {
   }
 
   // One target per figure README "Performance" holds to one: step and mean step against the
-  // round trip, step rate, a recorded step's CPU, 32 participants, the fleet, recording,
-  // start-up and memory; each with its ratio.
-  ASSERT_EQ(r["targets"].size(), 9u) << r["targets"].dump(1);
+  // round trip, step rate, a recorded step's CPU, the open structure's rate, 32 participants,
+  // the fleet, recording, start-up and memory; each with its ratio.
+  ASSERT_EQ(r["targets"].size(), 10u) << r["targets"].dump(1);
   for (const Json& t : r["targets"]) {
     expect_positive(t, {"target"}, t["name"].get<std::string>());
     // A value may be 0 or below: recording may even look free on a noisy machine.
