@@ -174,7 +174,7 @@ TEST(SecureRun, DdsSecurityRefusesAWriterThePermissionsDoNotAllow) {
 
 /// tests/fixtures/camera_flat.yaml (the paper's floor and a camera, each its own process)
 /// with a `security:` section naming `pki_dir`. One component only: every secured pair
-/// risks Fast DDS 2.9's handshake stall (docs/security.md), so the test keeps them few.
+/// adds a handshake to the admission (docs/security.md), so the test keeps them few.
 std::string secure_camera_scenario(const std::string& dir, const std::string& pki_dir) {
   return secured_copy(dir, "tests/fixtures/camera_flat.yaml", pki_dir);
 }
