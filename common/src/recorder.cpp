@@ -383,7 +383,7 @@ std::vector<TopicInfo> Recorder::topics_of(const Scenario& s) {
     TopicInfo t;
     t.topic = plan.topic;
     t.type_name = plan.type_name.empty() ? TopicTraits<SignalSample>::type_name : plan.type_name;
-    t.writer = writer.participant.empty() ? writer.name : writer.participant;
+    t.writer = writer.participant_name();
     t.period_ns = writer.period_ns;
     t.columns = plan.outputs;
     for (const std::string& column : plan.outputs)

@@ -1012,8 +1012,7 @@ std::vector<Connection> read_connections(const Section& top) {
 /// and the launcher's own), with room for tools beside them, and never fewer than 16.
 std::uint32_t participants_per_host_for(const Scenario& sc) {
   std::set<std::string> names;
-  for (const ComponentDecl& c : sc.structure.components)
-    names.insert(c.participant.empty() ? c.name : c.participant);
+  for (const ComponentDecl& c : sc.structure.components) names.insert(c.participant_name());
   const std::size_t run = names.size() + 2 + (sc.logger.enabled ? 1 : 0);
   return static_cast<std::uint32_t>(
       std::max<std::size_t>(kParticipantsPerPeerHost, run + kToolParticipantsBesideARun));

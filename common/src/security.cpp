@@ -421,7 +421,7 @@ std::vector<ParticipantAccess> scenario_access(const Scenario& s) {
   std::vector<std::string> order;
   const auto participant = [&](const std::string& component) {
     const ComponentDecl* c = s.structure.find(component);
-    const std::string name = c->participant.empty() ? c->name : c->participant;
+    const std::string name = c->participant_name();
     if (role_of.emplace(name, c->kind).second) order.push_back(name);
     return name;
   };

@@ -9,7 +9,7 @@ namespace cosim {
 std::vector<TopicLink> topology(const Scenario& s) {
   const auto participant = [&s](const std::string& component) {
     const ComponentDecl* c = s.structure.find(component);
-    return c->participant.empty() ? c->name : c->participant;
+    return c->participant_name();
   };
   const bool batched = s.network.batched();
   std::vector<TopicLink> links;

@@ -320,7 +320,7 @@ void check_security_identities(const Scenario& scenario, int domain_id) {
   std::set<std::string> others;
   for (const ComponentDecl& c : scenario.structure.components)
     if (c.implementation == Implementation::exec || c.implementation == Implementation::external)
-      others.insert(c.participant.empty() ? c.name : c.participant);
+      others.insert(c.participant_name());
   for (const ParticipantAccess& access : scenario_access(scenario)) {
     if (access.role == "cli" || access.role == "replay" || others.count(access.name) != 0)
       continue;

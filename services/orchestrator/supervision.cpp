@@ -10,7 +10,7 @@ namespace cosim {
 Roster expected_participants(const Scenario& scenario) {
   Roster roster;
   for (const ComponentDecl& c : scenario.structure.components)
-    roster[c.participant.empty() ? c.name : c.participant] = Expected(c.kind, true, c.host);
+    roster[c.participant_name()] = Expected(c.kind, true, c.host);
   if (scenario.logger.enabled)
     roster[scenario.logger.name] = Expected("logger", false, scenario.logger.host);
   return roster;

@@ -125,6 +125,9 @@ struct ComponentDecl {
   ComponentInterface interface;
   SourceRef at;         ///< the component's own key
   SourceRef period_at;  ///< its period key (or the component, where the kind's default holds)
+
+  /// The name of the DDS participant that plays it: `participant`, else its own name.
+  const std::string& participant_name() const { return participant.empty() ? name : participant; }
 };
 
 /// A topic of the system: who writes it, what it carries, who reads it.
