@@ -271,17 +271,12 @@ std::string partition_name_problem(const std::string& run_id) {
 DdsParticipant::DdsParticipant(int domain_id, const std::string& name, const NetworkConfig& network,
                                const JoinSecurity& security,
                                const std::vector<std::string>& partitions)
-    : network_(security.config.enabled() ? secured_network(network) : network),
-      listener_(std::make_unique<Listener>()) {
+    : network_(joined_network(network, security)), listener_(std::make_unique<Listener>()) {
   use_cached_thread_ids();
   route_fast_dds_log();
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  qos.name(name);
-  apply_network(network_, qos);
-  add_security_properties(qos, security);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos,
-                                             listener_.get(), fdds::StatusMask::none());
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(domain_id), participant_qos(name, network_, security),
+      listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain_id));
   }

@@ -149,14 +149,11 @@ fdds::DomainParticipant* create_bare_participant(int domain, const std::string& 
                                                  const NetworkConfig& network,
                                                  const JoinSecurity& security,
                                                  fdds::DomainParticipantListener* listener) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  qos.name(name);
-  apply_network(security.config.enabled() ? secured_network(network) : network, qos);
-  add_security_properties(qos, security);
-  fdds::DomainParticipant* participant = factory->create_participant(
-      static_cast<fdds::DomainId_t>(domain), qos, listener,
-      listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none());
+  fdds::DomainParticipant* participant =
+      fdds::DomainParticipantFactory::get_instance()->create_participant(
+          static_cast<fdds::DomainId_t>(domain),
+          participant_qos(name, joined_network(network, security), security), listener,
+          listener != nullptr ? fdds::StatusMask::all() : fdds::StatusMask::none());
   if (participant == nullptr) {
     throw DdsError("cannot create a DDS participant in domain " + std::to_string(domain));
   }

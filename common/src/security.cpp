@@ -525,4 +525,18 @@ void add_security_properties(fdds::DomainParticipantQos& qos, const JoinSecurity
   if (security.config.enabled()) add_security_properties(qos, security.config, security.identity);
 }
 
+NetworkConfig joined_network(const NetworkConfig& network, const JoinSecurity& security) {
+  return security.config.enabled() ? secured_network(network) : network;
+}
+
+fdds::DomainParticipantQos participant_qos(const std::string& name, const NetworkConfig& joined,
+                                           const JoinSecurity& security) {
+  fdds::DomainParticipantQos qos =
+      fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  qos.name(name);
+  apply_network(joined, qos);
+  add_security_properties(qos, security);
+  return qos;
+}
+
 }  // namespace cosim

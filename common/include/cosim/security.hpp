@@ -101,4 +101,14 @@ void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,
 void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos,
                              const JoinSecurity& security);
 
+/// The network a participant joins with: `network`, or secured_network's under DDS-Security.
+NetworkConfig joined_network(const NetworkConfig& network, const JoinSecurity& security);
+
+/// The QoS of a participant named `name` that joins with `joined` (joined_network's):
+/// Fast DDS's default participant QoS with its lease, transports and discovery, and its
+/// DDS-Security properties when `security` is enabled.
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const std::string& name,
+                                                             const NetworkConfig& joined,
+                                                             const JoinSecurity& security);
+
 }  // namespace cosim
